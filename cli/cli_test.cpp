@@ -1,0 +1,74 @@
+// Runs the real `posebench` binary and checks exit codes and output formats (the CLI contract).
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+namespace posebench::cli {
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout only.
+};
+
+Result RunPosebench(const std::string& arguments) {
+  const std::string command = std::string(POSEBENCH_CLI_PATH) + " " + arguments + " 2>/dev/null";
+  Result result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+TEST(Cli, BadUsageExitsWithStatusTwo) {
+  EXPECT_EQ(RunPosebench("no-such-subcommand").exit_code, 2);
+  EXPECT_EQ(RunPosebench("--no-such-flag").exit_code, 2);
+  EXPECT_EQ(RunPosebench("info --no-such-flag").exit_code, 2);
+  EXPECT_EQ(RunPosebench("info unexpected-positional").exit_code, 2);
+  EXPECT_EQ(RunPosebench("--threads 0 info").exit_code, 2);
+  EXPECT_EQ(RunPosebench("--threads many info").exit_code, 2);
+  EXPECT_EQ(RunPosebench("").exit_code, 2);
+}
+
+TEST(Cli, HelpAndVersionSucceed) {
+  const Result version = RunPosebench("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.output.rfind("posebench ", 0), 0u) << version.output;
+  EXPECT_EQ(RunPosebench("--help").exit_code, 0);
+  EXPECT_EQ(RunPosebench("info --help").exit_code, 0);
+}
+
+TEST(Cli, InfoJsonIsOneObjectWithTheContractKeys) {
+  const Result result = RunPosebench("info --json");
+  ASSERT_EQ(result.exit_code, 0);
+  const nlohmann::json info =
+      nlohmann::json::parse(result.output);  // Throws unless exactly one JSON value.
+  ASSERT_TRUE(info.is_object());
+  ASSERT_TRUE(info.contains("version"));
+  EXPECT_TRUE(info["version"].is_string());
+  ASSERT_TRUE(info.contains("render_backends"));
+  ASSERT_TRUE(info["render_backends"].is_array());
+  for (const auto& backend : info["render_backends"]) EXPECT_TRUE(backend.is_string());
+  ASSERT_TRUE(info.contains("data"));
+  ASSERT_TRUE(info["data"].is_object());
+  ASSERT_TRUE(info["data"].contains("makehuman"));
+  EXPECT_TRUE(info["data"]["makehuman"]["found"].is_boolean());
+  EXPECT_GE(info["threads"].get<int>(), 1);
+}
+
+TEST(Cli, ThreadsFlagIsReported) {
+  const nlohmann::json info = nlohmann::json::parse(RunPosebench("--threads 3 info --json").output);
+  EXPECT_EQ(info["threads"].get<int>(), 3);
+}
+
+}  // namespace
+}  // namespace posebench::cli

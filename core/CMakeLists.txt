@@ -1,0 +1,5 @@
+posebench_add_module(NAME core
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG yaml-cpp)
+target_sources(posebench_core PRIVATE ${POSEBENCH_VERSION_CPP})
+add_dependencies(posebench_core posebench_version_info)

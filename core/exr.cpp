@@ -1,0 +1,203 @@
+#include "core/exr.h"
+
+#include <exception>
+#include <list>
+#include <set>
+
+#include <Imath/half.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+
+#include "core/error.h"
+#include "core/file.h"
+
+namespace posebench::core {
+namespace {
+
+Imf::PixelType ToImf(ExrPixelType type) {
+  switch (type) {
+    case ExrPixelType::kHalf:
+      return Imf::HALF;
+    case ExrPixelType::kFloat:
+      return Imf::FLOAT;
+    case ExrPixelType::kUint:
+      return Imf::UINT;
+  }
+  return Imf::FLOAT;
+}
+
+Imf::Compression ToImf(ExrCompression compression) {
+  switch (compression) {
+    case ExrCompression::kNone:
+      return Imf::NO_COMPRESSION;
+    case ExrCompression::kZip:
+      return Imf::ZIP_COMPRESSION;
+    case ExrCompression::kPiz:
+      return Imf::PIZ_COMPRESSION;
+  }
+  return Imf::ZIP_COMPRESSION;
+}
+
+}  // namespace
+
+const ExrChannel* ExrImage::Find(std::string_view name) const {
+  for (const auto& channel : channels) {
+    if (channel.name == name) return &channel;
+  }
+  return nullptr;
+}
+
+void WriteExr(const std::filesystem::path& path, int width, int height,
+              std::span<const ExrChannelView> channels, ExrCompression compression) {
+  if (width <= 0 || height <= 0)
+    throw Error::Internal(StrCat(path.string(), ": EXR size must be positive"));
+  if (channels.empty())
+    throw Error::Internal(StrCat(path.string(), ": EXR needs at least one channel"));
+  std::set<std::string> names;
+  for (const auto& channel : channels) {
+    const bool is_uint = channel.type == ExrPixelType::kUint;
+    const int w = is_uint ? channel.uints.width() : channel.floats.width();
+    const int h = is_uint ? channel.uints.height() : channel.floats.height();
+    const int c = is_uint ? channel.uints.channels() : channel.floats.channels();
+    if (channel.name.empty() || !names.insert(channel.name).second) {
+      throw Error::Internal(
+          StrCat(path.string(), ": EXR channel names must be unique and non-empty"));
+    }
+    if (w != width || h != height || c != 1) {
+      throw Error::Internal(StrCat(path.string(), ": EXR channel '", channel.name, "' is ", w, "x",
+                                   h, "x", c, ", expected ", width, "x", height, "x1"));
+    }
+  }
+
+  AtomicOutputFile file(path);
+  try {
+    Imf::Header header(width, height);
+    header.compression() = ToImf(compression);
+    Imf::FrameBuffer frame_buffer;
+    std::list<std::vector<Imath::half>> half_buffers;  // OpenEXR writes half only from half memory.
+    for (const auto& channel : channels) {
+      const bool is_uint = channel.type == ExrPixelType::kUint;
+      header.channels().insert(channel.name, Imf::Channel(ToImf(channel.type)));
+      if (channel.type == ExrPixelType::kHalf) {
+        auto& halves = half_buffers.emplace_back(static_cast<size_t>(width) * height);
+        for (int y = 0; y < height; ++y) {
+          const float* row = channel.floats.Row(y);
+          for (int x = 0; x < width; ++x)
+            halves[static_cast<size_t>(y) * width + x] = Imath::half(row[x]);
+        }
+        frame_buffer.insert(channel.name,
+                            Imf::Slice(Imf::HALF, reinterpret_cast<char*>(halves.data()),
+                                       sizeof(Imath::half), sizeof(Imath::half) * width));
+      } else if (is_uint) {
+        frame_buffer.insert(
+            channel.name,
+            Imf::Slice(Imf::UINT,
+                       const_cast<char*>(reinterpret_cast<const char*>(channel.uints.data())),
+                       sizeof(uint32_t), sizeof(uint32_t) * channel.uints.row_stride()));
+      } else {
+        frame_buffer.insert(
+            channel.name,
+            Imf::Slice(Imf::FLOAT,
+                       const_cast<char*>(reinterpret_cast<const char*>(channel.floats.data())),
+                       sizeof(float), sizeof(float) * channel.floats.row_stride()));
+      }
+    }
+    Imf::OutputFile out(file.temp_path().c_str(), header);
+    out.setFrameBuffer(frame_buffer);
+    out.writePixels(height);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error::Internal(StrCat(path.string(), ": cannot write EXR: ", e.what()));
+  }
+  file.Commit();
+}
+
+void WriteExr(const std::filesystem::path& path, const std::string& channel_name,
+              ImageView<const float> image, ExrPixelType type, ExrCompression compression) {
+  if (type == ExrPixelType::kUint) throw Error::Internal("WriteExr: float image written as uint");
+  const ExrChannelView channel{channel_name, type, image, {}};
+  WriteExr(path, image.width(), image.height(), std::span(&channel, 1), compression);
+}
+
+ExrImage ReadExr(const std::filesystem::path& path, int64_t max_pixels) {
+  if (!std::filesystem::is_regular_file(path)) throw Error::BadInput(path.string(), "no such file");
+  try {
+    Imf::InputFile in(path.c_str());
+    const Imath::Box2i window = in.header().dataWindow();
+    const int64_t width = int64_t{window.max.x} - window.min.x + 1;
+    const int64_t height = int64_t{window.max.y} - window.min.y + 1;
+    if (width <= 0 || height <= 0 || width > (1 << 20) || height > (1 << 20) ||
+        width * height > max_pixels) {
+      throw Error::BadInput(path.string(),
+                            StrCat("EXR size ", width, "x", height, " is out of range"));
+    }
+    ExrImage image;
+    image.width = static_cast<int>(width);
+    image.height = static_cast<int>(height);
+    Imf::FrameBuffer frame_buffer;
+    const Imf::ChannelList& list = in.header().channels();
+    for (auto it = list.begin(); it != list.end(); ++it) {
+      ExrChannel channel;
+      channel.name = it.name();
+      if (it.channel().xSampling != 1 || it.channel().ySampling != 1) {
+        throw Error::BadInput(path.string(),
+                              StrCat("EXR channel '", channel.name, "' is subsampled"));
+      }
+      switch (it.channel().type) {
+        case Imf::HALF:
+          channel.type = ExrPixelType::kHalf;
+          break;
+        case Imf::FLOAT:
+          channel.type = ExrPixelType::kFloat;
+          break;
+        case Imf::UINT:
+          channel.type = ExrPixelType::kUint;
+          break;
+        default:
+          throw Error::BadInput(path.string(),
+                                StrCat("EXR channel '", channel.name, "' has an unknown type"));
+      }
+      image.channels.push_back(std::move(channel));
+    }
+    // Allocate after collecting, so that the pointers given to OpenEXR stay valid.
+    for (auto& channel : image.channels) {
+      if (channel.type == ExrPixelType::kUint) {
+        channel.uints = Image<uint32_t>(image.width, image.height);
+        frame_buffer.insert(channel.name,
+                            Imf::Slice::Make(Imf::UINT, channel.uints.data(), window,
+                                             sizeof(uint32_t), sizeof(uint32_t) * width));
+      } else {
+        channel.floats = Image<float>(image.width, image.height);
+        frame_buffer.insert(
+            channel.name, Imf::Slice::Make(Imf::FLOAT, channel.floats.data(), window, sizeof(float),
+                                           sizeof(float) * width));
+      }
+    }
+    in.setFrameBuffer(frame_buffer);
+    in.readPixels(window.min.y, window.max.y);
+    return image;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error::BadInput(path.string(), StrCat("cannot read EXR: ", e.what()));
+  }
+}
+
+Image<float> ReadExrFloatChannel(const std::filesystem::path& path, std::string_view channel_name) {
+  ExrImage image = ReadExr(path);
+  for (auto& channel : image.channels) {
+    if (channel.name != channel_name) continue;
+    if (channel.type == ExrPixelType::kUint) {
+      throw Error::BadInput(path.string(),
+                            StrCat("EXR channel '", channel_name, "' is uint, expected float"));
+    }
+    return std::move(channel.floats);
+  }
+  throw Error::BadInput(path.string(), StrCat("EXR has no channel '", channel_name, "'"));
+}
+
+}  // namespace posebench::core

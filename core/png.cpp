@@ -1,0 +1,231 @@
+#include "core/png.h"
+
+#include <csetjmp>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <png.h>
+
+#include "core/error.h"
+#include "core/file.h"
+
+namespace posebench::core {
+namespace {
+
+// libpng reports errors by longjmp. The functions that call setjmp below hold only trivially
+// destructible locals and raw pointers to buffers owned by their callers, so jumping out of libpng
+// skips no destructor.
+struct PngErrorState {
+  char message[256] = "unknown libpng error";
+};
+
+void OnPngError(png_structp png, png_const_charp message) {
+  auto* state = static_cast<PngErrorState*>(png_get_error_ptr(png));
+  std::snprintf(state->message, sizeof(state->message), "%s", message);
+  png_longjmp(png, 1);
+}
+
+void OnPngWarning(png_structp, png_const_charp) {}
+
+struct MemoryWriter {
+  std::string* bytes;
+};
+
+void WriteToMemory(png_structp png, png_bytep data, png_size_t length) {
+  auto* writer = static_cast<MemoryWriter*>(png_get_io_ptr(png));
+  writer->bytes->append(reinterpret_cast<const char*>(data), length);
+}
+
+void FlushMemory(png_structp) {}
+
+int ColorTypeFor(int channels) {
+  switch (channels) {
+    case 1:
+      return PNG_COLOR_TYPE_GRAY;
+    case 2:
+      return PNG_COLOR_TYPE_GRAY_ALPHA;
+    case 3:
+      return PNG_COLOR_TYPE_RGB;
+    case 4:
+      return PNG_COLOR_TYPE_RGB_ALPHA;
+    default:
+      return -1;
+  }
+}
+
+// Returns false and fills state->message on failure. rows[y] points at row y of the image.
+bool EncodeRows(png_bytep const* rows, int width, int height, int channels, int bit_depth,
+                int compression_level, std::string* out, PngErrorState* state) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, state, OnPngError, OnPngWarning);
+  if (png == nullptr) return false;
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    return false;
+  }
+  MemoryWriter writer{out};
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, &writer, WriteToMemory, FlushMemory);
+  png_set_compression_level(png, compression_level);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
+               bit_depth, ColorTypeFor(channels), PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  if (bit_depth == 16) png_set_swap(png);  // PNG stores 16-bit samples big-endian.
+  png_write_image(png, const_cast<png_bytepp>(rows));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+template <typename T>
+std::string Encode(ImageView<const T> image, const PngWriteOptions& options) {
+  static_assert(std::is_same_v<T, uint8_t> || std::is_same_v<T, uint16_t>);
+  if (image.empty()) throw Error::Internal("EncodePng: empty image");
+  if (ColorTypeFor(image.channels()) < 0) {
+    throw Error::Internal(StrCat("EncodePng: ", image.channels(), " channels; PNG holds 1 to 4"));
+  }
+  if (options.compression_level < 0 || options.compression_level > 9) {
+    throw Error::Internal("EncodePng: compression_level must be 0..9");
+  }
+  std::vector<png_bytep> rows(static_cast<size_t>(image.height()));
+  for (int y = 0; y < image.height(); ++y) {
+    rows[static_cast<size_t>(y)] = reinterpret_cast<png_bytep>(const_cast<T*>(image.Row(y)));
+  }
+  std::string bytes;
+  bytes.reserve(static_cast<size_t>(image.width()) * image.height() * image.channels() * sizeof(T) /
+                    2 +
+                1024);
+  PngErrorState state;
+  if (!EncodeRows(rows.data(), image.width(), image.height(), image.channels(),
+                  static_cast<int>(8 * sizeof(T)), options.compression_level, &bytes, &state)) {
+    throw Error::Internal(StrCat("cannot encode PNG: ", state.message));
+  }
+  return bytes;
+}
+
+struct MemoryReader {
+  const unsigned char* data;
+  size_t size;
+  size_t offset;
+};
+
+void ReadFromMemory(png_structp png, png_bytep out, png_size_t length) {
+  auto* reader = static_cast<MemoryReader*>(png_get_io_ptr(png));
+  if (length > reader->size - reader->offset) png_error(png, "file is truncated");
+  std::memcpy(out, reader->data + reader->offset, length);
+  reader->offset += length;
+}
+
+struct PngHeader {
+  png_uint_32 width = 0;
+  png_uint_32 height = 0;
+  int channels = 0;
+  int bit_depth = 0;
+};
+
+// Two passes over the same bytes: first the header (to allocate), then the pixels into `rows`.
+// Returns false and fills state->message on failure.
+bool DecodePng(const std::string& bytes, PngHeader* header, std::vector<unsigned char>* pixels,
+               std::vector<png_bytep>* rows, PngErrorState* state) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, state, OnPngError, OnPngWarning);
+  if (png == nullptr) return false;
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    return false;
+  }
+  MemoryReader reader{reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), 0};
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
+  png_set_read_fn(png, &reader, ReadFromMemory);
+  png_set_user_limits(png, 1u << 16, 1u << 16);
+  png_read_info(png, info);
+  const int color_type = png_get_color_type(png, info);
+  const int depth = png_get_bit_depth(png, info);
+  if (color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (color_type == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+  if (depth == 16) png_set_swap(png);
+  png_read_update_info(png, info);
+  header->width = png_get_image_width(png, info);
+  header->height = png_get_image_height(png, info);
+  header->channels = png_get_channels(png, info);
+  header->bit_depth = png_get_bit_depth(png, info);
+  const size_t row_bytes = png_get_rowbytes(png, info);
+  if (header->channels < 1 || header->channels > 4 ||
+      (header->bit_depth != 8 && header->bit_depth != 16) ||
+      row_bytes != size_t{header->width} * header->channels * (header->bit_depth / 8)) {
+    png_error(png, "unsupported PNG layout");
+  }
+  // Allocation may throw std::bad_alloc: that is out of memory, and we accept terminating there.
+  pixels->resize(row_bytes * header->height);
+  rows->resize(header->height);
+  for (png_uint_32 y = 0; y < header->height; ++y) (*rows)[y] = pixels->data() + y * row_bytes;
+  png_read_image(png, rows->data());
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return true;
+}
+
+}  // namespace
+
+std::string EncodePng(ImageView<const uint8_t> image, const PngWriteOptions& options) {
+  return Encode(image, options);
+}
+std::string EncodePng(ImageView<const uint16_t> image, const PngWriteOptions& options) {
+  return Encode(image, options);
+}
+
+void WritePng(const std::filesystem::path& path, ImageView<const uint8_t> image,
+              const PngWriteOptions& options) {
+  WriteFileAtomically(path, Encode(image, options));
+}
+void WritePng(const std::filesystem::path& path, ImageView<const uint16_t> image,
+              const PngWriteOptions& options) {
+  WriteFileAtomically(path, Encode(image, options));
+}
+
+std::variant<Image<uint8_t>, Image<uint16_t>> ReadPng(const std::filesystem::path& path) {
+  const std::string bytes = ReadFileToString(path);
+  if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
+    throw Error::BadInput(path.string(), "not a PNG file");
+  }
+  PngHeader header;
+  std::vector<unsigned char> pixels;
+  std::vector<png_bytep> rows;
+  PngErrorState state;
+  if (!DecodePng(bytes, &header, &pixels, &rows, &state)) {
+    throw Error::BadInput(path.string(), StrCat("cannot read PNG: ", state.message));
+  }
+  const int w = static_cast<int>(header.width);
+  const int h = static_cast<int>(header.height);
+  if (header.bit_depth == 8) {
+    Image<uint8_t> image(w, h, header.channels);
+    std::memcpy(image.data(), pixels.data(), pixels.size());
+    return image;
+  }
+  Image<uint16_t> image(w, h, header.channels);
+  std::memcpy(image.data(), pixels.data(), pixels.size());
+  return image;
+}
+
+Image<uint8_t> ReadPng8(const std::filesystem::path& path) {
+  auto image = ReadPng(path);
+  if (auto* u8 = std::get_if<Image<uint8_t>>(&image)) return std::move(*u8);
+  throw Error::BadInput(path.string(), "expected an 8-bit PNG, got 16-bit");
+}
+
+Image<uint16_t> ReadPng16(const std::filesystem::path& path) {
+  auto image = ReadPng(path);
+  if (auto* u16 = std::get_if<Image<uint16_t>>(&image)) return std::move(*u16);
+  throw Error::BadInput(path.string(), "expected a 16-bit PNG, got 8-bit");
+}
+
+}  // namespace posebench::core

@@ -1,0 +1,34 @@
+// PNG images, 8 or 16 bits per channel, 1 (grey), 2 (grey + alpha), 3 (RGB) or 4 (RGBA) channels.
+// Values round-trip bit-exactly; no gamma or colour conversion is applied. Writes are atomic.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <variant>
+
+#include "core/image.h"
+
+namespace posebench::core {
+
+struct PngWriteOptions {
+  // zlib level 0 (none) .. 9 (smallest). Datasets favour speed; 3 is close to 6 in size here.
+  int compression_level = 3;
+};
+
+void WritePng(const std::filesystem::path& path, ImageView<const uint8_t> image,
+              const PngWriteOptions& options = {});
+void WritePng(const std::filesystem::path& path, ImageView<const uint16_t> image,
+              const PngWriteOptions& options = {});
+
+// PNG bytes in memory, for callers that hash or bundle them before writing.
+std::string EncodePng(ImageView<const uint8_t> image, const PngWriteOptions& options = {});
+std::string EncodePng(ImageView<const uint16_t> image, const PngWriteOptions& options = {});
+
+// Reads any PNG without conversion: bit depths below 8 are expanded to 8, palettes to RGB;
+// 8-bit files come back as Image<uint8_t>, 16-bit ones as Image<uint16_t>.
+std::variant<Image<uint8_t>, Image<uint16_t>> ReadPng(const std::filesystem::path& path);
+// Reads a PNG that must be 8-bit (respectively 16-bit); throws naming the file otherwise.
+Image<uint8_t> ReadPng8(const std::filesystem::path& path);
+Image<uint16_t> ReadPng16(const std::filesystem::path& path);
+
+}  // namespace posebench::core

@@ -1,0 +1,80 @@
+#include "core/png.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/file.h"
+#include "core/rng.h"
+#include "core/temp_dir.h"
+
+namespace posebench::core {
+namespace {
+
+template <typename T>
+Image<T> RandomImage(int width, int height, int channels, uint64_t seed) {
+  Image<T> image(width, height, channels);
+  Rng rng(seed);
+  for (T& v : image.pixels()) v = static_cast<T>(rng.NextU32());
+  return image;
+}
+
+TEST(Png, EightBitImagesRoundTripBitExactlyForEveryChannelCount) {
+  ScopedTempDir dir;
+  for (int channels = 1; channels <= 4; ++channels) {
+    const Image<uint8_t> image =
+        RandomImage<uint8_t>(33, 17, channels, static_cast<uint64_t>(channels));
+    WritePng(dir / "u8.png", image.view());
+    const Image<uint8_t> read = ReadPng8(dir / "u8.png");
+    EXPECT_EQ(read.channels(), channels);
+    EXPECT_TRUE(SameContents<uint8_t>(read.view(), image.view())) << channels << " channels";
+  }
+}
+
+TEST(Png, SixteenBitImagesRoundTripBitExactly) {
+  ScopedTempDir dir;
+  for (int channels : {1, 3}) {
+    Image<uint16_t> image = RandomImage<uint16_t>(40, 30, channels, 7);
+    image(0, 0) = 0;
+    image(1, 0) = 65535;
+    image(2, 0) = 0x0102;  // Catches a byte-order mistake.
+    for (int level : {0, 3, 9}) {
+      WritePng(dir / "u16.png", image.view(), {level});
+      const Image<uint16_t> read = ReadPng16(dir / "u16.png");
+      EXPECT_TRUE(SameContents<uint16_t>(read.view(), image.view()))
+          << channels << " channels, level " << level;
+    }
+  }
+}
+
+TEST(Png, EncodesStridedViews) {
+  const Image<uint8_t> image = RandomImage<uint8_t>(10, 10, 3, 9);
+  ScopedTempDir dir;
+  WritePng(dir / "crop.png", image.view().Crop(2, 3, 5, 4));
+  const Image<uint8_t> read = ReadPng8(dir / "crop.png");
+  EXPECT_TRUE(SameContents<uint8_t>(read.view(), image.view().Crop(2, 3, 5, 4)));
+}
+
+TEST(Png, BadFilesAreRefusedNamingTheFile) {
+  ScopedTempDir dir;
+  const Image<uint16_t> image = RandomImage<uint16_t>(64, 64, 1, 11);
+  WritePng(dir / "good.png", image.view(), {0});
+  const std::string bytes = ReadFileToString(dir / "good.png");
+  WriteFileAtomically(dir / "truncated.png", std::string_view(bytes).substr(0, bytes.size() / 2));
+  WriteFileAtomically(dir / "text.png", "definitely not a png file");
+  std::string corrupt = bytes;
+  corrupt[bytes.size() / 2] ^= 0x5a;  // Breaks the zlib stream or its CRC.
+  WriteFileAtomically(dir / "corrupt.png", corrupt);
+  for (const char* name : {"truncated.png", "text.png", "corrupt.png", "missing.png"}) {
+    try {
+      ReadPng(dir / name);
+      FAIL() << name << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ReadPng8(dir / "good.png"), Error);  // 16-bit, not 8-bit.
+}
+
+}  // namespace
+}  // namespace posebench::core
