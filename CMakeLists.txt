@@ -40,8 +40,16 @@ endif()
 
 include(PosebenchVersion)
 
-# Modules, in dependency order (see docs/architecture.md). Each folder is one library.
-add_subdirectory(core)
+# Modules, in dependency order (see docs/architecture.md). Each folder is one library; a planned
+# module's folder appears with its code, and is built once it has a CMakeLists.txt.
+set(POSEBENCH_MODULES)
+foreach(module IN ITEMS core bodymodels render scenes forest fitting methods metrics benchmarks)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+    list(APPEND POSEBENCH_MODULES ${module})
+  endif()
+endforeach()
+# The posebench command links every module above.
 add_subdirectory(cli)
 
 include(PosebenchFormat)

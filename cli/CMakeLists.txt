@@ -1,8 +1,23 @@
-# The posebench command: subcommands live in posebench_cli (testable), main.cpp only calls RunCli.
-posebench_add_module(NAME cli DEPS posebench::core CLI11::CLI11 EXCLUDE main.cpp)
-add_executable(posebench main.cpp)
-target_link_libraries(posebench PRIVATE posebench::cli)
-if(TARGET posebench_cli_tests)
-  target_compile_definitions(posebench_cli_tests PRIVATE POSEBENCH_CLI_PATH="$<TARGET_FILE:posebench>")
+# The posebench command. Every cli/*.cpp except tests is compiled straight into the executable, so
+# each <name>_command.cpp registers its subcommand statically (see cli/cli.h). The executable
+# links every module library that exists.
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(REMOVE_ITEM cli_sources ${cli_tests})
+
+add_executable(posebench ${cli_sources})
+target_include_directories(posebench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(posebench PRIVATE posebench_flags CLI11::CLI11)
+foreach(module IN LISTS POSEBENCH_MODULES)
+  target_link_libraries(posebench PRIVATE posebench::${module})
+endforeach()
+
+if(POSEBENCH_BUILD_TESTS AND cli_tests)
+  # These tests run the real binary in a subprocess: exit codes and output formats are the contract.
+  add_executable(posebench_cli_tests ${cli_tests})
+  target_link_libraries(posebench_cli_tests PRIVATE posebench::core GTest::gmock GTest::gtest_main)
+  target_compile_definitions(posebench_cli_tests PRIVATE
+    POSEBENCH_CLI_PATH="$<TARGET_FILE:posebench>" POSEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(posebench_cli_tests posebench)
+  gtest_discover_tests(posebench_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()

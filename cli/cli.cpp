@@ -1,5 +1,6 @@
 #include "cli/cli.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -25,6 +26,11 @@ void PrintError(std::string_view message) {
 }
 
 }  // namespace
+
+std::vector<CommandRegistration>& RegisteredCommands() {
+  static std::vector<CommandRegistration> commands;
+  return commands;
+}
 
 void CommandRegistry::Add(CLI::App* command, Action action) {
   entries_.emplace_back(command, std::move(action));
@@ -61,7 +67,10 @@ int RunCli(int argc, char** argv) {
       ->check(CLI::Range(1, 4096));
 
   CommandRegistry registry;
-  AddInfoCommand(app, registry, globals);
+  std::vector<CommandRegistration> commands = RegisteredCommands();
+  std::stable_sort(commands.begin(), commands.end(),
+                   [](const auto& a, const auto& b) { return a.order < b.order; });
+  for (const auto& command : commands) command.add(app, registry, globals);
 
   try {
     app.parse(argc, argv);

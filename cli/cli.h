@@ -32,10 +32,31 @@ class CommandRegistry {
   std::vector<std::pair<CLI::App*, Action>> entries_;
 };
 
-// One function per subcommand (or group of subcommands), each in its own <name>_command.cpp.
-void AddInfoCommand(CLI::App& app, CommandRegistry& registry, const GlobalOptions& globals);
+// Each cli/<name>_command.cpp defines a function that adds its subcommand(s) to the app and
+// registers it with POSEBENCH_REGISTER_COMMAND(order, function); RunCli adds all of them in
+// increasing `order` (the order `posebench --help` lists them). The files are compiled straight
+// into the executable, so the static registrations are never dropped by the linker.
+using AddCommandFunction = void (*)(CLI::App& app, CommandRegistry& registry,
+                                    const GlobalOptions& globals);
+
+struct CommandRegistration {
+  int order;
+  const char* name;
+  AddCommandFunction add;
+};
+std::vector<CommandRegistration>& RegisteredCommands();
+
+class CommandRegistrar {
+ public:
+  CommandRegistrar(int order, const char* name, AddCommandFunction add) {
+    RegisteredCommands().push_back({order, name, add});
+  }
+};
 
 // The whole program; returns the exit status.
 int RunCli(int argc, char** argv);
 
 }  // namespace posebench::cli
+
+#define POSEBENCH_REGISTER_COMMAND(order, function) \
+  static const ::posebench::cli::CommandRegistrar function##_registrar(order, #function, function)

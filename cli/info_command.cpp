@@ -68,8 +68,6 @@ void PrintHuman(const core::Json& info) {
   }
 }
 
-}  // namespace
-
 void AddInfoCommand(CLI::App& app, CommandRegistry& registry, const GlobalOptions& /*globals*/) {
   auto* command = app.add_subcommand(
       "info", "Print the version, build, thread count, render backends and data files found");
@@ -84,5 +82,9 @@ void AddInfoCommand(CLI::App& app, CommandRegistry& registry, const GlobalOption
     return 0;
   });
 }
+
+POSEBENCH_REGISTER_COMMAND(10, AddInfoCommand);
+
+}  // namespace
 
 }  // namespace posebench::cli

@@ -5,7 +5,8 @@
 # Sources are the folder's *.cpp and internal/*.cpp, except *_test.cpp (linked into the test
 # binary posebench_<module>_tests, discovered by CTest), *_benchmark.cpp (linked into
 # posebench_<module>_benchmarks), *_fuzz.cpp (fuzz targets) and the EXCLUDE files (e.g. a main.cpp).
-# Headers are included by module path: #include "<module>/<file>.h".
+# Headers are included by module path: #include "<module>/<file>.h". The top-level CMakeLists.txt
+# adds every module folder that has a CMakeLists.txt, and the posebench executable links them all.
 function(posebench_add_module)
   cmake_parse_arguments(ARG "" "NAME" "DEPS;PRIVATE_DEPS;TEST_DEPS;EXCLUDE" ${ARGN})
   set(dir ${CMAKE_CURRENT_SOURCE_DIR})
