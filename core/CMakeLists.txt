@@ -1,5 +1,7 @@
+find_package(assimp 5 REQUIRED CONFIG)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 posebench_add_module(NAME core
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG yaml-cpp)
+  PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG yaml-cpp assimp::assimp opencv_core opencv_imgcodecs)
 target_sources(posebench_core PRIVATE ${POSEBENCH_VERSION_CPP})
 add_dependencies(posebench_core posebench_version_info)
