@@ -1,0 +1,27 @@
+// The backend constructors behind CreateRenderer. Private to render/.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "render/renderer.h"
+
+namespace posebench::render::internal {
+
+std::unique_ptr<Renderer> CreateEmbreeRenderer(const RendererOptions& options);
+// backend is "osmesa" or "egl": loads libposebench_render_<backend>.so (see render/gl/).
+std::unique_ptr<Renderer> CreateGlRenderer(std::string_view backend,
+                                           const RendererOptions& options);
+
+}  // namespace posebench::render::internal
+
+namespace posebench::render::internal {
+
+// The reference for the benchmark: casts the primary ray of every pixel with rtcIntersect16 on a
+// static BVH over `meshes` (built once, not timed), keeping only each ray's hit distance, `frames`
+// times on the default thread pool. Returns the seconds taken.
+double TimeRawEmbreeRaycast(std::span<const core::TriangleMesh> meshes, const core::Camera& camera,
+                            int frames);
+
+}  // namespace posebench::render::internal
