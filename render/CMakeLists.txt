@@ -23,7 +23,8 @@ target_link_libraries(posebench_render_egl PRIVATE PkgConfig::EGL PkgConfig::OPE
 
 posebench_add_module(NAME render
   DEPS posebench::core
-  PRIVATE_DEPS embree opencv_core opencv_imgproc opencv_calib3d ${CMAKE_DL_LIBS})
+  PRIVATE_DEPS embree opencv_core opencv_imgproc opencv_calib3d ${CMAKE_DL_LIBS}
+  TEST_DEPS opencv_core)
 target_compile_definitions(posebench_render PRIVATE
   POSEBENCH_RENDER_LIBRARY_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
 # Whatever links the render library gets the backend libraries built too.

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/rng.h"
 #include "render/internal/backends.h"
 #include "render/internal/resolver.h"
 #include "render/internal/scene_data.h"
@@ -304,6 +305,15 @@ void Resolver::Shade(size_t i, int x, int y, uint32_t triangle, float b1, float 
     const Eigen::Vector2f uv =
         b0 * scene_.uvs[tri[0]] + b1 * scene_.uvs[tri[1]] + b2 * scene_.uvs[tri[2]];
     albedo = albedo.cwiseProduct(SampleTexture(*material.diffuse_texture, uv.x(), uv.y()));
+  }
+  if (request_.vertex_noise_albedo) {
+    float grey = 0.0f;
+    const float weights[3] = {b0, b1, b2};
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t hash = core::Mix64(0x5eed0000ull + tri[k]);
+      grey += weights[k] * (0.25f + 0.75f * static_cast<float>(hash >> 40) * 0x1.0p-24f);
+    }
+    albedo *= grey;
   }
   const auto ambient = static_cast<float>(request_.light.ambient);
   const float lit = ambient + (1.0f - ambient) * std::max(0.0f, facing.dot(light_camera_));

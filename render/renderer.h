@@ -61,6 +61,10 @@ struct RenderRequest {
   BufferSet buffers;
   Light light;
   Eigen::Vector3f background_rgb = Eigen::Vector3f::Zero();  // In [0, 1].
+  // Multiplies the albedo by a pseudo-random grey level in [0.25, 1] per scene vertex, interpolated
+  // across triangles: texture that moves with the surface, for stereo matching on meshes that
+  // have none.
+  bool vertex_noise_albedo = false;
 };
 
 struct GBuffer {

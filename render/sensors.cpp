@@ -1,0 +1,391 @@
+#include "render/sensors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "core/thread_pool.h"
+
+namespace posebench::render {
+namespace {
+
+// Noise streams: one per (frame, purpose, row), so rows can be processed in parallel.
+core::Rng RowRng(uint64_t seed, uint64_t frame, uint64_t purpose, int row) {
+  return core::Rng::ForItem(
+      seed, core::RngStream::kSensorNoise,
+      core::HashCombine(core::HashCombine(frame, purpose), static_cast<uint64_t>(row)));
+}
+
+GBuffer RenderIdeal(Renderer& renderer, const core::Camera& camera, bool normals) {
+  RenderRequest request;
+  request.buffers.triangle_id = false;
+  request.buffers.normal = normals;
+  GBuffer g;
+  renderer.Render(camera, request, g);
+  return g;
+}
+
+// Angle between the viewing ray of pixel (x, y) and the surface normal, in [0, pi/2].
+double IncidenceAngle(const core::PinholeIntrinsics& k, const core::Image<float>& normals, int x,
+                      int y) {
+  const Eigen::Vector3d ray = k.RayDirection(Eigen::Vector2d(x, y)).normalized();
+  const Eigen::Vector3d n(normals(x, y, 0), normals(x, y, 1), normals(x, y, 2));
+  const double c = std::min(1.0, std::abs(n.dot(ray)));
+  return std::acos(c);
+}
+
+// Nearest pixel to (x + dx, y + dy), clamped onto the image.
+float LookUp(const core::Image<float>& image, int x, int y, double dx, double dy) {
+  const int sx = std::clamp(static_cast<int>(std::lround(x + dx)), 0, image.width() - 1);
+  const int sy = std::clamp(static_cast<int>(std::lround(y + dy)), 0, image.height() - 1);
+  return image(sx, sy);
+}
+
+class IdealSensor final : public Sensor {
+ public:
+  std::string name() const override { return "ideal"; }
+  core::Json Parameters() const override { return core::Json::object(); }
+  SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t /*seed*/,
+                      uint64_t /*frame*/) const override {
+    SensorFrame out;
+    out.ideal_depth_m = std::move(RenderIdeal(renderer, camera, false).depth_m);
+    out.depth_m = out.ideal_depth_m.Clone();
+    return out;
+  }
+};
+
+class KinectV1Sensor final : public Sensor {
+ public:
+  explicit KinectV1Sensor(const KinectV1Options& o) : o_(o) {
+    if (!(o.baseline_m > 0) || o.disparity_step_px < 0 || !(o.max_depth_m > o.min_depth_m))
+      throw core::Error::BadInput("sensor kinect_v1",
+                                  "needs baseline_m > 0, disparity_step_px "
+                                  ">= 0 and min_depth_m < max_depth_m");
+  }
+  std::string name() const override { return "kinect_v1"; }
+  core::Json Parameters() const override {
+    return {{"baseline_m", o_.baseline_m},
+            {"disparity_step_px", o_.disparity_step_px},
+            {"axial_noise", o_.axial_noise},
+            {"lateral_noise", o_.lateral_noise},
+            {"projector_shadow", o_.projector_shadow},
+            {"max_incidence_deg", o_.max_incidence_deg},
+            {"min_depth_m", o_.min_depth_m},
+            {"max_depth_m", o_.max_depth_m},
+            {"shadow_tolerance_m", o_.shadow_tolerance_m}};
+  }
+
+  SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t seed,
+                      uint64_t frame) const override {
+    const core::PinholeIntrinsics& k = camera.intrinsics;
+    GBuffer ideal = RenderIdeal(renderer, camera, true);
+    // The projector view: the camera moved baseline_m along +x, its image widened on the left by
+    // the largest disparity in range, so it covers every point the camera can measure (a real
+    // projector's field of view is wider than the camera's).
+    core::Image<float> projector_depth;
+    core::Camera projector = camera;
+    if (o_.projector_shadow) {
+      Eigen::Isometry3d T_camera_from_projector = Eigen::Isometry3d::Identity();
+      T_camera_from_projector.translation() = Eigen::Vector3d(o_.baseline_m, 0, 0);
+      projector.T_world_from_camera = camera.T_world_from_camera * T_camera_from_projector;
+      const int pad = static_cast<int>(std::ceil(k.fx * o_.baseline_m / o_.min_depth_m)) + 2;
+      projector.intrinsics.width += pad;
+      projector.intrinsics.cx += pad;
+      projector_depth = std::move(RenderIdeal(renderer, projector, false).depth_m);
+    }
+    const double fb = k.fx * o_.baseline_m;
+    const double max_theta = o_.max_incidence_deg * std::numbers::pi / 180.0;
+    core::Image<float> depth(k.width, k.height);
+    core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
+      for (auto y = static_cast<int>(begin); y < end; ++y) {
+        core::Rng rng = RowRng(seed, frame, 1, y);
+        for (int x = 0; x < k.width; ++x) {
+          // Draw the same numbers for every pixel, valid or not, so that one pixel's validity
+          // never shifts another's noise.
+          const double n_dx = rng.Normal();
+          const double n_dy = rng.Normal();
+          const double n_z = rng.Normal();
+          depth(x, y) = 0.0f;
+          if (ideal.depth_m(x, y) <= 0.0f) continue;
+          const double theta = IncidenceAngle(k, ideal.normal_camera, x, y);
+          if (theta > max_theta) continue;  // Grazing angle: the pattern is not seen.
+          double z = ideal.depth_m(x, y);
+          // Whether the pattern reaches the surface is decided at the true surface point; the
+          // lateral jitter then moves where the sensor samples it.
+          if (o_.projector_shadow && Shadowed(k, projector.intrinsics, projector_depth, x, y, z))
+            continue;
+          if (o_.lateral_noise) {
+            const double sigma_l = KinectLateralSigmaPx(theta);
+            z = LookUp(ideal.depth_m, x, y, sigma_l * n_dx, sigma_l * n_dy);
+            if (z <= 0.0) continue;
+          }
+          if (o_.axial_noise) z += KinectAxialSigma(z, theta) * n_z;
+          if (o_.disparity_step_px > 0 && z > 0) {
+            const double d = std::round(fb / z / o_.disparity_step_px) * o_.disparity_step_px;
+            z = d > 0 ? fb / d : 0.0;
+          }
+          if (z < o_.min_depth_m || z > o_.max_depth_m) continue;
+          depth(x, y) = static_cast<float>(z);
+        }
+      }
+    });
+    SensorFrame out;
+    out.ideal_depth_m = std::move(ideal.depth_m);
+    out.depth_m = std::move(depth);
+    return out;
+  }
+
+ private:
+  // True when the projector (intrinsics kp, baseline_m along +x) cannot see the surface point of
+  // pixel (x, y) at depth z: all four projector pixels around its image are nearer by more than
+  // the tolerance (an occluder), or it falls outside the projector's image. Taking the farthest of
+  // the four keeps steep but visible surfaces lit.
+  bool Shadowed(const core::PinholeIntrinsics& k, const core::PinholeIntrinsics& kp,
+                const core::Image<float>& projector_depth, int x, int y, double z) const {
+    const Eigen::Vector3d p_camera = k.Unproject(Eigen::Vector2d(x, y), z);
+    const Eigen::Vector3d p_projector = p_camera - Eigen::Vector3d(o_.baseline_m, 0, 0);
+    const Eigen::Vector2d uv = kp.Project(p_projector);
+    if (!kp.InImage(uv)) return true;
+    const int u0 = static_cast<int>(std::floor(uv.x()));
+    const int v0 = static_cast<int>(std::floor(uv.y()));
+    float farthest = 0.0f;
+    for (int dv = 0; dv <= 1; ++dv) {
+      for (int du = 0; du <= 1; ++du) {
+        const int u = std::clamp(u0 + du, 0, kp.width - 1);
+        const int v = std::clamp(v0 + dv, 0, kp.height - 1);
+        farthest = std::max(farthest, projector_depth(u, v));
+      }
+    }
+    return farthest < p_projector.z() - o_.shadow_tolerance_m;
+  }
+
+  KinectV1Options o_;
+};
+
+class TofSensor final : public Sensor {
+ public:
+  explicit TofSensor(const TofOptions& o) : o_(o) {}
+  std::string name() const override { return "tof"; }
+  core::Json Parameters() const override {
+    return {{"pixel_shift_px", o_.pixel_shift_px},
+            {"noise_base_m", o_.noise_base_m},
+            {"noise_slope", o_.noise_slope},
+            {"noise_onset_m", o_.noise_onset_m},
+            {"flying_pixel_threshold_m", o_.flying_pixel_threshold_m}};
+  }
+  SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t seed,
+                      uint64_t frame) const override {
+    const core::PinholeIntrinsics& k = camera.intrinsics;
+    core::Image<float> ideal = std::move(RenderIdeal(renderer, camera, false).depth_m);
+    core::Image<float> depth(k.width, k.height);
+    core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
+      for (auto y = static_cast<int>(begin); y < end; ++y) {
+        core::Rng rng = RowRng(seed, frame, 2, y);
+        for (int x = 0; x < k.width; ++x) {
+          const double n_dx = rng.Normal();
+          const double n_dy = rng.Normal();
+          const double n_z = rng.Normal();
+          double z = LookUp(ideal, x, y, o_.pixel_shift_px * n_dx, o_.pixel_shift_px * n_dy);
+          if (z > 0.0) {
+            z += (o_.noise_base_m + o_.noise_slope * std::max(z - o_.noise_onset_m, 0.0)) * n_z;
+          }
+          depth(x, y) = static_cast<float>(std::max(z, 0.0));
+        }
+      }
+    });
+    // Flying pixels: where the 3x3 neighbourhood of the shifted depth spans more than the
+    // threshold (dilate - erode), the sensor mixes surfaces and reports nothing.
+    core::Image<float> out_depth(k.width, k.height);
+    core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
+      for (auto y = static_cast<int>(begin); y < end; ++y) {
+        for (int x = 0; x < k.width; ++x) {
+          float lo = depth(x, y);
+          float hi = lo;
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int sx = std::clamp(x + dx, 0, k.width - 1);
+              const int sy = std::clamp(y + dy, 0, k.height - 1);
+              lo = std::min(lo, depth(sx, sy));
+              hi = std::max(hi, depth(sx, sy));
+            }
+          }
+          out_depth(x, y) = hi - lo > o_.flying_pixel_threshold_m ? 0.0f : depth(x, y);
+        }
+      }
+    });
+    SensorFrame out;
+    out.ideal_depth_m = std::move(ideal);
+    out.depth_m = std::move(out_depth);
+    return out;
+  }
+
+ private:
+  TofOptions o_;
+};
+
+class StereoSensor final : public Sensor {
+ public:
+  explicit StereoSensor(const StereoOptions& o) : o_(o) {
+    if (!(o.baseline_m > 0) || o.num_disparities <= 0 || o.num_disparities % 16 != 0 ||
+        o.block_size < 1 || o.block_size % 2 == 0) {
+      throw core::Error::BadInput("sensor stereo",
+                                  "needs baseline_m > 0, num_disparities a "
+                                  "positive multiple of 16 and an odd block_size");
+    }
+  }
+  std::string name() const override { return "stereo"; }
+  core::Json Parameters() const override {
+    return {{"baseline_m", o_.baseline_m},
+            {"num_disparities", o_.num_disparities},
+            {"min_disparity", o_.min_disparity},
+            {"block_size", o_.block_size},
+            {"p1", P1()},
+            {"p2", P2()},
+            {"uniqueness_ratio", o_.uniqueness_ratio},
+            {"speckle_window_size", o_.speckle_window_size},
+            {"speckle_range", o_.speckle_range},
+            {"disp12_max_diff", o_.disp12_max_diff},
+            {"mode", o_.three_way ? "MODE_SGBM_3WAY" : "MODE_SGBM"},
+            {"vertex_noise_albedo", o_.vertex_noise_albedo}};
+  }
+
+  SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t /*seed*/,
+                      uint64_t /*frame*/) const override {
+    const core::PinholeIntrinsics& k = camera.intrinsics;
+    core::StereoRig rig{k, o_.baseline_m, camera.T_world_from_camera};
+    RenderRequest request;
+    request.buffers.triangle_id = false;
+    request.buffers.rgb = true;
+    request.vertex_noise_albedo = o_.vertex_noise_albedo;
+    request.light.ambient = 0.5;
+    GBuffer left;
+    GBuffer right;
+    renderer.Render(rig.Left(), request, left);
+    request.buffers.depth = false;
+    renderer.Render(rig.Right(), request, right);
+
+    cv::Mat left_grey;
+    cv::Mat right_grey;
+    cv::cvtColor(cv::Mat(k.height, k.width, CV_8UC3, left.rgb.data()), left_grey,
+                 cv::COLOR_RGB2GRAY);
+    cv::cvtColor(cv::Mat(k.height, k.width, CV_8UC3, right.rgb.data()), right_grey,
+                 cv::COLOR_RGB2GRAY);
+    cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
+        o_.min_disparity, o_.num_disparities, o_.block_size, P1(), P2(), o_.disp12_max_diff, 0,
+        o_.uniqueness_ratio, o_.speckle_window_size, o_.speckle_range,
+        o_.three_way ? cv::StereoSGBM::MODE_SGBM_3WAY : cv::StereoSGBM::MODE_SGBM);
+    cv::Mat disparity_fixed;  // CV_16S, 1/16 px.
+    sgbm->compute(left_grey, right_grey, disparity_fixed);
+
+    SensorFrame out;
+    out.disparity_px = core::Image<float>(k.width, k.height);
+    out.true_disparity_px = core::Image<float>(k.width, k.height);
+    out.depth_m = core::Image<float>(k.width, k.height);
+    const double fb = k.fx * o_.baseline_m;
+    for (int y = 0; y < k.height; ++y) {
+      const auto* row = disparity_fixed.ptr<int16_t>(y);
+      for (int x = 0; x < k.width; ++x) {
+        // Metric depth straight from SGBM's fixed-point disparity: no normalisation on the way.
+        const double d = row[x] / 16.0;
+        const bool valid = row[x] > 0 && d >= o_.min_disparity;
+        out.disparity_px(x, y) = valid ? static_cast<float>(d) : 0.0f;
+        out.depth_m(x, y) = valid ? static_cast<float>(fb / d) : 0.0f;
+        const float z = left.depth_m(x, y);
+        out.true_disparity_px(x, y) = z > 0.0f ? static_cast<float>(fb / z) : 0.0f;
+      }
+    }
+    out.ideal_depth_m = std::move(left.depth_m);
+    out.left_rgb = std::move(left.rgb);
+    out.right_rgb = std::move(right.rgb);
+    return out;
+  }
+
+ private:
+  int P1() const { return 8 * 3 * o_.block_size * o_.block_size; }
+  int P2() const { return 32 * 3 * o_.block_size * o_.block_size; }
+  StereoOptions o_;
+};
+
+}  // namespace
+
+double KinectAxialSigma(double depth_m, double theta_rad) {
+  const double a = std::numbers::pi / 2 - theta_rad;
+  const double angle_term =
+      a > 1e-6 ? (0.0001 / std::sqrt(depth_m)) * theta_rad * theta_rad / (a * a) : 1e6;
+  return 0.0012 + 0.0019 * (depth_m - 0.4) * (depth_m - 0.4) + angle_term;
+}
+
+double KinectLateralSigmaPx(double theta_rad) {
+  const double a = std::max(std::numbers::pi / 2 - theta_rad, 1e-6);
+  return 0.8 + 0.035 * theta_rad / a;
+}
+
+std::vector<std::string> KnownSensors() {
+  return {"ideal", "kinect_v1", "tof", "stereo"};
+}
+
+std::unique_ptr<Sensor> MakeKinectV1Sensor(const KinectV1Options& options) {
+  return std::make_unique<KinectV1Sensor>(options);
+}
+std::unique_ptr<Sensor> MakeTofSensor(const TofOptions& options) {
+  return std::make_unique<TofSensor>(options);
+}
+std::unique_ptr<Sensor> MakeStereoSensor(const StereoOptions& options) {
+  return std::make_unique<StereoSensor>(options);
+}
+
+std::unique_ptr<Sensor> CreateSensor(std::string_view name, const core::ConfigNode* config) {
+  const core::ConfigNode empty = core::ParseYamlConfig("{}", "sensor");
+  const core::ConfigNode& c = config != nullptr ? *config : empty;
+  std::unique_ptr<Sensor> sensor;
+  if (name == "ideal") {
+    sensor = std::make_unique<IdealSensor>();
+  } else if (name == "kinect_v1") {
+    KinectV1Options o;
+    o.baseline_m = c.Get("baseline_m", o.baseline_m);
+    o.disparity_step_px = c.Get("disparity_step_px", o.disparity_step_px);
+    o.axial_noise = c.Get("axial_noise", o.axial_noise);
+    o.lateral_noise = c.Get("lateral_noise", o.lateral_noise);
+    o.projector_shadow = c.Get("projector_shadow", o.projector_shadow);
+    o.max_incidence_deg = c.Get("max_incidence_deg", o.max_incidence_deg);
+    o.min_depth_m = c.Get("min_depth_m", o.min_depth_m);
+    o.max_depth_m = c.Get("max_depth_m", o.max_depth_m);
+    o.shadow_tolerance_m = c.Get("shadow_tolerance_m", o.shadow_tolerance_m);
+    sensor = MakeKinectV1Sensor(o);
+  } else if (name == "tof") {
+    TofOptions o;
+    o.pixel_shift_px = c.Get("pixel_shift_px", o.pixel_shift_px);
+    o.noise_base_m = c.Get("noise_base_m", o.noise_base_m);
+    o.noise_slope = c.Get("noise_slope", o.noise_slope);
+    o.noise_onset_m = c.Get("noise_onset_m", o.noise_onset_m);
+    o.flying_pixel_threshold_m = c.Get("flying_pixel_threshold_m", o.flying_pixel_threshold_m);
+    sensor = MakeTofSensor(o);
+  } else if (name == "stereo") {
+    StereoOptions o;
+    o.baseline_m = c.Get("baseline_m", o.baseline_m);
+    o.num_disparities = c.Get("num_disparities", o.num_disparities);
+    o.min_disparity = c.Get("min_disparity", o.min_disparity);
+    o.block_size = c.Get("block_size", o.block_size);
+    o.uniqueness_ratio = c.Get("uniqueness_ratio", o.uniqueness_ratio);
+    o.speckle_window_size = c.Get("speckle_window_size", o.speckle_window_size);
+    o.speckle_range = c.Get("speckle_range", o.speckle_range);
+    o.disp12_max_diff = c.Get("disp12_max_diff", o.disp12_max_diff);
+    o.three_way = c.Get("three_way", o.three_way);
+    o.vertex_noise_albedo = c.Get("vertex_noise_albedo", o.vertex_noise_albedo);
+    sensor = MakeStereoSensor(o);
+  } else {
+    throw core::Error::BadInput(
+        core::StrCat("sensor '", name, "'"),
+        core::StrCat("unknown; choose one of ", core::StrJoin(KnownSensors(), ", ")));
+  }
+  c.RejectUnknownKeys();
+  return sensor;
+}
+
+}  // namespace posebench::render
