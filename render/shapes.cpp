@@ -70,4 +70,12 @@ core::Camera LookAt(const core::PinholeIntrinsics& intrinsics, const Eigen::Vect
   return camera;
 }
 
+core::Camera OrbitCamera(const core::PinholeIntrinsics& intrinsics, const Eigen::Vector3d& target,
+                         double distance_m, double yaw_deg) {
+  const double yaw = yaw_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d eye =
+      target + distance_m * Eigen::Vector3d(std::sin(yaw), 0, std::cos(yaw));
+  return LookAt(intrinsics, eye, target, Eigen::Vector3d::UnitY());
+}
+
 }  // namespace posebench::render

@@ -25,4 +25,10 @@ core::Camera LookAt(const core::PinholeIntrinsics& intrinsics, const Eigen::Vect
                     const Eigen::Vector3d& target,
                     const Eigen::Vector3d& up_world = Eigen::Vector3d::UnitY());
 
+// A camera `distance_m` from `target`, level with it, looking at it with world +y up: yaw 0 sits on
+// the +z side (facing a body that faces +z), positive yaw turns it counter-clockwise seen from
+// above (towards +x).
+core::Camera OrbitCamera(const core::PinholeIntrinsics& intrinsics, const Eigen::Vector3d& target,
+                         double distance_m, double yaw_deg);
+
 }  // namespace posebench::render
