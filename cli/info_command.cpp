@@ -8,13 +8,14 @@
 #include "core/json.h"
 #include "core/thread_pool.h"
 #include "core/version.h"
+#include "render/renderer.h"
 
 namespace posebench::cli {
 namespace {
 
-// Render backends compiled into this build. Filled by the render module once it exists.
+// Render backends that start on this machine (each is probed by creating a renderer).
 std::vector<std::string> RenderBackends() {
-  return {};
+  return render::AvailableBackends();
 }
 
 core::Json InfoJson() {
