@@ -7,6 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "core/file.h"
+#include "core/json.h"
+#include "core/temp_dir.h"
+
 namespace posebench::cli {
 namespace {
 
@@ -68,6 +72,41 @@ TEST(Cli, InfoJsonIsOneObjectWithTheContractKeys) {
 TEST(Cli, ThreadsFlagIsReported) {
   const nlohmann::json info = nlohmann::json::parse(RunPosebench("--threads 3 info --json").output);
   EXPECT_EQ(info["threads"].get<int>(), 3);
+}
+
+}  // namespace
+}  // namespace posebench::cli
+
+namespace posebench::cli {
+namespace {
+
+core::Json ResultsWith(double map_value) {
+  return {{"suite", "smoke"},
+          {"commit", "abc"},
+          {"machine", core::Json::object()},
+          {"entries",
+           {{{"task", "human_joints"},
+             {"method", "shotton_parts"},
+             {"dataset", "human_depth_quick"},
+             {"metrics",
+              {{"mAP@0.10",
+                {{"value", map_value}, {"ci_low", map_value}, {"ci_high", map_value}}}}}}}}};
+}
+
+TEST(Cli, CompareExitsOneOnAWorseMetricAndZeroOnIdenticalFiles) {
+  core::ScopedTempDir dir;
+  core::WriteJsonFile(dir / "base.json", ResultsWith(0.6));
+  core::WriteJsonFile(dir / "worse.json", ResultsWith(0.5));
+  core::WriteJsonFile(dir / "better.json", ResultsWith(0.7));
+  const std::string base = (dir / "base.json").string();
+  const Result same = RunPosebench("compare " + base + " " + base);
+  EXPECT_EQ(same.exit_code, 0);
+  EXPECT_NE(same.output.find("| mAP@0.10 |"), std::string::npos) << same.output;
+  EXPECT_EQ(RunPosebench("compare " + base + " " + (dir / "worse.json").string()).exit_code, 1);
+  EXPECT_EQ(RunPosebench("compare " + base + " " + (dir / "better.json").string()).exit_code, 0);
+  core::WriteFileAtomically(dir / "broken.json", "{\"suite\": 1}");
+  EXPECT_EQ(RunPosebench("compare " + base + " " + (dir / "broken.json").string()).exit_code, 2);
+  EXPECT_EQ(RunPosebench("compare " + base).exit_code, 2);
 }
 
 }  // namespace

@@ -1,0 +1,1 @@
+posebench_add_module(NAME benchmarks DEPS posebench::core posebench::metrics)

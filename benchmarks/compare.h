@@ -1,0 +1,40 @@
+// `posebench compare BASE.json NEW.json`: every (task, method, dataset) x metric of two suite
+// results side by side, with the difference and a verdict. A metric regresses when NEW is worse
+// than BASE by more than the tolerance; with use_confidence_intervals, only when NEW's value also
+// lies outside BASE's interval on the worse side. An entry or metric present in BASE but missing in
+// NEW regresses.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "benchmarks/results.h"
+
+namespace posebench::benchmarks {
+
+struct CompareOptions {
+  double absolute_tolerance = 0.0;  // Differences up to this size never regress.
+  bool use_confidence_intervals = false;
+};
+
+enum class Verdict { kSame, kBetter, kWorse, kChanged, kMissing, kNew };
+
+struct MetricComparison {
+  std::string task, method, dataset, metric;
+  double base = 0.0;
+  double current = 0.0;
+  Verdict verdict = Verdict::kSame;
+  bool regression = false;
+};
+
+struct CompareSummary {
+  std::vector<MetricComparison> rows;
+  int regressions = 0;
+  int improvements = 0;
+  std::string markdown;  // The table, ready to print.
+};
+
+CompareSummary CompareResults(const SuiteResults& base, const SuiteResults& current,
+                              const CompareOptions& options = {});
+
+}  // namespace posebench::benchmarks

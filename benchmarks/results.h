@@ -1,0 +1,48 @@
+// The results file of a benchmark suite, results/<suite>/results.json: which suite, commit and
+// machine, and one entry per (task, method, dataset) with every metric's value and bootstrap CI.
+//
+//   {"suite": "smoke", "commit": "...", "machine": {...},
+//    "entries": [{"task": "human_joints", "method": "shotton_parts", "dataset":
+//    "human_depth_quick",
+//                 "metrics": {"mAP@0.10": {"value": 0.61, "ci_low": 0.58, "ci_high": 0.64}, ...},
+//                 "timings": {"train_s": 12.5, ...}}]}
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/json.h"
+#include "metrics/statistics.h"
+
+namespace posebench::benchmarks {
+
+struct ResultEntry {
+  std::string task;
+  std::string method;
+  std::string dataset;
+  std::map<std::string, metrics::Estimate> metrics;
+  std::map<std::string, double> timings_s;  // Wall-clock timings; never compared (machines differ).
+};
+
+struct SuiteResults {
+  std::string suite;
+  std::string commit;
+  core::Json machine = core::Json::object();
+  std::vector<ResultEntry> entries;
+};
+
+// Refuses a file that lacks a required key or has a wrong type, naming the file and key.
+SuiteResults ReadSuiteResults(const std::filesystem::path& path);
+SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where);
+core::Json SuiteResultsToJson(const SuiteResults& results);
+void WriteSuiteResults(const std::filesystem::path& path, const SuiteResults& results);
+
+// Whether larger values of a metric are better, from its name: accuracies, AP and F-measure are
+// higher-is-better; errors (msJE, names ending in "error" or "_m") lower-is-better. Unknown names
+// give kUnknown, and any change of them counts as a regression.
+enum class MetricDirection { kHigherIsBetter, kLowerIsBetter, kUnknown };
+MetricDirection DirectionOf(std::string_view metric_name);
+
+}  // namespace posebench::benchmarks
