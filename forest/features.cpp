@@ -1,0 +1,235 @@
+#include "forest/features.h"
+
+#include <array>
+#include <numbers>
+
+#include "core/error.h"
+
+namespace posebench::forest {
+
+AxisAlignedFeature::AxisAlignedFeature(std::span<const float> columns, int64_t num_samples,
+                                       int num_features)
+    : columns_(columns), n_(num_samples), dims_(num_features) {
+  if (num_features < 1) throw core::Error::BadInput("forest.num_features", "must be >= 1");
+  if (columns.size() != static_cast<size_t>(num_samples) * static_cast<size_t>(num_features))
+    throw core::Error::BadInput("forest.features", "must hold num_samples x num_features values");
+}
+
+std::vector<float> ToColumnMajor(std::span<const float> rows, int64_t num_samples,
+                                 int num_features) {
+  std::vector<float> columns(rows.size());
+  for (int64_t s = 0; s < num_samples; ++s)
+    for (int f = 0; f < num_features; ++f)
+      columns[static_cast<size_t>(f) * static_cast<size_t>(num_samples) + static_cast<size_t>(s)] =
+          rows[static_cast<size_t>(s) * static_cast<size_t>(num_features) + static_cast<size_t>(f)];
+  return columns;
+}
+
+DepthComparisonFeature::DepthComparisonFeature(const DepthImageSamples& samples, Options options)
+    : samples_(&samples), options_(options) {
+  if (!(options.background_depth_m > 0.0f))
+    throw core::Error::BadInput("forest.background_depth_m", "must be positive");
+  inv_depth_.assign(samples.pixels.size(), 0.0f);
+  for (size_t i = 0; i < samples.pixels.size(); ++i) {
+    const PixelSample& px = samples.pixels[i];
+    if (px.image >= samples.depth_m.size() || !samples.depth_m[px.image].Contains(px.x, px.y))
+      throw core::Error::BadInput("forest.samples", "sample pixel outside its image");
+    const float d = samples.depth_m[px.image](px.x, px.y);
+    inv_depth_[i] =
+        1.0f / (d > 0.0f && d < options.background_depth_m ? d : options.background_depth_m);
+  }
+}
+
+DepthComparisonFeature::Params DepthComparisonFeature::Draw(core::Rng& rng) const {
+  const float m = options_.max_offset_px_m;
+  Params p;
+  p.u_x = static_cast<float>(rng.Uniform(-m, m));
+  p.u_y = static_cast<float>(rng.Uniform(-m, m));
+  if (options_.unary_probability > 0.0f && rng.Bernoulli(options_.unary_probability)) return p;
+  p.v_x = static_cast<float>(rng.Uniform(-m, m));
+  p.v_y = static_cast<float>(rng.Uniform(-m, m));
+  return p;
+}
+
+IntegralChannels::IntegralChannels(core::ImageView<const float> channels)
+    : width_(channels.width()), height_(channels.height()), channels_(channels.channels()) {
+  sums_.assign(static_cast<size_t>(width_ + 1) * (height_ + 1) * channels_, 0.0);
+  for (int y = 0; y < height_; ++y) {
+    for (int c = 0; c < channels_; ++c) {
+      double row = 0.0;
+      for (int x = 0; x < width_; ++x) {
+        row += channels(x, y, c);
+        sums_[(static_cast<size_t>(y + 1) * (width_ + 1) + x + 1) * channels_ + c] =
+            At(x + 1, y, c) + row;
+      }
+    }
+  }
+}
+
+double IntegralChannels::RectMean(int c, int x0, int y0, int x1, int y1) const {
+  x0 = std::clamp(x0, 0, width_);
+  x1 = std::clamp(x1, 0, width_);
+  y0 = std::clamp(y0, 0, height_);
+  y1 = std::clamp(y1, 0, height_);
+  if (x1 <= x0 || y1 <= y0) return 0.0;
+  const double sum = At(x1, y1, c) - At(x0, y1, c) - At(x1, y0, c) + At(x0, y0, c);
+  return sum / (static_cast<double>(x1 - x0) * (y1 - y0));
+}
+
+RectangleFeature::RectangleFeature(const PatchSamples& samples, int num_channels, Options options)
+    : samples_(&samples), num_channels_(num_channels), options_(options) {
+  if (options.patch_size < 2 || options.patch_size > 1000)
+    throw core::Error::BadInput("forest.patch_size", "must be in [2, 1000]");
+  if (options.max_rect_size < 1 || options.max_rect_size > options.patch_size)
+    throw core::Error::BadInput("forest.max_rect_size", "must be in [1, patch_size]");
+  for (const PixelSample& px : samples.pixels)
+    if (px.image >= samples.images.size() || samples.images[px.image]->channels() != num_channels)
+      throw core::Error::BadInput("forest.samples", "sample refers to a missing channel image");
+}
+
+RectangleFeature::Params RectangleFeature::Draw(core::Rng& rng) const {
+  Params p;
+  p.channel = static_cast<int32_t>(rng.UniformInt(static_cast<uint32_t>(num_channels_)));
+  const int half = options_.patch_size / 2;
+  for (int16_t* r : {p.r1, p.r2}) {
+    const int w =
+        1 + static_cast<int>(rng.UniformInt(static_cast<uint32_t>(options_.max_rect_size)));
+    const int h =
+        1 + static_cast<int>(rng.UniformInt(static_cast<uint32_t>(options_.max_rect_size)));
+    r[0] = static_cast<int16_t>(-half + static_cast<int>(rng.UniformInt(
+                                            static_cast<uint32_t>(options_.patch_size - w + 1))));
+    r[1] = static_cast<int16_t>(-half + static_cast<int>(rng.UniformInt(
+                                            static_cast<uint32_t>(options_.patch_size - h + 1))));
+    r[2] = static_cast<int16_t>(w);
+    r[3] = static_cast<int16_t>(h);
+  }
+  return p;
+}
+
+bool RectangleFeature::Validate(const Params& p) const {
+  if (p.channel < 0 || p.channel >= num_channels_) return false;
+  for (const int16_t* r : {p.r1, p.r2})
+    if (r[2] < 1 || r[3] < 1 || std::abs(r[0]) > 2000 || std::abs(r[1]) > 2000) return false;
+  return true;
+}
+
+namespace {
+
+// sRGB in [0, 1] to CIE L*a*b* (D65).
+std::array<float, 3> RgbToLab(float r, float g, float b) {
+  auto lin = [](float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+  };
+  const float rl = lin(r), gl = lin(g), bl = lin(b);
+  const float x = (0.4124f * rl + 0.3576f * gl + 0.1805f * bl) / 0.95047f;
+  const float y = 0.2126f * rl + 0.7152f * gl + 0.0722f * bl;
+  const float z = (0.0193f * rl + 0.1192f * gl + 0.9505f * bl) / 1.08883f;
+  auto f = [](float t) { return t > 0.008856f ? std::cbrt(t) : 7.787f * t + 16.0f / 116.0f; };
+  const float fx = f(x), fy = f(y), fz = f(z);
+  return {116.0f * fy - 16.0f, 500.0f * (fx - fy), 200.0f * (fy - fz)};
+}
+
+}  // namespace
+
+core::Image<float> ComputeRgbdChannels(core::ImageView<const float> rgb,
+                                       core::ImageView<const float> depth_m) {
+  if (rgb.channels() != 3) throw core::Error::BadInput("forest.rgb", "must have 3 channels");
+  if (rgb.width() != depth_m.width() || rgb.height() != depth_m.height())
+    throw core::Error::BadInput("forest.depth", "size differs from the RGB image");
+  const int w = rgb.width(), h = rgb.height();
+  core::Image<float> out(w, h, kRgbdChannels, 0.0f);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const auto lab = RgbToLab(rgb(x, y, 0), rgb(x, y, 1), rgb(x, y, 2));
+      out(x, y, 0) = depth_m(x, y);
+      out(x, y, 1) = lab[0];
+      out(x, y, 2) = lab[1];
+      out(x, y, 3) = lab[2];
+    }
+  }
+  auto l = [&](int x, int y) { return out(std::clamp(x, 0, w - 1), std::clamp(y, 0, h - 1), 1); };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const float gx = 0.5f * (l(x + 1, y) - l(x - 1, y));
+      const float gy = 0.5f * (l(x, y + 1) - l(x, y - 1));
+      out(x, y, 4) = gx;
+      out(x, y, 5) = gy;
+      out(x, y, 6) = l(x + 1, y) - 2.0f * l(x, y) + l(x - 1, y);
+      out(x, y, 7) = l(x, y + 1) - 2.0f * l(x, y) + l(x, y - 1);
+      // LBP: bit k set when neighbour k (clockwise from the top-left) is >= the centre.
+      static constexpr int kDx[8] = {-1, 0, 1, 1, 1, 0, -1, -1};
+      static constexpr int kDy[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
+      int code = 0;
+      for (int k = 0; k < 8; ++k)
+        if (l(x + kDx[k], y + kDy[k]) >= l(x, y)) code |= 1 << k;
+      out(x, y, 8) = static_cast<float>(code);
+      // HoG: the gradient magnitude goes to the bin of its unsigned orientation in [0, pi).
+      const float magnitude = std::sqrt(gx * gx + gy * gy);
+      float angle = std::atan2(gy, gx);
+      if (angle < 0.0f) angle += std::numbers::pi_v<float>;
+      const int bin = std::min(8, static_cast<int>(angle / std::numbers::pi_v<float> * 9.0f));
+      out(x, y, 9 + bin) = magnitude;
+    }
+  }
+  return out;
+}
+
+std::vector<float> ComputeGridFeatures(core::ImageView<const float> points,
+                                       core::ImageView<const uint8_t> mask,
+                                       std::span<const PixelSample> pixels, int rows, int cols,
+                                       float empty_value) {
+  if (points.channels() != 3) throw core::Error::BadInput("forest.grid.points", "needs 3 channels");
+  if (mask.width() != points.width() || mask.height() != points.height())
+    throw core::Error::BadInput("forest.grid.mask", "size differs from the points image");
+  if (rows < 1 || cols < 1)
+    throw core::Error::BadInput("forest.grid", "rows and cols must be >= 1");
+  int x0 = points.width(), y0 = points.height(), x1 = -1, y1 = -1;
+  for (int y = 0; y < mask.height(); ++y)
+    for (int x = 0; x < mask.width(); ++x)
+      if (mask(x, y) != 0) {
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+  const int cells = rows * cols;
+  std::vector<float> medians(static_cast<size_t>(cells) * 3, empty_value);
+  if (x1 >= 0) {
+    // Cells divide the bounding box into the same rows x cols whatever its size (scale invariant).
+    const double cell_w = static_cast<double>(x1 - x0 + 1) / cols;
+    const double cell_h = static_cast<double>(y1 - y0 + 1) / rows;
+    std::vector<std::array<std::vector<float>, 3>> values(static_cast<size_t>(cells));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        if (mask(x, y) == 0) continue;
+        const int cx = std::min(cols - 1, static_cast<int>((x - x0) / cell_w));
+        const int cy = std::min(rows - 1, static_cast<int>((y - y0) / cell_h));
+        for (int c = 0; c < 3; ++c)
+          values[static_cast<size_t>(cy * cols + cx)][static_cast<size_t>(c)].push_back(
+              points(x, y, c));
+      }
+    for (int cell = 0; cell < cells; ++cell)
+      for (int c = 0; c < 3; ++c) {
+        auto& v = values[static_cast<size_t>(cell)][static_cast<size_t>(c)];
+        if (v.empty()) continue;
+        auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+        std::nth_element(v.begin(), mid, v.end());
+        medians[static_cast<size_t>(cell * 3 + c)] = *mid;
+      }
+  }
+  std::vector<float> out(pixels.size() * static_cast<size_t>(cells) * 3);
+  for (size_t k = 0; k < pixels.size(); ++k) {
+    const PixelSample& px = pixels[k];
+    if (!points.Contains(px.x, px.y))
+      throw core::Error::BadInput("forest.grid.pixels", "pixel outside the image");
+    for (int cell = 0; cell < cells; ++cell)
+      for (int c = 0; c < 3; ++c) {
+        const float m = medians[static_cast<size_t>(cell * 3 + c)];
+        out[(k * static_cast<size_t>(cells) + static_cast<size_t>(cell)) * 3 +
+            static_cast<size_t>(c)] = m == empty_value ? empty_value : points(px.x, px.y, c) - m;
+      }
+  }
+  return out;
+}
+
+}  // namespace posebench::forest

@@ -1,0 +1,404 @@
+#include "forest/objectives.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+
+namespace posebench::forest {
+namespace {
+
+constexpr int kMaxFullDim = 16;
+
+double XLogX(double x) {
+  return x > 0.0 ? x * std::log(x) : 0.0;
+}
+
+// ln det of the dim x dim symmetric positive-definite matrix a (row-major, overwritten) by
+// Cholesky; a non-positive pivot (round-off on a degenerate set) is clamped to `floor`.
+double LogDetSpd(double* a, int dim, int stride, double floor) {
+  double log_det = 0.0;
+  for (int j = 0; j < dim; ++j) {
+    double d = a[j * stride + j];
+    for (int k = 0; k < j; ++k) d -= a[j * stride + k] * a[j * stride + k];
+    d = std::max(d, floor);
+    const double l = std::sqrt(d);
+    a[j * stride + j] = l;
+    log_det += std::log(d);
+    for (int i = j + 1; i < dim; ++i) {
+      double v = a[i * stride + j];
+      for (int k = 0; k < j; ++k) v -= a[i * stride + k] * a[j * stride + k];
+      a[i * stride + j] = v / l;
+    }
+  }
+  return log_det;
+}
+
+int UpperIndex(int i, int j, int dim) {  // i <= j, row-major upper triangle.
+  return i * dim - i * (i - 1) / 2 + (j - i);
+}
+
+// x ln x for the integers below kTableSize: unweighted class counts are integers, and the
+// logarithm dominates scoring thresholds otherwise.
+constexpr int kTableSize = 1 << 16;
+const std::vector<double>& XLogXTable() {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(kTableSize);
+    for (int i = 0; i < kTableSize; ++i) t[static_cast<size_t>(i)] = XLogX(i);
+    return t;
+  }();
+  return table;
+}
+
+double FastXLogX(double x, const double* table) {
+  if (x < kTableSize) {
+    const auto i = static_cast<int>(x);
+    if (static_cast<double>(i) == x) return table[i];
+  }
+  return XLogX(x);
+}
+
+}  // namespace
+
+double WeightedClassEntropy(const double* class_weights, int num_classes) {
+  const double* table = XLogXTable().data();
+  double n = 0.0, sum = 0.0;
+  for (int c = 0; c < num_classes; ++c) {
+    const double w = class_weights[c];
+    if (w == 0.0) continue;
+    n += w;
+    sum += FastXLogX(w, table);
+  }
+  return FastXLogX(n, table) - sum;
+}
+
+ShannonObjective::ShannonObjective(std::span<const int32_t> labels, int num_classes)
+    : labels_(labels), num_classes_(num_classes) {
+  if (num_classes < 1) throw core::Error::BadInput("forest.num_classes", "must be >= 1");
+  for (int32_t c : labels)
+    if (c < 0 || c >= num_classes)
+      throw core::Error::BadInput("forest.labels", "label outside [0, num_classes)");
+}
+
+ReweightedShannonObjective::ReweightedShannonObjective(std::span<const int32_t> labels,
+                                                       int num_classes)
+    : ShannonObjective(labels, num_classes) {
+  std::vector<double> count(static_cast<size_t>(num_classes), 0.0);
+  for (int32_t c : labels) count[static_cast<size_t>(c)] += 1.0;
+  const double total = static_cast<double>(labels.size());
+  weights_.resize(static_cast<size_t>(num_classes));
+  for (size_t c = 0; c < count.size(); ++c) weights_[c] = count[c] > 0.0 ? total / count[c] : 0.0;
+}
+
+VarianceObjective::VarianceObjective(std::span<const float> targets, int dim)
+    : targets_(targets), dim_(dim) {
+  if (dim < 1) throw core::Error::BadInput("forest.target_dim", "must be >= 1");
+}
+
+double VarianceObjective::WeightedImpurity(const double* stats, int /*mode*/) const {
+  const double n = stats[0];
+  if (n <= 0.0) return 0.0;
+  double sse = 0.0;
+  for (int d = 0; d < dim_; ++d) sse += stats[1 + dim_ + d] - stats[1 + d] * stats[1 + d] / n;
+  return std::max(sse, 0.0);
+}
+
+int GaussianStatSize(int dim, const GaussianEntropyOptions& options) {
+  return options.covariance == Covariance::kDiagonal ? 1 + 2 * dim : 1 + dim + dim * (dim + 1) / 2;
+}
+
+void AddGaussian(const float* y, int dim, Covariance covariance, double* stats) {
+  stats[0] += 1.0;
+  for (int d = 0; d < dim; ++d) stats[1 + d] += y[d];
+  double* second = stats + 1 + dim;
+  if (covariance == Covariance::kDiagonal) {
+    for (int d = 0; d < dim; ++d) second[d] += static_cast<double>(y[d]) * y[d];
+    return;
+  }
+  int k = 0;
+  for (int i = 0; i < dim; ++i)
+    for (int j = i; j < dim; ++j) second[k++] += static_cast<double>(y[i]) * y[j];
+}
+
+double GaussianWeightedEntropy(const double* stats, int dim,
+                               const GaussianEntropyOptions& options) {
+  const double n = stats[0];
+  if (n <= 0.0) return 0.0;
+  const double* sum = stats + 1;
+  const double* second = stats + 1 + dim;
+  const double log_2pie = std::log(2.0 * std::numbers::pi * std::numbers::e);
+  const double floor = options.min_variance;
+  if (options.covariance == Covariance::kDiagonal) {
+    double log_det = 0.0;
+    for (int d = 0; d < dim; ++d) {
+      const double var = std::max((second[d] - sum[d] * sum[d] / n) / n, 0.0) + floor;
+      log_det += std::log(var);
+    }
+    return n * 0.5 * (dim * log_2pie + log_det);
+  }
+  std::array<double, kMaxFullDim * kMaxFullDim> a{};
+  auto cov = [&](int i, int j) {
+    const int lo = std::min(i, j), hi = std::max(i, j);
+    return (second[UpperIndex(lo, hi, dim)] - sum[lo] * sum[hi] / n) / n + (i == j ? floor : 0.0);
+  };
+  double log_det = 0.0;
+  if (options.covariance == Covariance::kFull) {
+    for (int i = 0; i < dim; ++i)
+      for (int j = 0; j < dim; ++j) a[static_cast<size_t>(i * kMaxFullDim + j)] = cov(i, j);
+    log_det = LogDetSpd(a.data(), dim, kMaxFullDim, floor * 1e-3);
+  } else {
+    int offset = 0;
+    double det_sum = 0.0;
+    for (int size : options.blocks) {
+      for (int i = 0; i < size; ++i)
+        for (int j = 0; j < size; ++j)
+          a[static_cast<size_t>(i * kMaxFullDim + j)] = cov(offset + i, offset + j);
+      const double block = LogDetSpd(a.data(), size, kMaxFullDim, floor * 1e-3);
+      log_det += block;
+      det_sum += std::exp(block);
+      offset += size;
+    }
+    // Hough Eq. 4 as printed; the entropy term then is ln of a sum, not of a product.
+    if (options.sum_block_determinants) log_det = std::log(det_sum);
+  }
+  return n * 0.5 * (dim * log_2pie + log_det);
+}
+
+GaussianEntropyObjective::GaussianEntropyObjective(std::span<const float> targets, int dim,
+                                                   GaussianEntropyOptions options)
+    : targets_(targets), dim_(dim), options_(std::move(options)) {
+  if (dim < 1) throw core::Error::BadInput("forest.target_dim", "must be >= 1");
+  if (options_.covariance != Covariance::kDiagonal && dim > kMaxFullDim)
+    throw core::Error::BadInput("forest.target_dim", "full covariance supports at most 16 dims");
+  if (options_.covariance == Covariance::kBlockDiagonal) {
+    int total = 0;
+    for (int b : options_.blocks) {
+      if (b < 1) throw core::Error::BadInput("forest.covariance_blocks", "sizes must be >= 1");
+      total += b;
+    }
+    if (total != dim)
+      throw core::Error::BadInput("forest.covariance_blocks", "sizes must sum to target_dim");
+  }
+  if (!(options_.min_variance > 0.0))
+    throw core::Error::BadInput("forest.min_variance", "must be positive");
+  stat_size_ = GaussianStatSize(dim, options_);
+}
+
+MetricSpaceKernel MetricSpaceKernel::FromRows(int num_points, std::vector<int32_t> row_begin,
+                                              std::vector<int32_t> neighbour,
+                                              std::vector<double> weight) {
+  const char* key = "forest.metric_kernel";
+  if (num_points < 1) throw core::Error::BadInput(key, "needs at least one point");
+  if (row_begin.size() != static_cast<size_t>(num_points) + 1 || row_begin.front() != 0 ||
+      static_cast<size_t>(row_begin.back()) != neighbour.size() ||
+      neighbour.size() != weight.size())
+    throw core::Error::BadInput(key, "row offsets do not match the neighbour lists");
+  for (int i = 0; i < num_points; ++i)
+    if (row_begin[static_cast<size_t>(i)] > row_begin[static_cast<size_t>(i) + 1])
+      throw core::Error::BadInput(key, "row offsets must not decrease");
+  for (size_t k = 0; k < neighbour.size(); ++k) {
+    if (neighbour[k] < 0 || neighbour[k] >= num_points)
+      throw core::Error::BadInput(key, "neighbour index out of range");
+    if (!(weight[k] >= 0.0)) throw core::Error::BadInput(key, "weights must be >= 0");
+  }
+  MetricSpaceKernel k;
+  k.num_points = num_points;
+  k.col_begin.assign(static_cast<size_t>(num_points) + 1, 0);
+  for (int32_t j : neighbour) ++k.col_begin[static_cast<size_t>(j) + 1];
+  for (int j = 0; j < num_points; ++j)
+    k.col_begin[static_cast<size_t>(j) + 1] += k.col_begin[static_cast<size_t>(j)];
+  k.col_row.resize(neighbour.size());
+  k.col_weight.resize(neighbour.size());
+  std::vector<int32_t> fill(k.col_begin.begin(), k.col_begin.end() - 1);
+  for (int i = 0; i < num_points; ++i) {
+    for (int32_t m = row_begin[static_cast<size_t>(i)]; m < row_begin[static_cast<size_t>(i) + 1];
+         ++m) {
+      const auto slot =
+          static_cast<size_t>(fill[static_cast<size_t>(neighbour[static_cast<size_t>(m)])]++);
+      k.col_row[slot] = i;
+      k.col_weight[slot] = weight[static_cast<size_t>(m)];
+    }
+  }
+  k.row_begin = std::move(row_begin);
+  k.neighbour = std::move(neighbour);
+  k.weight = std::move(weight);
+  return k;
+}
+
+MetricSpaceKernel MetricSpaceKernel::FromEuclideanPoints(std::span<const float> points, int dim,
+                                                         double sigma, double cutoff_sigmas) {
+  if (dim < 1 || points.size() % static_cast<size_t>(dim) != 0)
+    throw core::Error::BadInput("forest.metric_points", "size is not a multiple of dim");
+  if (!(sigma > 0.0)) throw core::Error::BadInput("forest.metric_sigma", "must be positive");
+  const int v = static_cast<int>(points.size() / static_cast<size_t>(dim));
+  const double cutoff2 = cutoff_sigmas * cutoff_sigmas * sigma * sigma;
+  std::vector<int32_t> row_begin{0}, neighbour;
+  std::vector<double> weight;
+  for (int i = 0; i < v; ++i) {
+    double row_sum = 0.0;
+    const size_t first = weight.size();
+    for (int j = 0; j < v; ++j) {
+      double d2 = 0.0;
+      for (int d = 0; d < dim; ++d) {
+        const double diff = static_cast<double>(points[static_cast<size_t>(i * dim + d)]) -
+                            points[static_cast<size_t>(j * dim + d)];
+        d2 += diff * diff;
+      }
+      if (d2 > cutoff2) continue;
+      const double w = std::exp(-d2 / (2.0 * sigma * sigma));  // Eq. 9 before normalisation.
+      neighbour.push_back(j);
+      weight.push_back(w);
+      row_sum += w;
+    }
+    for (size_t m = first; m < weight.size(); ++m) weight[m] /= row_sum;  // 1/Z of Eq. 9.
+    row_begin.push_back(static_cast<int32_t>(neighbour.size()));
+  }
+  return FromRows(v, std::move(row_begin), std::move(neighbour), std::move(weight));
+}
+
+double MsigWeightedEntropy(const double* histogram, const MetricSpaceKernel& kernel,
+                           std::vector<double>& g, std::vector<int32_t>& touched) {
+  touched.clear();
+  double n = 0.0;
+  for (int j = 0; j < kernel.num_points; ++j) {
+    const double pi = histogram[j];
+    if (pi == 0.0) continue;
+    n += pi;
+    // Scatter pi_j K_i,j to every row i that has j among its neighbours (Eq. 12, transposed).
+    for (int32_t m = kernel.col_begin[static_cast<size_t>(j)];
+         m < kernel.col_begin[static_cast<size_t>(j) + 1]; ++m) {
+      const auto i = static_cast<size_t>(kernel.col_row[static_cast<size_t>(m)]);
+      if (g[i] == 0.0) touched.push_back(static_cast<int32_t>(i));
+      g[i] += pi * kernel.col_weight[static_cast<size_t>(m)];
+    }
+  }
+  if (n <= 0.0) return 0.0;
+  // N * H with g_i = raw_i / N: -sum raw_i (ln raw_i - ln N).
+  const double log_n = std::log(n);
+  double result = 0.0;
+  for (int32_t i : touched) {
+    double& raw = g[static_cast<size_t>(i)];
+    if (raw > 0.0) result -= raw * (std::log(raw) - log_n);
+    raw = 0.0;
+  }
+  return result;
+}
+
+MsigObjective::MsigObjective(std::span<const int32_t> bins, const MetricSpaceKernel& kernel)
+    : bins_(bins), kernel_(&kernel) {
+  for (int32_t b : bins)
+    if (b < 0 || b >= kernel.num_points)
+      throw core::Error::BadInput("forest.msig_bins", "bin outside the discretisation");
+}
+
+void MsigObjective::SweepWeightedImpurities(std::span<const double> raw_bins,
+                                            std::span<double> left, std::span<double> right,
+                                            int /*mode*/) const {
+  const MetricSpaceKernel& k = *kernel_;
+  const auto v = static_cast<size_t>(k.num_points);
+  const size_t num_bins = raw_bins.size() / v;
+  // Per row: raw smoothed mass g (Eq. 12 times N) and its g ln g, for both sides.
+  thread_local std::vector<double> gl, gr, xl, xr;
+  gl.assign(v, 0.0);
+  gr.assign(v, 0.0);
+  xl.assign(v, 0.0);
+  xr.assign(v, 0.0);
+  // Right starts with every sample: g_R = K pi (unnormalised), S_R = sum g ln g, mass_R = sum g.
+  double n_right = 0.0, mass_right = 0.0, s_right = 0.0;
+  for (size_t b = 0; b < num_bins; ++b) {
+    const double* pi = raw_bins.data() + b * v;
+    for (size_t j = 0; j < v; ++j) {
+      if (pi[j] == 0.0) continue;
+      n_right += pi[j];
+      for (int32_t m = k.col_begin[j]; m < k.col_begin[j + 1]; ++m)
+        gr[static_cast<size_t>(k.col_row[static_cast<size_t>(m)])] +=
+            pi[j] * k.col_weight[static_cast<size_t>(m)];
+    }
+  }
+  for (size_t i = 0; i < v; ++i) {
+    mass_right += gr[i];
+    xr[i] = XLogX(gr[i]);
+    s_right += xr[i];
+  }
+  // N H = -sum g_raw ln(g_raw / N) = -S + mass ln N.
+  auto weighted = [](double s, double mass, double n) {
+    return n > 0.0 ? -s + mass * std::log(n) : 0.0;
+  };
+  right[num_bins - 1] = weighted(s_right, mass_right, n_right);
+  double n_left = 0.0, mass_left = 0.0, s_left = 0.0;
+  for (size_t b = 0; b + 1 < num_bins; ++b) {
+    const double* pi = raw_bins.data() + b * v;
+    for (size_t j = 0; j < v; ++j) {
+      if (pi[j] == 0.0) continue;
+      n_left += pi[j];
+      n_right -= pi[j];
+      for (int32_t m = k.col_begin[j]; m < k.col_begin[j + 1]; ++m) {
+        const auto i = static_cast<size_t>(k.col_row[static_cast<size_t>(m)]);
+        const double delta = pi[j] * k.col_weight[static_cast<size_t>(m)];
+        gl[i] += delta;
+        const double new_xl = XLogX(gl[i]);
+        s_left += new_xl - xl[i];
+        xl[i] = new_xl;
+        gr[i] = std::max(gr[i] - delta, 0.0);  // Round-off must not go below an empty bin.
+        const double new_xr = XLogX(gr[i]);
+        s_right += new_xr - xr[i];
+        xr[i] = new_xr;
+        mass_left += delta;
+        mass_right -= delta;
+      }
+    }
+    left[b] = weighted(s_left, mass_left, n_left);
+    right[b] = weighted(s_right, std::max(mass_right, 0.0), n_right);
+  }
+}
+
+double MsigObjective::WeightedImpurity(const double* stats, int /*mode*/) const {
+  thread_local std::vector<double> g;
+  thread_local std::vector<int32_t> touched;
+  if (g.size() < static_cast<size_t>(kernel_->num_points))
+    g.assign(static_cast<size_t>(kernel_->num_points), 0.0);
+  return MsigWeightedEntropy(stats, *kernel_, g, touched);
+}
+
+HoughObjective::HoughObjective(std::span<const int32_t> labels, int num_classes,
+                               std::span<const float> offsets, int dim, Options options)
+    : labels_(labels),
+      num_classes_(num_classes),
+      offsets_(offsets),
+      dim_(dim),
+      options_(std::move(options)) {
+  if (num_classes < 1) throw core::Error::BadInput("forest.num_classes", "must be >= 1");
+  if (dim < 1 || offsets.size() != labels.size() * static_cast<size_t>(dim))
+    throw core::Error::BadInput("forest.offsets", "must hold num_samples x dim values");
+  if (options_.gaussian.covariance != Covariance::kDiagonal && dim > kMaxFullDim)
+    throw core::Error::BadInput("forest.target_dim", "full covariance supports at most 16 dims");
+  for (int32_t c : labels)
+    if (c < 0 || c >= num_classes)
+      throw core::Error::BadInput("forest.labels", "label outside [0, num_classes)");
+  gaussian_size_ = GaussianStatSize(dim, options_.gaussian);
+}
+
+int HoughObjective::DrawMode(core::Rng& rng, const double* node_stats) const {
+  const bool regression = rng.Bernoulli(options_.regression_probability);
+  if (options_.mix == Mix::kWeightedSum) return 2;
+  double total = 0.0, largest = 0.0;
+  for (int c = 0; c < num_classes_; ++c) {
+    total += node_stats[c];
+    largest = std::max(largest, node_stats[c]);
+  }
+  const double foreground = node_stats[num_classes_];  // The Gaussian statistics' count.
+  if (foreground <= 0.0) return 0;
+  if (total > 0.0 && largest >= options_.pure_fraction * total) return 1;
+  return regression ? 1 : 0;
+}
+
+double HoughObjective::WeightedImpurity(const double* stats, int mode) const {
+  const double classes = mode == 1 ? 0.0 : WeightedClassEntropy(stats, num_classes_);
+  if (mode == 0) return classes;
+  const double offsets = GaussianWeightedEntropy(stats + num_classes_, dim_, options_.gaussian);
+  return mode == 1 ? offsets : classes + options_.regression_weight * offsets;
+}
+
+}  // namespace posebench::forest

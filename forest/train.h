@@ -1,0 +1,401 @@
+// Level-wise (breadth-first) training of a decision forest from three compile-time parts: a
+// Feature (random parameters, a response per sample), an Objective (per-bin statistics and a
+// split score) and a LeafModel (outputs built from a leaf's samples). The caller promises that
+// feature, objective and leaf model all index the same samples 0..num_samples-1.
+//
+// Concepts (checked below, no virtual calls per sample):
+//   Feature:   Params; static constexpr uint32_t kTag; Params Draw(core::Rng&) const;
+//              float Response(const Params&, uint32_t sample) const.
+//   Objective: static constexpr uint32_t kTag; int stat_size() const; void Add(uint32_t sample,
+//              double* stats) const; int DrawMode(core::Rng&, const double* node_stats) const
+//              (per node, e.g. which term a Hough node optimises); optionally
+//              SweepWeightedImpurities(raw_bins, left, right, mode) scoring all thresholds at once.
+//              double WeightedImpurity(const double* stats, int mode) const  (= n * H).
+//   LeafModel: static constexpr uint32_t kTag; int leaf_size() const;
+//              void Fit(std::span<const uint32_t> samples, core::Rng&, float* out) const.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <concepts>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "core/thread_pool.h"
+#include "forest/forest.h"
+
+namespace posebench::forest {
+
+// Stream for leaf-model randomness (reservoir sampling, mean-shift starts); module-local id,
+// distinct from core::RngStream values.
+constexpr uint64_t kForestLeafStream = 100;
+// Stream for candidate c of a node: (tree, node, candidate) hashed as the item.
+constexpr uint64_t kForestCandidateStream = 101;
+
+enum class ThresholdMode {
+  kQuantiles,  // Thresholds at evenly spaced order statistics of a random subsample of responses.
+  kUniform,    // Thresholds uniform at random in the node's response range.
+};
+
+struct TrainOptions {
+  int num_trees = 3;
+  int max_depth = 20;             // Root has depth 0; a tree of max_depth d has <= 2^d leaves.
+  int min_samples_leaf = 1;       // Splits leaving fewer samples on one side are rejected.
+  int min_samples_split = 2;      // Nodes with fewer samples become leaves.
+  int candidate_features = 100;   // Fresh random features drawn per node.
+  int candidate_thresholds = 32;  // Thresholds tried per candidate feature.
+  ThresholdMode threshold_mode = ThresholdMode::kQuantiles;
+  int64_t samples_per_tree = 0;  // Samples drawn per tree; 0 means all of them.
+  bool bootstrap = false;        // Draw them with replacement (bagging) instead of without.
+  double min_gain = 1e-9;        // A split must reduce the impurity per sample by more than this.
+  uint64_t seed = 1;
+};
+
+struct TrainSummary {
+  double elapsed_s = 0.0;
+  int64_t num_nodes = 0;
+  int64_t num_leaves = 0;
+  int max_depth_reached = 0;
+  int64_t num_splits = 0;
+  double mean_gain = 0.0;  // Over all accepted splits.
+  double max_gain = 0.0;
+  double min_gain = 0.0;
+  int64_t feature_evaluations = 0;  // Responses computed while searching for splits.
+};
+
+template <typename F>
+concept ForestFeature = requires(const F f, core::Rng& rng, const typename F::Params& p) {
+  { f.Draw(rng) } -> std::same_as<typename F::Params>;
+  { f.Response(p, uint32_t{0}) } -> std::convertible_to<float>;
+  { F::kTag } -> std::convertible_to<uint32_t>;
+};
+
+template <typename O>
+concept ForestObjective = requires(const O o, core::Rng& rng, double* stats) {
+  { o.stat_size() } -> std::convertible_to<int>;
+  { o.DrawMode(rng, static_cast<const double*>(stats)) } -> std::convertible_to<int>;
+  o.Add(uint32_t{0}, stats);
+  { o.WeightedImpurity(static_cast<const double*>(stats), 0) } -> std::convertible_to<double>;
+  { O::kTag } -> std::convertible_to<uint32_t>;
+};
+
+template <typename L>
+concept ForestLeafModel = requires(const L l, std::span<const uint32_t> samples, core::Rng& rng,
+                                   float* out) {
+  { l.leaf_size() } -> std::convertible_to<int>;
+  l.Fit(samples, rng, out);
+  { L::kTag } -> std::convertible_to<uint32_t>;
+};
+
+namespace internal {
+
+// The candidate thresholds for one feature, sorted ascending and distinct, from its responses.
+std::vector<float> ChooseThresholds(std::span<const float> responses, int count, ThresholdMode mode,
+                                    core::Rng& rng);
+
+struct SplitChoice {
+  double gain = -std::numeric_limits<double>::infinity();
+  float threshold = 0.0f;
+};
+
+// Scores every threshold of one candidate feature in one pass: each sample's statistics go into
+// the bin of thresholds <= its response (binary search, O(n log T)), then prefix sums over the
+// T + 1 bins give every left/right split (O(T * stat)). gains[k] is the impurity reduction per
+// sample for "left if response < thresholds[k]" (paper eqs: MSIG Eq. 5, stereo Eq. 2), or -inf
+// when one side has fewer than min_samples_leaf samples.
+template <typename Objective>
+void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> samples,
+                        std::span<const float> responses, std::span<const float> thresholds,
+                        int mode, int min_samples_leaf, std::vector<double>& bins,
+                        std::vector<int64_t>& counts, std::span<double> gains) {
+  const int s = objective.stat_size();
+  const size_t num_bins = thresholds.size() + 1;
+  bins.assign(num_bins * static_cast<size_t>(s), 0.0);
+  counts.assign(num_bins, 0);
+  const float* thr = thresholds.data();
+  const size_t t = thresholds.size();
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const float r = responses[i];
+    // Number of thresholds <= r: the bin whose samples go right of every threshold up to it.
+    size_t lo = 0, len = t;
+    while (len > 0) {
+      const size_t half = len / 2;
+      if (thr[lo + half] <= r) {
+        lo += half + 1;
+        len -= half + 1;
+      } else {
+        len = half;
+      }
+    }
+    objective.Add(samples[i], bins.data() + lo * static_cast<size_t>(s));
+    ++counts[lo];
+  }
+  // Objectives with a sweep (MSIG) update left and right incrementally from the raw bins.
+  if constexpr (requires(std::span<const double> raw, std::span<double> out) {
+                  objective.SweepWeightedImpurities(raw, out, out, mode);
+                }) {
+    for (size_t b = 1; b < num_bins; ++b) counts[b] += counts[b - 1];
+    const int64_t n_total = counts[t];
+    thread_local std::vector<double> left_wi, right_wi;
+    left_wi.resize(t + 1);
+    right_wi.resize(t + 1);
+    objective.SweepWeightedImpurities(bins, left_wi, right_wi, mode);
+    const double parent_wi = right_wi[t];  // Everything on one side: the node itself.
+    for (size_t k = 0; k < t; ++k) {
+      const int64_t n_left = counts[k];
+      gains[k] = n_left < min_samples_leaf || n_total - n_left < min_samples_leaf
+                     ? -std::numeric_limits<double>::infinity()
+                     : (parent_wi - left_wi[k] - right_wi[k]) / static_cast<double>(n_total);
+    }
+    return;
+  }
+  // Prefix sums: bin k becomes the statistics of all samples with response < thresholds[k].
+  for (size_t b = 1; b < num_bins; ++b) {
+    double* cur = bins.data() + b * static_cast<size_t>(s);
+    const double* prev = cur - s;
+    for (int k = 0; k < s; ++k) cur[k] += prev[k];
+    counts[b] += counts[b - 1];
+  }
+  const double* total = bins.data() + t * static_cast<size_t>(s);
+  const int64_t n = counts[t];
+  const double parent = objective.WeightedImpurity(total, mode);
+  thread_local std::vector<double> right;
+  right.resize(static_cast<size_t>(s));
+  for (size_t k = 0; k < t; ++k) {
+    const int64_t n_left = counts[k];
+    if (n_left < min_samples_leaf || n - n_left < min_samples_leaf) {
+      gains[k] = -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double* left = bins.data() + k * static_cast<size_t>(s);
+    for (int j = 0; j < s; ++j) right[static_cast<size_t>(j)] = total[j] - left[j];
+    gains[k] = (parent - objective.WeightedImpurity(left, mode) -
+                objective.WeightedImpurity(right.data(), mode)) /
+               static_cast<double>(n);
+  }
+}
+
+inline core::Rng NodeRng(uint64_t seed, int tree, int64_t node) {
+  return core::Rng::ForItem(
+      seed, core::RngStream::kForestNode,
+      core::HashCombine(static_cast<uint64_t>(tree), static_cast<uint64_t>(node)));
+}
+
+inline core::Rng CandidateRng(uint64_t seed, int tree, int64_t node, int candidate) {
+  return core::Rng::ForItem(
+      seed, kForestCandidateStream,
+      core::HashCombine(core::HashCombine(static_cast<uint64_t>(tree), static_cast<uint64_t>(node)),
+                        static_cast<uint64_t>(candidate)));
+}
+
+inline core::Rng LeafRng(uint64_t seed, int tree, int64_t node) {
+  return core::Rng::ForItem(
+      seed, kForestLeafStream,
+      core::HashCombine(static_cast<uint64_t>(tree), static_cast<uint64_t>(node)));
+}
+
+// The samples of tree `tree`: all of them, a subset without replacement, or a bootstrap.
+std::vector<uint32_t> DrawTreeSamples(int64_t num_samples, const TrainOptions& options, int tree);
+
+void ValidateOptions(const TrainOptions& options, int64_t num_samples);
+
+}  // namespace internal
+
+// Trains options.num_trees trees. Deterministic: the forest depends only on the inputs and
+// options (randomness keyed by (seed, tree, node, candidate)), never on the thread count.
+template <ForestFeature Feature, ForestObjective Objective, ForestLeafModel LeafModel>
+Forest<typename Feature::Params> Train(const Feature& feature, const Objective& objective,
+                                       const LeafModel& leaf_model, int64_t num_samples,
+                                       const TrainOptions& options,
+                                       TrainSummary* summary = nullptr) {
+  using Params = typename Feature::Params;
+  internal::ValidateOptions(options, num_samples);
+  const auto start = std::chrono::steady_clock::now();
+  Forest<Params> forest;
+  forest.tags = {Feature::kTag, Objective::kTag, LeafModel::kTag};
+  forest.leaf_size = leaf_model.leaf_size();
+  TrainSummary sum;
+  double gain_total = 0.0;
+  sum.min_gain = std::numeric_limits<double>::infinity();
+  const int leaf_size = forest.leaf_size;
+  const int num_candidates = options.candidate_features;
+
+  for (int t = 0; t < options.num_trees; ++t) {
+    Tree<Params> tree;
+    std::vector<uint32_t> samples = internal::DrawTreeSamples(num_samples, options, t);
+    std::vector<uint32_t> scratch(samples.size());
+    struct Open {
+      int32_t node;
+      int64_t begin, end;
+      int depth;
+    };
+    std::vector<Open> level = {{0, 0, static_cast<int64_t>(samples.size()), 0}};
+    tree.nodes.emplace_back();
+    std::vector<Open> leaves_to_fit;  // In leaf-index order.
+
+    while (!level.empty()) {
+      // Nodes that may split get candidate_features tasks each.
+      std::vector<int32_t> splittable;
+      for (int32_t i = 0; i < static_cast<int32_t>(level.size()); ++i) {
+        const Open& o = level[static_cast<size_t>(i)];
+        const int64_t n = o.end - o.begin;
+        if (o.depth < options.max_depth && n >= options.min_samples_split &&
+            n >= 2 * int64_t{options.min_samples_leaf})
+          splittable.push_back(i);
+      }
+      // Each node's mode (which objective term it optimises) from its own statistics and stream.
+      std::vector<int> modes(splittable.size());
+      core::ParallelFor(0, static_cast<int64_t>(splittable.size()), 16, [&](int64_t b, int64_t e) {
+        std::vector<double> stats(static_cast<size_t>(objective.stat_size()));
+        for (int64_t j = b; j < e; ++j) {
+          const Open& o = level[static_cast<size_t>(splittable[static_cast<size_t>(j)])];
+          std::fill(stats.begin(), stats.end(), 0.0);
+          for (int64_t i = o.begin; i < o.end; ++i)
+            objective.Add(samples[static_cast<size_t>(i)], stats.data());
+          core::Rng rng = internal::NodeRng(options.seed, t, o.node);
+          modes[static_cast<size_t>(j)] = objective.DrawMode(rng, stats.data());
+        }
+      });
+      struct TaskResult {
+        Params params{};
+        internal::SplitChoice choice;
+      };
+      const int64_t num_tasks = static_cast<int64_t>(splittable.size()) * num_candidates;
+      std::vector<TaskResult> results(static_cast<size_t>(num_tasks));
+      core::ParallelFor(0, num_tasks, 1, [&](int64_t b, int64_t e) {
+        thread_local std::vector<float> responses;
+        thread_local std::vector<double> bins;
+        thread_local std::vector<int64_t> counts;
+        thread_local std::vector<double> gains;
+        for (int64_t task = b; task < e; ++task) {
+          const size_t j = static_cast<size_t>(task / num_candidates);
+          const int c = static_cast<int>(task % num_candidates);
+          const Open& o = level[static_cast<size_t>(splittable[j])];
+          core::Rng rng = internal::CandidateRng(options.seed, t, o.node, c);
+          TaskResult& r = results[static_cast<size_t>(task)];
+          r.params = feature.Draw(rng);
+          const std::span<const uint32_t> node_samples(samples.data() + o.begin,
+                                                       static_cast<size_t>(o.end - o.begin));
+          responses.resize(node_samples.size());
+          for (size_t i = 0; i < node_samples.size(); ++i)
+            responses[i] = feature.Response(r.params, node_samples[i]);
+          const std::vector<float> thresholds = internal::ChooseThresholds(
+              responses, options.candidate_thresholds, options.threshold_mode, rng);
+          if (thresholds.empty()) continue;
+          gains.resize(thresholds.size());
+          internal::EvaluateThresholds(objective, node_samples, responses, thresholds, modes[j],
+                                       options.min_samples_leaf, bins, counts, gains);
+          for (size_t k = 0; k < thresholds.size(); ++k) {
+            if (gains[k] > r.choice.gain) r.choice = {gains[k], thresholds[k]};
+          }
+        }
+      });
+      for (int32_t i : splittable) {
+        const Open& o = level[static_cast<size_t>(i)];
+        sum.feature_evaluations += (o.end - o.begin) * num_candidates;
+      }
+
+      // Best candidate per node (ties to the lowest candidate), then children in level order.
+      std::vector<Open> next;
+      std::vector<int> best_of(level.size(), -1);
+      for (size_t j = 0; j < splittable.size(); ++j) {
+        int best = -1;
+        double best_gain = options.min_gain;
+        for (int c = 0; c < num_candidates; ++c) {
+          const double g =
+              results[j * static_cast<size_t>(num_candidates) + static_cast<size_t>(c)].choice.gain;
+          if (g > best_gain) {
+            best_gain = g;
+            best = c;
+          }
+        }
+        best_of[static_cast<size_t>(splittable[j])] =
+            best < 0 ? -1 : static_cast<int>(j * static_cast<size_t>(num_candidates)) + best;
+      }
+      struct SplitJob {
+        int64_t begin, end;
+        Params params;
+        float threshold;
+        int64_t mid = 0;
+      };
+      std::vector<SplitJob> jobs;
+      std::vector<size_t> job_of_next;
+      for (size_t i = 0; i < level.size(); ++i) {
+        const Open& o = level[i];
+        if (best_of[i] < 0) {
+          tree.nodes[static_cast<size_t>(o.node)].child =
+              -1 - static_cast<int32_t>(leaves_to_fit.size());
+          leaves_to_fit.push_back(o);
+          continue;
+        }
+        const TaskResult& r = results[static_cast<size_t>(best_of[i])];
+        Node<Params>& node = tree.nodes[static_cast<size_t>(o.node)];
+        node.params = r.params;
+        node.threshold = r.choice.threshold;
+        node.child = static_cast<int32_t>(tree.nodes.size());
+        tree.nodes.emplace_back();
+        tree.nodes.emplace_back();
+        jobs.push_back({o.begin, o.end, r.params, r.choice.threshold});
+        ++sum.num_splits;
+        gain_total += r.choice.gain;
+        sum.max_gain = std::max(sum.max_gain, r.choice.gain);
+        sum.min_gain = std::min(sum.min_gain, r.choice.gain);
+        sum.max_depth_reached = std::max(sum.max_depth_reached, o.depth + 1);
+      }
+      // Stable partition of each split node's samples into left then right.
+      core::ParallelFor(0, static_cast<int64_t>(jobs.size()), 1, [&](int64_t b, int64_t e) {
+        for (int64_t k = b; k < e; ++k) {
+          SplitJob& job = jobs[static_cast<size_t>(k)];
+          int64_t l = job.begin;
+          int64_t rr = job.begin;
+          for (int64_t i = job.begin; i < job.end; ++i) {
+            const uint32_t s = samples[static_cast<size_t>(i)];
+            if (feature.Response(job.params, s) < job.threshold)
+              samples[static_cast<size_t>(l++)] = s;
+            else
+              scratch[static_cast<size_t>(rr++)] = s;
+          }
+          std::copy(scratch.begin() + job.begin, scratch.begin() + rr, samples.begin() + l);
+          job.mid = l;
+        }
+      });
+      size_t job_index = 0;
+      for (size_t i = 0; i < level.size(); ++i) {
+        if (best_of[i] < 0) continue;
+        const Open& o = level[i];
+        const SplitJob& job = jobs[job_index++];
+        const int32_t left = tree.nodes[static_cast<size_t>(o.node)].child;
+        next.push_back({left, o.begin, job.mid, o.depth + 1});
+        next.push_back({left + 1, job.mid, o.end, o.depth + 1});
+      }
+      level = std::move(next);
+    }
+
+    tree.leaf_data.assign(leaves_to_fit.size() * static_cast<size_t>(leaf_size), 0.0f);
+    core::ParallelFor(0, static_cast<int64_t>(leaves_to_fit.size()), 1, [&](int64_t b, int64_t e) {
+      for (int64_t k = b; k < e; ++k) {
+        const Open& o = leaves_to_fit[static_cast<size_t>(k)];
+        core::Rng rng = internal::LeafRng(options.seed, t, o.node);
+        leaf_model.Fit(std::span<const uint32_t>(samples.data() + o.begin,
+                                                 static_cast<size_t>(o.end - o.begin)),
+                       rng, tree.leaf_data.data() + k * leaf_size);
+      }
+    });
+    sum.num_nodes += static_cast<int64_t>(tree.nodes.size());
+    sum.num_leaves += static_cast<int64_t>(leaves_to_fit.size());
+    forest.trees.push_back(std::move(tree));
+  }
+  if (sum.num_splits > 0)
+    sum.mean_gain = gain_total / static_cast<double>(sum.num_splits);
+  else
+    sum.min_gain = 0.0;
+  sum.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (summary != nullptr) *summary = sum;
+  return forest;
+}
+
+}  // namespace posebench::forest

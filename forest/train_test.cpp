@@ -1,0 +1,222 @@
+#include "forest/train.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/rng.h"
+#include "core/thread_pool.h"
+#include "forest/features.h"
+#include "forest/leaves.h"
+#include "forest/model_file.h"
+#include "forest/objectives.h"
+
+namespace posebench::forest {
+namespace {
+
+struct Dense {
+  std::vector<float> columns;
+  std::vector<int32_t> labels;
+  int64_t n = 0;
+  int dims = 0;
+};
+
+// Two features uniform in [-1, 1]; label_of(x0, x1) gives the class.
+template <typename LabelOf>
+Dense MakeDense(int64_t n, int dims, uint64_t seed, const LabelOf& label_of) {
+  Dense d;
+  d.n = n;
+  d.dims = dims;
+  std::vector<float> rows;
+  core::Rng rng = core::Rng::ForItem(seed, core::RngStream::kTest, 0);
+  for (int64_t i = 0; i < n; ++i) {
+    for (int f = 0; f < dims; ++f) rows.push_back(static_cast<float>(rng.Uniform(-1, 1)));
+    d.labels.push_back(
+        label_of(rows[static_cast<size_t>(i * dims)], rows[static_cast<size_t>(i * dims + 1)]));
+  }
+  d.columns = ToColumnMajor(rows, n, dims);
+  return d;
+}
+
+double Accuracy(const Forest<AxisAlignedFeature::Params>& forest, const Dense& test, int classes) {
+  const AxisAlignedFeature feature(test.columns, test.n, test.dims);
+  std::vector<float> p(static_cast<size_t>(test.n * classes));
+  PredictAverage(forest, feature, test.n, p);
+  const auto predicted = ArgMaxRows(p, classes);
+  int64_t correct = 0;
+  for (int64_t i = 0; i < test.n; ++i)
+    correct += predicted[static_cast<size_t>(i)] == test.labels[static_cast<size_t>(i)];
+  return static_cast<double>(correct) / static_cast<double>(test.n);
+}
+
+Forest<AxisAlignedFeature::Params> TrainDense(const Dense& train, int classes,
+                                              const TrainOptions& options,
+                                              TrainSummary* summary = nullptr) {
+  const AxisAlignedFeature feature(train.columns, train.n, train.dims);
+  const ShannonObjective objective(train.labels, classes);
+  const ClassHistogramLeaf leaf(train.labels, classes);
+  return Train(feature, objective, leaf, train.n, options, summary);
+}
+
+TEST(Train, LearnsASeparableProblemToOver99Percent) {
+  // Four classes by intervals of x0; the other features are noise.
+  auto label = [](float x0, float /*x1*/) { return static_cast<int32_t>((x0 + 1.0f) * 2.0f); };
+  const Dense train = MakeDense(4000, 4, 1, label), test = MakeDense(2000, 4, 2, label);
+  TrainOptions options;
+  options.num_trees = 5;
+  options.max_depth = 12;
+  options.candidate_features = 4;
+  options.bootstrap = true;
+  TrainSummary summary;
+  const auto forest = TrainDense(train, 4, options, &summary);
+  EXPECT_GT(Accuracy(forest, test, 4), 0.99);
+  EXPECT_EQ(forest.trees.size(), 5u);
+  EXPECT_GT(summary.num_splits, 0);
+  EXPECT_LE(summary.max_depth_reached, 12);
+  EXPECT_GT(summary.feature_evaluations, 0);
+}
+
+TEST(Train, XorNeedsDepthTwo) {
+  // XOR of two half-planes. x1's boundary is off-centre so that the root's best split (x0 = 0)
+  // has some gain on its own; a balanced XOR gives a greedy root nothing to choose by.
+  auto label = [](float x0, float x1) { return static_cast<int32_t>((x0 > 0) != (x1 > 0.3f)); };
+  const Dense train = MakeDense(4000, 2, 3, label), test = MakeDense(2000, 2, 4, label);
+  TrainOptions options;
+  options.num_trees = 1;
+  options.candidate_features = 8;  // Drawn with replacement: both features appear almost surely.
+  options.candidate_thresholds = 64;
+  options.max_depth = 1;
+  EXPECT_LT(Accuracy(TrainDense(train, 2, options), test, 2), 0.75);
+  options.max_depth = 2;
+  EXPECT_GT(Accuracy(TrainDense(train, 2, options), test, 2), 0.97);
+}
+
+TEST(Train, StopsOnDepthSampleCountAndGain) {
+  auto label = [](float x0, float /*x1*/) { return static_cast<int32_t>(x0 > 0); };
+  const Dense train = MakeDense(1000, 2, 5, label);
+  TrainOptions options;
+  options.num_trees = 1;
+  options.max_depth = 0;
+  EXPECT_EQ(TrainDense(train, 2, options).trees[0].nodes.size(), 1u);
+  // A pure split at x0 = 0 leaves two pure children: nothing more to gain.
+  options.max_depth = 10;
+  options.candidate_thresholds = 1000;
+  options.candidate_features = 8;
+  TrainSummary summary;
+  TrainDense(train, 2, options, &summary);
+  EXPECT_EQ(summary.num_splits, 1);
+  options.min_samples_split = 2000;
+  EXPECT_EQ(TrainDense(train, 2, options).trees[0].nodes.size(), 1u);
+}
+
+TEST(Train, OneAndTwoThreadsGiveBitIdenticalForests) {
+  auto label = [](float x0, float x1) { return static_cast<int32_t>((x0 * x0 + x1 * x1) * 3); };
+  const Dense train = MakeDense(3000, 6, 6, label);
+  TrainOptions options;
+  options.num_trees = 3;
+  options.max_depth = 10;
+  options.candidate_features = 5;
+  options.bootstrap = true;
+  const int before = core::DefaultThreadCount();
+  core::SetDefaultThreadCount(1);
+  const std::string one = EncodeModel(ToRawModel(TrainDense(train, 7, options)));
+  core::SetDefaultThreadCount(2);
+  const std::string two = EncodeModel(ToRawModel(TrainDense(train, 7, options)));
+  core::SetDefaultThreadCount(before);
+  EXPECT_EQ(one, two);
+  options.seed = 2;
+  EXPECT_NE(one, EncodeModel(ToRawModel(TrainDense(train, 7, options))));
+}
+
+TEST(Train, UniformThresholdsAndSubsamplingAlsoLearn) {
+  auto label = [](float x0, float x1) { return static_cast<int32_t>(x0 > x1); };
+  const Dense train = MakeDense(3000, 2, 7, label), test = MakeDense(1000, 2, 8, label);
+  TrainOptions options;
+  options.num_trees = 5;
+  options.max_depth = 14;
+  options.candidate_features = 2;
+  options.threshold_mode = ThresholdMode::kUniform;
+  options.samples_per_tree = 2000;
+  EXPECT_GT(Accuracy(TrainDense(train, 2, options), test, 2), 0.95);
+}
+
+TEST(Train, RegressionWithGaussianEntropyAndMeanLeaves) {
+  // y = (step(x0), 2 * step(x1)) in 2D: the forest must recover the four corner means.
+  const Dense data = MakeDense(2000, 2, 9, [](float, float) { return 0; });
+  std::vector<float> targets;
+  for (int64_t i = 0; i < data.n; ++i) {
+    const float x0 = data.columns[static_cast<size_t>(i)];
+    const float x1 = data.columns[static_cast<size_t>(data.n + i)];
+    targets.push_back(x0 > 0 ? 1.0f : 0.0f);
+    targets.push_back(x1 > 0 ? 2.0f : 0.0f);
+  }
+  const AxisAlignedFeature feature(data.columns, data.n, data.dims);
+  GaussianEntropyOptions g;
+  g.covariance = Covariance::kFull;
+  const GaussianEntropyObjective objective(targets, 2, g);
+  const MeanVectorLeaf leaf(targets, 2);
+  TrainOptions options;
+  options.num_trees = 1;
+  options.max_depth = 4;
+  options.candidate_features = 2;
+  options.candidate_thresholds = 4000;  // Every distinct response: exact split positions.
+  options.min_samples_leaf = 20;
+  const auto forest = Train(feature, objective, leaf, data.n, options);
+  std::vector<float> out(static_cast<size_t>(data.n * 2));
+  PredictAverage(forest, feature, data.n, out);
+  double error = 0.0;
+  for (size_t i = 0; i < out.size(); ++i)
+    error = std::max(error, std::abs(double{out[i]} - targets[i]));
+  EXPECT_LT(error, 1e-5);
+}
+
+TEST(Train, HoughForestWithModeLeavesPoolsModesPerTree) {
+  const Dense data =
+      MakeDense(2000, 3, 10, [](float x0, float) { return static_cast<int32_t>(x0 > -0.2f); });
+  std::vector<float> offsets;
+  for (int64_t i = 0; i < data.n; ++i) {
+    const float x1 = data.columns[static_cast<size_t>(data.n + i)];
+    const bool background = data.labels[static_cast<size_t>(i)] == 0;
+    offsets.push_back(background ? NAN : x1 > 0 ? 0.5f : -0.5f);  // Mode leaves skip NaN.
+    offsets.push_back(0.1f);
+  }
+  const AxisAlignedFeature feature(data.columns, data.n, data.dims);
+  const HoughObjective objective(data.labels, 2, offsets, 2, HoughObjective::Options{});
+  const ModesLeaf leaf(offsets, 2, ModesLeaf::Options{2, 0.1, 50, 30});
+  TrainOptions options;
+  options.num_trees = 2;
+  options.max_depth = 6;
+  options.candidate_features = 3;
+  options.candidate_thresholds = 4000;
+  options.min_samples_leaf = 10;
+  const auto forest = Train(feature, objective, leaf, data.n, options);
+  std::vector<float> pooled(static_cast<size_t>(data.n) * 2 * 6);
+  PredictPooled(forest, feature, data.n, pooled);
+  // Sample 0's top mode in each tree is (+-0.5, 0.1) matching its own offset.
+  int64_t matches = 0, fg = 0;
+  for (int64_t i = 0; i < data.n; ++i) {
+    if (data.labels[static_cast<size_t>(i)] == 0) continue;
+    ++fg;
+    const float* m = pooled.data() + i * 12;
+    matches += std::abs(m[1] - offsets[static_cast<size_t>(2 * i)]) < 0.05f &&
+               std::abs(m[2] - 0.1f) < 0.05f && m[0] > 0.5f;
+  }
+  EXPECT_GT(static_cast<double>(matches) / static_cast<double>(fg), 0.95);
+}
+
+TEST(Train, BadOptionsAreRefusedWithTheKey) {
+  const Dense train = MakeDense(10, 2, 11, [](float, float) { return 0; });
+  TrainOptions options;
+  options.num_trees = 0;
+  try {
+    TrainDense(train, 1, options);
+    FAIL();
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.kind(), core::ErrorKind::kBadInput);
+    EXPECT_NE(std::string(e.what()).find("forest.num_trees"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace posebench::forest
