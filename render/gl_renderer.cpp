@@ -159,3 +159,18 @@ std::unique_ptr<Renderer> CreateGlRenderer(std::string_view backend,
 }
 
 }  // namespace posebench::render::internal
+
+#if defined(__SANITIZE_ADDRESS__)
+// LeakSanitizer suppressions for every program that links the render library (tests, the CLI,
+// benchmarks) in sanitizer builds: Mesa's OSMesa, EGL and DRI drivers and LLVM (llvmpipe's JIT)
+// allocate per-process state they never free. Matching is by module, so posebench's own leaks are
+// still reported. LeakSanitizer calls this hook at exit; LSAN_OPTIONS=suppressions=... adds more.
+extern "C" __attribute__((visibility("default"))) const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n"
+         "leak:libEGL_mesa.so\n"
+         "leak:libGLX_mesa.so\n"
+         "leak:swrast_dri.so\n"
+         "leak:libglapi.so\n"
+         "leak:libLLVM\n";
+}
+#endif

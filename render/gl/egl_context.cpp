@@ -29,7 +29,8 @@ class EglContext final : public Context {
   ~EglContext() override {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, context_);
-    eglTerminate(display_);
+    // No eglTerminate: the display is shared by every context of the process (EGL returns the same
+    // display for the same device), and terminating it would unload the driver under the others.
   }
 
   bool MakeCurrent() override {
