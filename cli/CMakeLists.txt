@@ -15,7 +15,8 @@ endforeach()
 if(POSEBENCH_BUILD_TESTS AND cli_tests)
   # These tests run the real binary in a subprocess: exit codes and output formats are the contract.
   add_executable(posebench_cli_tests ${cli_tests})
-  target_link_libraries(posebench_cli_tests PRIVATE posebench::core GTest::gmock GTest::gtest_main)
+  # The tests link the libraries only to prepare inputs (e.g. a small dataset) for the binary.
+  target_link_libraries(posebench_cli_tests PRIVATE posebench::core posebench::scenes GTest::gmock GTest::gtest_main)
   target_compile_definitions(posebench_cli_tests PRIVATE
     POSEBENCH_CLI_PATH="$<TARGET_FILE:posebench>" POSEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(posebench_cli_tests posebench)

@@ -9,7 +9,9 @@
 
 #include "core/file.h"
 #include "core/json.h"
+#include "core/strings.h"
 #include "core/temp_dir.h"
+#include "scenes/dataset_writer.h"
 
 namespace posebench::cli {
 namespace {
@@ -107,6 +109,39 @@ TEST(Cli, CompareExitsOneOnAWorseMetricAndZeroOnIdenticalFiles) {
   core::WriteFileAtomically(dir / "broken.json", "{\"suite\": 1}");
   EXPECT_EQ(RunPosebench("compare " + base + " " + (dir / "broken.json").string()).exit_code, 2);
   EXPECT_EQ(RunPosebench("compare " + base).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace posebench::cli
+
+namespace posebench::cli {
+namespace {
+
+class TinyGenerator : public scenes::FrameGenerator {
+ public:
+  std::string kind() const override { return "test_tiny"; }
+  uint64_t seed() const override { return 1; }
+  std::string ResolvedConfigYaml() const override { return "kind: test_tiny\n"; }
+  std::vector<scenes::OutputFile> GenerateFrame(int64_t frame) const override {
+    return {{core::StrCat("frame", frame, ".txt"), core::StrCat("frame ", frame, " contents\n")}};
+  }
+};
+
+TEST(Cli, VerifyExitsZeroOnAnIntactDatasetAndOneNamingAChangedFile) {
+  core::ScopedTempDir dir;
+  scenes::GenerateOptions options;
+  options.frames = 4;
+  options.progress.mode = core::ProgressMode::kSilent;
+  scenes::GenerateDataset(TinyGenerator(), dir / "d", options);
+  const std::string d = (dir / "d").string();
+  EXPECT_EQ(RunPosebench("verify " + d).exit_code, 0);
+  std::string bytes = core::ReadFileToString(dir / "d" / "frame2.txt");
+  bytes[0] = 'F';
+  core::WriteFileAtomically(dir / "d" / "frame2.txt", bytes);
+  const Result changed = RunPosebench("verify " + d);
+  EXPECT_EQ(changed.exit_code, 1);
+  EXPECT_NE(changed.output.find("corrupt: frame2.txt"), std::string::npos) << changed.output;
+  EXPECT_EQ(RunPosebench("verify " + (dir / "absent").string()).exit_code, 2);
 }
 
 }  // namespace

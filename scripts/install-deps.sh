@@ -17,6 +17,8 @@ packages=(
   libembree-dev libosmesa6-dev libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   # Mesh and image I/O, stereo matching.
   libassimp-dev libtinygltf-dev libopenexr-dev libpng-dev libopencv-dev
+  # Hashes in dataset manifests (SHA-256).
+  libssl-dev
   # Configs, CLI, JSON.
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
   # Tests and benchmarks.

@@ -1,0 +1,1 @@
+posebench_add_module(NAME scenes DEPS posebench::core)
