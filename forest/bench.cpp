@@ -9,6 +9,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
 
+#include "core/error.h"
+#include "core/file.h"
 #include "core/image.h"
 #include "core/log.h"
 #include "core/rng.h"
@@ -529,9 +531,23 @@ core::Json DepthBenchmark(const BenchOptions& o) {
 
 }  // namespace
 
+static std::string LoadAverage() {
+  try {
+    std::string text = core::ReadFileToString("/proc/loadavg");
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    return text;
+  } catch (const core::Error&) {
+    return "unknown";
+  }
+}
+
 core::Json RunForestBenchmark(const BenchOptions& options) {
+  // Other work on the machine slows every number here; the load average says how much there was.
+  const std::string load_before = LoadAverage();
   core::Json result = DenseBenchmark(options);
   result.update(DepthBenchmark(options));
+  result["load_average_before"] = load_before;
+  result["load_average_after"] = LoadAverage();
   result["notes"] =
       "posebench_* and opencv_* train the same data with the same trees, depth, min samples and "
       "candidate features per node in the same run; OpenCV is run on one thread (its RTrees "

@@ -19,7 +19,7 @@ struct BenchOptions {
   int dense_trees = 10;
   int dense_depth = 20;
   int dense_candidates = 8;
-  int dense_thresholds = 64;
+  int dense_thresholds = 128;
   int dense_min_samples_split = 10;
   bool run_opencv = true;
   int depth_images = 60;  // Procedural 320 x 240 depth images for training.

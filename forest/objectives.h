@@ -186,6 +186,7 @@ class MsigObjective {
 class HoughObjective {
  public:
   static constexpr uint32_t kTag = kHoughTag;
+  static constexpr bool kModeFromNodeStats = true;  // The trainer passes DrawMode real statistics.
   enum class Mix { kRandom, kWeightedSum };
   struct Options {
     Mix mix = Mix::kRandom;

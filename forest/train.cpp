@@ -8,14 +8,14 @@
 namespace posebench::forest {
 namespace internal {
 
-std::vector<float> ChooseThresholds(std::span<const float> responses, int count, ThresholdMode mode,
-                                    core::Rng& rng) {
-  std::vector<float> thresholds;
-  if (responses.empty() || count <= 0) return thresholds;
+void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode mode,
+                      core::Rng& rng, std::vector<float>& thresholds, std::vector<float>& pool) {
+  thresholds.clear();
+  if (responses.empty() || count <= 0) return;
   const auto n = static_cast<uint32_t>(responses.size());
   if (mode == ThresholdMode::kUniform) {
     const auto [lo, hi] = std::minmax_element(responses.begin(), responses.end());
-    if (!(*lo < *hi)) return thresholds;
+    if (!(*lo < *hi)) return;
     thresholds.reserve(static_cast<size_t>(count));
     for (int k = 0; k < count; ++k) {
       // In (lo, hi]: the sample at lo always goes left, so both sides can be non-empty.
@@ -25,7 +25,6 @@ std::vector<float> ChooseThresholds(std::span<const float> responses, int count,
   } else {
     // Order statistics of a subsample of 4 * count responses (all of them when the node is small).
     const uint32_t m = std::min<uint32_t>(n, static_cast<uint32_t>(4 * count));
-    std::vector<float> pool;
     if (m == n) {
       pool.assign(responses.begin(), responses.end());
     } else {
@@ -34,7 +33,7 @@ std::vector<float> ChooseThresholds(std::span<const float> responses, int count,
     }
     std::sort(pool.begin(), pool.end());
     pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
-    if (pool.size() < 2) return thresholds;
+    if (pool.size() < 2) return;
     // Threshold v sends responses < v left; the smallest distinct value is never a threshold.
     const size_t distinct = pool.size() - 1;
     if (distinct <= static_cast<size_t>(count)) {
@@ -48,7 +47,6 @@ std::vector<float> ChooseThresholds(std::span<const float> responses, int count,
   }
   std::sort(thresholds.begin(), thresholds.end());
   thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());
-  return thresholds;
 }
 
 std::vector<uint32_t> DrawTreeSamples(int64_t num_samples, const TrainOptions& options, int tree) {

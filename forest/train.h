@@ -93,9 +93,10 @@ concept ForestLeafModel = requires(const L l, std::span<const uint32_t> samples,
 
 namespace internal {
 
-// The candidate thresholds for one feature, sorted ascending and distinct, from its responses.
-std::vector<float> ChooseThresholds(std::span<const float> responses, int count, ThresholdMode mode,
-                                    core::Rng& rng);
+// The candidate thresholds for one feature, sorted ascending and distinct, from its responses;
+// `pool` is scratch.
+void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode mode,
+                      core::Rng& rng, std::vector<float>& thresholds, std::vector<float>& pool);
 
 struct SplitChoice {
   double gain = -std::numeric_limits<double>::infinity();
@@ -121,15 +122,13 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
   for (size_t i = 0; i < samples.size(); ++i) {
     const float r = responses[i];
     // Number of thresholds <= r: the bin whose samples go right of every threshold up to it.
+    // Branch-free binary search (the comparisons are data-dependent and mispredict otherwise).
     size_t lo = 0, len = t;
     while (len > 0) {
       const size_t half = len / 2;
-      if (thr[lo + half] <= r) {
-        lo += half + 1;
-        len -= half + 1;
-      } else {
-        len = half;
-      }
+      const bool right_of = thr[lo + half] <= r;
+      lo = right_of ? lo + half + 1 : lo;
+      len = right_of ? len - half - 1 : half;
     }
     objective.Add(samples[i], bins.data() + lo * static_cast<size_t>(s));
     ++counts[lo];
@@ -253,9 +252,12 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
         std::vector<double> stats(static_cast<size_t>(objective.stat_size()));
         for (int64_t j = b; j < e; ++j) {
           const Open& o = level[static_cast<size_t>(splittable[static_cast<size_t>(j)])];
-          std::fill(stats.begin(), stats.end(), 0.0);
-          for (int64_t i = o.begin; i < o.end; ++i)
-            objective.Add(samples[static_cast<size_t>(i)], stats.data());
+          // Only objectives that choose their mode from the node's statistics pay for them.
+          if constexpr (requires { requires Objective::kModeFromNodeStats; }) {
+            std::fill(stats.begin(), stats.end(), 0.0);
+            for (int64_t i = o.begin; i < o.end; ++i)
+              objective.Add(samples[static_cast<size_t>(i)], stats.data());
+          }
           core::Rng rng = internal::NodeRng(options.seed, t, o.node);
           modes[static_cast<size_t>(j)] = objective.DrawMode(rng, stats.data());
         }
@@ -271,6 +273,7 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
         thread_local std::vector<double> bins;
         thread_local std::vector<int64_t> counts;
         thread_local std::vector<double> gains;
+        thread_local std::vector<float> thresholds, pool;
         for (int64_t task = b; task < e; ++task) {
           const size_t j = static_cast<size_t>(task / num_candidates);
           const int c = static_cast<int>(task % num_candidates);
@@ -283,8 +286,8 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
           responses.resize(node_samples.size());
           for (size_t i = 0; i < node_samples.size(); ++i)
             responses[i] = feature.Response(r.params, node_samples[i]);
-          const std::vector<float> thresholds = internal::ChooseThresholds(
-              responses, options.candidate_thresholds, options.threshold_mode, rng);
+          internal::ChooseThresholds(responses, options.candidate_thresholds,
+                                     options.threshold_mode, rng, thresholds, pool);
           if (thresholds.empty()) continue;
           gains.resize(thresholds.size());
           internal::EvaluateThresholds(objective, node_samples, responses, thresholds, modes[j],
