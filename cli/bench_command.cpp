@@ -1,5 +1,7 @@
 // `posebench bench`: the benchmark command (cli/bench.h). Suites are its subcommands, each added
-// from its own file.
+// from its own file; `bench render` lives here with the command itself.
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -8,8 +10,15 @@
 
 #include "cli/bench.h"
 #include "cli/cli.h"
+#include "core/data_paths.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/mesh_io.h"
+#include "core/temp_dir.h"
 #include "core/thread_pool.h"
 #include "core/version.h"
+#include "render/benchmark.h"
+#include "render/renderer.h"
 
 namespace posebench::cli {
 
@@ -49,5 +58,97 @@ void WriteBenchJson(const std::filesystem::path& path, core::Json results) {
   results["machine"] = BenchMachineJson();
   core::WriteJsonFile(path, results);
 }
+
+namespace {
+
+struct BenchRenderArgs {
+  std::string json;
+  std::vector<std::string> backends;  // Empty: every available backend.
+  std::vector<int> threads = {1, 2};
+  double min_time_s = 1.0;
+  bool in_process = false;
+};
+
+std::string ShellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// Runs the cases of the current process (one thread count) and returns them as JSON.
+core::Json RunInProcess(const BenchRenderArgs& args, const std::vector<std::string>& backends) {
+  const core::TriangleMesh body = core::LoadMesh(core::RequireDataFile("makehuman"));
+  render::RenderBenchmarkOptions options;
+  options.backends = backends;
+  options.min_time_s = args.min_time_s;
+  core::Json cases = core::Json::array();
+  for (const auto& result : render::RunRenderBenchmark(body, options)) {
+    cases.push_back(render::ToJson(result));
+    core::LogInfo("bench render: ", result.backend, " ", result.width, "x", result.height, ", ",
+                  result.threads, " thread(s): ", result.images_per_s, " images/s (raw ray cast ",
+                  result.raw_raycast_images_per_s, ")");
+  }
+  return {{"cases", cases}};
+}
+
+// Every (backend, thread count) runs in a child process of its own: llvmpipe reads its thread
+// count ($LP_NUM_THREADS) once per process, and each case should start from a cold, private
+// process state. One thread means LP_NUM_THREADS=0 (rasterise on the calling thread).
+int RunBenchRender(const BenchRenderArgs& args) {
+  std::vector<std::string> backends = args.backends;
+  if (backends.empty()) backends = render::AvailableBackends();
+  if (args.in_process) {
+    WriteBenchJson(args.json, RunInProcess(args, backends));
+    return 0;
+  }
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw core::Error::Internal("bench render: cannot find the posebench executable");
+  core::ScopedTempDir temp("posebench-bench-render");
+  core::Json cases = core::Json::array();
+  for (int threads : args.threads) {
+    for (const std::string& backend : backends) {
+      const std::filesystem::path part = temp.path() / core::StrCat(backend, "_", threads, ".json");
+      const std::string command = core::StrCat(
+          "LP_NUM_THREADS=", threads == 1 ? 0 : threads, " ", ShellQuote(exe.string()),
+          " --threads ", threads, core::GetLogLevel() < core::LogLevel::kInfo ? " --quiet" : "",
+          " bench render --in-process --backends ", ShellQuote(backend), " --min-time ",
+          args.min_time_s, " --json ", ShellQuote(part.string()));
+      if (std::system(command.c_str()) != 0) {
+        throw core::Error::Internal(core::StrCat("bench render: the case ", backend, " with ",
+                                                 threads, " thread(s) failed"));
+      }
+      for (auto& c : core::ReadJsonFile(part)["cases"]) cases.push_back(std::move(c));
+    }
+  }
+  WriteBenchJson(args.json, {{"suite", "render"},
+                             {"scene",
+                              "MakeHuman base mesh (28,796 triangles), re-posed every frame, "
+                              "filling about a third of the frame; buffers: depth, triangle id, "
+                              "nearest vertex"},
+                             {"cases", cases}});
+  return 0;
+}
+
+void AddBenchRenderCommand(CLI::App& app, CommandRegistry& registry, const GlobalOptions&) {
+  auto args = std::make_shared<BenchRenderArgs>();
+  CLI::App* command = BenchCommand(app)->add_subcommand(
+      "render", "Render throughput per backend, size and thread count, against raw Embree rays");
+  command->add_option("--json", args->json, "Results file")->required();
+  command->add_option("--backends", args->backends,
+                      "Backends to measure (default: every available one)");
+  command->add_option("--threads-list", args->threads, "Thread counts to measure")
+      ->capture_default_str();
+  command->add_option("--min-time", args->min_time_s, "Seconds per measurement")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  command->add_flag("--in-process", args->in_process,
+                    "Measure only the current --threads in this process (used by the parent run)");
+  registry.Add(command, [args] { return RunBenchRender(*args); });
+}
+
+POSEBENCH_REGISTER_COMMAND(80, AddBenchRenderCommand);
+
+}  // namespace
 
 }  // namespace posebench::cli

@@ -38,8 +38,10 @@ std::string DeviceError(RTCDevice device) {
   }
 }
 
+// Embree's own build threads (refits and rebuilds) follow the posebench thread count.
 RTCDevice NewDevice() {
-  RTCDevice device = rtcNewDevice(nullptr);
+  const std::string config = core::StrCat("threads=", core::DefaultThreadCount());
+  RTCDevice device = rtcNewDevice(config.c_str());
   if (device == nullptr) throw core::Error::Internal("embree: cannot create a device");
   return device;
 }
@@ -189,31 +191,43 @@ std::unique_ptr<Renderer> CreateEmbreeRenderer(const RendererOptions& options) {
   return std::make_unique<EmbreeRenderer>(options);
 }
 
-double TimeRawEmbreeRaycast(std::span<const core::TriangleMesh> meshes, const core::Camera& camera,
-                            int frames) {
-  const SceneData scene = SceneData::FromMeshes(meshes);
-  RTCDevice device = NewDevice();
-  double seconds = 0.0;
-  {
-    EmbreeScene embree_scene(device, scene, /*dynamic=*/false);
-    std::vector<float> t(static_cast<size_t>(camera.intrinsics.width) * camera.intrinsics.height);
-    const int width = camera.intrinsics.width;
-    const int height = camera.intrinsics.height;
-    const auto start = std::chrono::steady_clock::now();
-    for (int frame = 0; frame < frames; ++frame) {
-      TracePackets(embree_scene.get(), camera, [&](int tx, int ty, const RTCRayHit16& packet) {
-        for (int lane = 0; lane < 16; ++lane) {
-          const int x = tx * kTile + lane % kTile;
-          const int y = ty * kTile + lane / kTile;
-          if (x < width && y < height)
-            t[static_cast<size_t>(y) * width + x] = packet.ray.tfar[lane];
-        }
-      });
-    }
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+struct RawRaycaster::Impl {
+  explicit Impl(std::span<const core::TriangleMesh> meshes)
+      : scene(SceneData::FromMeshes(meshes)), device(NewDevice()) {
+    embree_scene = std::make_unique<EmbreeScene>(device, scene, /*dynamic=*/false);
   }
-  rtcReleaseDevice(device);
-  return seconds;
+  ~Impl() {
+    embree_scene.reset();
+    rtcReleaseDevice(device);
+  }
+  SceneData scene;
+  RTCDevice device;
+  std::unique_ptr<EmbreeScene> embree_scene;
+  std::vector<float> t;
+};
+
+RawRaycaster::RawRaycaster(std::span<const core::TriangleMesh> meshes)
+    : impl_(std::make_unique<Impl>(meshes)) {}
+RawRaycaster::~RawRaycaster() = default;
+
+double RawRaycaster::TimeFrames(const core::Camera& camera, int frames) {
+  const int width = camera.intrinsics.width;
+  const int height = camera.intrinsics.height;
+  impl_->t.resize(static_cast<size_t>(width) * height);
+  float* t = impl_->t.data();
+  const auto start = std::chrono::steady_clock::now();
+  for (int frame = 0; frame < frames; ++frame) {
+    TracePackets(impl_->embree_scene->get(), camera,
+                 [&](int tx, int ty, const RTCRayHit16& packet) {
+                   for (int lane = 0; lane < 16; ++lane) {
+                     const int x = tx * kTile + lane % kTile;
+                     const int y = ty * kTile + lane / kTile;
+                     if (x < width && y < height)
+                       t[static_cast<size_t>(y) * width + x] = packet.ray.tfar[lane];
+                   }
+                 });
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace posebench::render::internal

@@ -203,8 +203,10 @@ Resolver::Resolver(const SceneData& scene, const core::Camera& camera, const Ren
     Allocate(out.int_attributes[name], true, w, h, 1);
     int_outputs_.push_back({&it->second, out.int_attributes[name].data()});
   }
-  needs_barycentrics_ = b.barycentrics || b.nearest_vertex || b.normal || b.rgb ||
-                        !float_outputs_.empty() || !int_outputs_.empty();
+  needs_shading_ = b.barycentrics || b.normal || b.rgb || !float_outputs_.empty() ||
+                   !int_outputs_.empty();
+  needs_barycentrics_ = needs_shading_ || b.nearest_vertex;
+  triangles_ = scene.triangles.data();
 
   R_world_from_camera_ = camera.T_world_from_camera.linear().cast<float>();
   R_camera_from_world_ = R_world_from_camera_.transpose();
@@ -244,13 +246,8 @@ void Resolver::HitWithoutBarycentrics(int x, int y, float depth_m, uint32_t tria
   Hit(x, y, depth_m, triangle, b1, b2);
 }
 
-void Resolver::Miss(int x, int y) {
-  const size_t i = static_cast<size_t>(y) * width_ + x;
-  if (depth_ != nullptr) depth_[i] = 0.0f;
-  if (triangle_id_ != nullptr) triangle_id_[i] = 0;
-  if (!needs_barycentrics_) return;
+void Resolver::ShadeMiss(size_t i) {
   if (barycentrics_ != nullptr) barycentrics_[2 * i] = barycentrics_[2 * i + 1] = 0.0f;
-  if (nearest_vertex_ != nullptr) nearest_vertex_[i] = kNoVertex;
   if (normal_ != nullptr) std::fill_n(normal_ + 3 * i, 3, 0.0f);
   if (rgb_ != nullptr) {
     for (int c = 0; c < 3; ++c) {
@@ -272,10 +269,8 @@ void Resolver::Shade(size_t i, int x, int y, uint32_t triangle, float b1, float 
     barycentrics_[2 * i] = b1;
     barycentrics_[2 * i + 1] = b2;
   }
-  // Nearest vertex = largest barycentric weight; ties go to the lower corner.
-  const int corner = b0 >= b1 ? (b0 >= b2 ? 0 : 2) : (b1 >= b2 ? 1 : 2);
+  const int corner = b0 >= b1 ? (b0 >= b2 ? 0 : 2) : (b1 >= b2 ? 1 : 2);  // As in Hit.
   const uint32_t nearest = tri[corner];
-  if (nearest_vertex_ != nullptr) nearest_vertex_[i] = nearest;
   for (const IntOutput& out : int_outputs_) out.pixels[i] = (*out.values)[nearest];
   for (const FloatOutput& out : float_outputs_) {
     const int dim = out.attribute->dimension;

@@ -19,9 +19,20 @@ std::unique_ptr<Renderer> CreateGlRenderer(std::string_view backend,
 namespace posebench::render::internal {
 
 // The reference for the benchmark: casts the primary ray of every pixel with rtcIntersect16 on a
-// static BVH over `meshes` (built once, not timed), keeping only each ray's hit distance, `frames`
-// times on the default thread pool. Returns the seconds taken.
-double TimeRawEmbreeRaycast(std::span<const core::TriangleMesh> meshes, const core::Camera& camera,
-                            int frames);
+// static BVH over `meshes` (built once in the constructor), keeping only each ray's hit distance,
+// on the default thread pool.
+class RawRaycaster {
+ public:
+  explicit RawRaycaster(std::span<const core::TriangleMesh> meshes);
+  ~RawRaycaster();
+  RawRaycaster(const RawRaycaster&) = delete;
+  RawRaycaster& operator=(const RawRaycaster&) = delete;
+  // Casts `frames` images from `camera`; returns the seconds taken.
+  double TimeFrames(const core::Camera& camera, int frames);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace posebench::render::internal
