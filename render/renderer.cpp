@@ -203,8 +203,8 @@ Resolver::Resolver(const SceneData& scene, const core::Camera& camera, const Ren
     Allocate(out.int_attributes[name], true, w, h, 1);
     int_outputs_.push_back({&it->second, out.int_attributes[name].data()});
   }
-  needs_shading_ = b.barycentrics || b.normal || b.rgb || !float_outputs_.empty() ||
-                   !int_outputs_.empty();
+  needs_shading_ =
+      b.barycentrics || b.normal || b.rgb || !float_outputs_.empty() || !int_outputs_.empty();
   needs_barycentrics_ = needs_shading_ || b.nearest_vertex;
   triangles_ = scene.triangles.data();
 
