@@ -2,6 +2,7 @@
 // writes the G-buffer and its description to a folder:
 //   depth.exr        sensor depth, float32 metres in channel "Y", 0 = no measurement
 //   depth.png        the same in uint16 millimetres (clamped to 65535)
+//   depth_preview.png  a colour picture of the depth for people (Turbo, near = red)
 //   triangle_id.exr  uint32 channel "Y": 1 + triangle index, 0 = background
 //   rgb.png          Lambert + ambient shading with the mesh's colours and textures
 //   normal.exr       camera-frame unit normals in channels "X", "Y", "Z"
@@ -25,6 +26,7 @@
 #include "render/renderer.h"
 #include "render/sensors.h"
 #include "render/shapes.h"
+#include "render/visualize.h"
 
 namespace posebench::cli {
 namespace {
@@ -57,6 +59,20 @@ core::Image<uint16_t> Millimetres(const core::Image<float>& depth_m) {
         static_cast<uint16_t>(std::clamp<long>(std::lround(1000.0 * depth_m.data()[i]), 0, 65535));
   }
   return mm;
+}
+
+double MinPositive(const core::Image<float>& image) {
+  float lo = 0;
+  for (float v : image.pixels()) {
+    if (v > 0 && (lo == 0 || v < lo)) lo = v;
+  }
+  return lo;
+}
+
+double MaxOf(const core::Image<float>& image) {
+  float hi = 0;
+  for (float v : image.pixels()) hi = std::max(hi, v);
+  return hi;
 }
 
 int RunRender(const RenderArgs& args) {
@@ -114,6 +130,12 @@ int RunRender(const RenderArgs& args) {
   const auto t_write = Clock::now();
   core::WriteExr(out / "depth.exr", "Y", frame.depth_m.view());
   core::WritePng(out / "depth.png", Millimetres(frame.depth_m).view());
+  // The preview's colour range comes from the ideal depth, so the noisy and ideal pictures of one
+  // view compare colour for colour.
+  core::WritePng(out / "depth_preview.png",
+                 render::ColourizeDepth(frame.depth_m.view(), MinPositive(frame.ideal_depth_m),
+                                        MaxOf(frame.ideal_depth_m))
+                     .view());
   const core::ExrChannelView id_channel{"Y", core::ExrPixelType::kUint, {}, g.triangle_id.view()};
   core::WriteExr(out / "triangle_id.exr", k.width, k.height, {&id_channel, 1});
   core::WritePng(out / "rgb.png", g.rgb.view());
