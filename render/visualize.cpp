@@ -47,8 +47,10 @@ core::Image<uint8_t> ColourizeDepth(core::ImageView<const float> depth_m, double
   for (int y = 0; y < depth_m.height(); ++y) {
     for (int x = 0; x < depth_m.width(); ++x) {
       const float z = depth_m(x, y);
-      // Near is red (t = 1), far is blue (t = 0).
-      if (z > 0) Turbo(std::clamp(1.0 - (z - near_m) / (far_m - near_m), 0.0, 1.0), &rgb(x, y));
+      // Near is red (t = 1), far is blue (t = 0.1; Turbo's first tenth fades to black, which
+      // would read as "no depth").
+      const double s = std::clamp((z - near_m) / (far_m - near_m), 0.0, 1.0);
+      if (z > 0) Turbo(1.0 - 0.9 * s, &rgb(x, y));
     }
   }
   return rgb;
