@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -28,6 +29,12 @@ namespace {
 constexpr uint64_t kBenchDenseStream = 110;
 constexpr uint64_t kBenchFigureStream = 111;
 constexpr uint64_t kBenchPixelStream = 112;
+
+// CPU seconds this process has used (all threads): on a shared machine, what the work actually
+// got, next to the wall-clock times.
+double ProcessCpuSeconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -269,7 +276,9 @@ core::Json DenseBenchmark(const BenchOptions& o) {
   };
   const int threads = core::DefaultThreadCount();
   TrainSummary summary;
+  double cpu = ProcessCpuSeconds();
   const auto forest = Train(feature, objective, leaf, o.dense_train_samples, options, &summary);
+  result["posebench_train_cpu_s"] = ProcessCpuSeconds() - cpu;
   result["posebench_train_s"] = summary.elapsed_s;
   result["posebench_threads"] = threads;
   result["posebench_accuracy"] = accuracy_of(forest);
@@ -278,7 +287,9 @@ core::Json DenseBenchmark(const BenchOptions& o) {
   // The same training on one thread, for the per-core comparison.
   core::SetDefaultThreadCount(1);
   TrainSummary one;
+  cpu = ProcessCpuSeconds();
   Train(feature, objective, leaf, o.dense_train_samples, options, &one);
+  result["posebench_train_cpu_s_1_thread"] = ProcessCpuSeconds() - cpu;
   core::SetDefaultThreadCount(threads);
   result["posebench_train_s_1_thread"] = one.elapsed_s;
   core::Log(core::LogLevel::kInfo,
@@ -306,8 +317,10 @@ core::Json DenseBenchmark(const BenchOptions& o) {
     rtrees->setActiveVarCount(o.dense_candidates);
     rtrees->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, o.dense_trees, 0.0));
     const auto start = std::chrono::steady_clock::now();
+    const double cv_cpu = ProcessCpuSeconds();
     rtrees->train(data);
     const double cv_train_s = Seconds(start);
+    result["opencv_train_cpu_s"] = ProcessCpuSeconds() - cv_cpu;
     cv::Mat xt(static_cast<int>(o.dense_test_samples), o.dense_features, CV_32F,
                const_cast<float*>(test.rows.data()));
     cv::Mat predicted;
@@ -458,8 +471,13 @@ core::Json DepthBenchmark(const BenchOptions& o) {
   TrainSummary shannon;
   const ShannonObjective parts_objective(parts, o.parts);
   const ClassHistogramLeaf parts_leaf(parts, o.parts);
+  double cpu = ProcessCpuSeconds();
   Train(feature, parts_objective, parts_leaf, n, options, &shannon);
+  const double shannon_cpu_s = ProcessCpuSeconds() - cpu;
   result["shannon_train_s"] = shannon.elapsed_s;
+  result["shannon_train_cpu_s"] = shannon_cpu_s;
+  result["depth_feature_evals_per_cpu_s"] =
+      static_cast<double>(shannon.feature_evaluations) / shannon_cpu_s;
   result["shannon_depth_reached"] = shannon.max_depth_reached;
   result["depth_feature_evaluations"] = shannon.feature_evaluations;
   result["depth_feature_evals_per_s_per_core"] =
@@ -469,8 +487,12 @@ core::Json DepthBenchmark(const BenchOptions& o) {
   TrainSummary msig;
   const MsigObjective msig_objective(bins, kernel);
   const ClassHistogramLeaf bin_leaf(bins, v);
+  cpu = ProcessCpuSeconds();
   Train(feature, msig_objective, bin_leaf, n, options, &msig);
+  const double msig_cpu_s = ProcessCpuSeconds() - cpu;
   result["msig_train_s"] = msig.elapsed_s;
+  result["msig_train_cpu_s"] = msig_cpu_s;
+  result["msig_over_shannon_cpu"] = msig_cpu_s / shannon_cpu_s;
   result["msig_depth_reached"] = msig.max_depth_reached;
   result["msig_over_shannon"] = msig.elapsed_s / shannon.elapsed_s;
   core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: msig ", msig.elapsed_s, " s"));
@@ -491,7 +513,7 @@ core::Json DepthBenchmark(const BenchOptions& o) {
     SaveForest(o.save_model, saved);
   }
   const DepthData test = MakeDepthData(o, 1000000, o.inference_frames, 0);
-  double all_s = 0.0, fg_s = 0.0;
+  double all_s = 0.0, fg_s = 0.0, all_cpu_s = 0.0;
   int64_t fg_pixels = 0;
   std::vector<float> out(static_cast<size_t>(kWidth * kHeight * o.parts));
   for (int i = 0; i < o.inference_frames; ++i) {
@@ -508,9 +530,11 @@ core::Json DepthBenchmark(const BenchOptions& o) {
       }
     fg_pixels += static_cast<int64_t>(foreground.pixels.size());
     start = std::chrono::steady_clock::now();
+    cpu = ProcessCpuSeconds();
     const DepthComparisonFeature all_feature(frame, feature_options);
     PredictAverage(forest, all_feature, static_cast<int64_t>(frame.pixels.size()), out);
     all_s += Seconds(start);
+    all_cpu_s += ProcessCpuSeconds() - cpu;
     start = std::chrono::steady_clock::now();
     const DepthComparisonFeature fg_feature(foreground, feature_options);
     PredictAverage(forest, fg_feature, static_cast<int64_t>(foreground.pixels.size()), out);
