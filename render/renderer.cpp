@@ -389,8 +389,7 @@ void Renderer::Render(const core::Camera& camera, const RenderRequest& request, 
   RenderVisibility(camera, resolver);
   const auto t2 = Clock::now();
   timings_.update_s = std::chrono::duration<double>(t1 - t0).count();
-  timings_.visibility_s = std::chrono::duration<double>(t2 - t1).count();
-  timings_.resolve_s = 0.0;  // Backends resolve while they render; GL ones report it separately.
+  timings_.render_s = std::chrono::duration<double>(t2 - t1).count();
 }
 
 std::vector<std::string> KnownBackends() {

@@ -89,9 +89,8 @@ struct RendererOptions {
 
 // Timings of the last Render call, in seconds.
 struct RenderTimings {
-  double update_s = 0.0;      // BVH refit or vertex upload for changed positions.
-  double visibility_s = 0.0;  // Ray casting or rasterisation, including read-back.
-  double resolve_s = 0.0;     // Deriving the requested buffers from hits.
+  double update_s = 0.0;  // BVH refit or vertex upload for changed positions.
+  double render_s = 0.0;  // Ray casting or rasterisation and read-back, and the resolve step.
 };
 
 class Renderer {
