@@ -252,7 +252,8 @@ class StereoSensor final : public Sensor {
             {"speckle_range", o_.speckle_range},
             {"disp12_max_diff", o_.disp12_max_diff},
             {"mode", o_.three_way ? "MODE_SGBM_3WAY" : "MODE_SGBM"},
-            {"vertex_noise_albedo", o_.vertex_noise_albedo}};
+            {"vertex_noise_albedo", o_.vertex_noise_albedo},
+            {"mask_background", o_.mask_background}};
   }
 
   SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t /*seed*/,
@@ -293,10 +294,11 @@ class StereoSensor final : public Sensor {
       for (int x = 0; x < k.width; ++x) {
         // Metric depth straight from SGBM's fixed-point disparity: no normalisation on the way.
         const double d = row[x] / 16.0;
-        const bool valid = row[x] > 0 && d >= o_.min_disparity;
+        const float z = left.depth_m(x, y);
+        const bool valid =
+            row[x] > 0 && d >= o_.min_disparity && !(o_.mask_background && z <= 0.0f);
         out.disparity_px(x, y) = valid ? static_cast<float>(d) : 0.0f;
         out.depth_m(x, y) = valid ? static_cast<float>(fb / d) : 0.0f;
-        const float z = left.depth_m(x, y);
         out.true_disparity_px(x, y) = z > 0.0f ? static_cast<float>(fb / z) : 0.0f;
       }
     }
@@ -378,6 +380,7 @@ std::unique_ptr<Sensor> CreateSensor(std::string_view name, const core::ConfigNo
     o.disp12_max_diff = c.Get("disp12_max_diff", o.disp12_max_diff);
     o.three_way = c.Get("three_way", o.three_way);
     o.vertex_noise_albedo = c.Get("vertex_noise_albedo", o.vertex_noise_albedo);
+    o.mask_background = c.Get("mask_background", o.mask_background);
     sensor = MakeStereoSensor(o);
   } else {
     throw core::Error::BadInput(

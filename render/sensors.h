@@ -79,6 +79,9 @@ struct StereoOptions {
   int disp12_max_diff = 1;
   bool three_way = true;            // StereoSGBM::MODE_SGBM_3WAY, else MODE_SGBM.
   bool vertex_noise_albedo = true;  // Texture untextured meshes (RenderRequest).
+  // Keep only pixels on a rendered surface (segmented stereo depth, as the stereo paper's input):
+  // SGBM fills an empty background with arbitrary matches.
+  bool mask_background = true;
 };
 
 // The sensors' names, in documentation order.
