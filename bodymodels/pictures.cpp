@@ -53,13 +53,21 @@ std::vector<std::filesystem::path> WriteBodyPictures(const std::filesystem::path
   const size_t n = mesh.num_vertices();
   const std::vector<Eigen::Vector3f> grey(n, Eigen::Vector3f(0.85f, 0.8f, 0.75f));
 
-  {  // The 15 shapes side by side, on a common scale (1 px = 5 mm).
+  {  // The 15 shapes side by side, on a common scale (1 px = 5 mm), each placed by its own width.
     const auto& shapes = StandardBodyShapes();
-    PreviewCanvas canvas(static_cast<int>(shapes.size()) * 110 + 20, 440);
-    for (size_t k = 0; k < shapes.size(); ++k) {
-      const BodyModel shaped = ApplyBodyShape(body, shapes[k]);
-      canvas.DrawMesh(shaped.rest_mesh, grey, internal::FrontView(), 200.0f,
-                      Eigen::Vector2f(70.0f + 110.0f * static_cast<float>(k), 420.0f));
+    std::vector<BodyModel> shaped;
+    float width_px = 20.0f;
+    for (const BodyShape& shape : shapes) {
+      shaped.push_back(ApplyBodyShape(body, shape));
+      width_px += 200.0f * shaped.back().rest_mesh.Bounds().sizes().x() + 10.0f;
+    }
+    PreviewCanvas canvas(static_cast<int>(width_px), 440);
+    float x = 10.0f;
+    for (const BodyModel& b : shaped) {
+      const float half = 100.0f * b.rest_mesh.Bounds().sizes().x();
+      canvas.DrawMesh(b.rest_mesh, grey, internal::FrontView(), 200.0f,
+                      Eigen::Vector2f(x + half, 420.0f));
+      x += 2.0f * half + 10.0f;
     }
     Save(folder, "shapes.png", canvas, files);
   }
