@@ -118,7 +118,8 @@ int RunBenchRender(const BenchRenderArgs& args) {
         throw core::Error::Internal(core::StrCat("bench render: the case ", backend, " with ",
                                                  threads, " thread(s) failed"));
       }
-      for (auto& c : core::ReadJsonFile(part)["cases"]) cases.push_back(std::move(c));
+      core::Json child = core::ReadJsonFile(part);
+      for (auto& c : child["cases"]) cases.push_back(std::move(c));
     }
   }
   WriteBenchJson(args.json, {{"suite", "render"},
