@@ -55,6 +55,9 @@ class EmbreeScene {
     // triangles, which non-robust mode lets happen for rays exactly on the edge.
     rtcSetSceneFlags(
         scene_, dynamic ? RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_ROBUST);
+    // A dynamic scene must be built with LOW quality for the geometry's REFIT quality to be
+    // used: with MEDIUM, every commit rebuilds the SAH BVH (measured: 15 ms instead of 0.4 ms
+    // per frame for MakeHuman).
     rtcSetSceneBuildQuality(scene_, dynamic ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
     geometry_ = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetGeometryBuildQuality(geometry_,

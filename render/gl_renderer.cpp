@@ -10,7 +10,6 @@
 #include <mutex>
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include "core/error.h"
 #include "core/strings.h"

@@ -24,8 +24,6 @@ class Resolver {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  // False when only depth and triangle ids are requested, so barycentrics are not needed.
-  bool needs_barycentrics() const { return needs_barycentrics_; }
 
   // Pixel (x, y) sees scene triangle `triangle` (0-based) at depth_m, at barycentrics (b1, b2).
   // Depth, triangle id and nearest vertex are written inline (the benchmark's and most datasets'
