@@ -12,7 +12,7 @@
 namespace posebench::cli {
 namespace {
 
-int Run(const std::string& arguments) {
+int RunQuietly(const std::string& arguments) {
   const std::string command =
       std::string(POSEBENCH_CLI_PATH) + " --quiet " + arguments + " >/dev/null 2>&1";
   const int status = std::system(command.c_str());
@@ -25,8 +25,8 @@ TEST(RenderCommand, EveryBackendWritesMetricDepthInChannelYAndMeta) {
   for (const std::string backend : {"embree", "osmesa", "egl"}) {
     core::ScopedTempDir dir;
     const std::string out = (dir.path() / "view").string();
-    ASSERT_EQ(Run("render --mesh " + std::string(kHuman) + " --backend " + backend +
-                  " --width 320 --height 240 --out " + out),
+    ASSERT_EQ(RunQuietly("render --mesh " + std::string(kHuman) + " --backend " + backend +
+                         " --width 320 --height 240 --out " + out),
               0)
         << backend;
     const core::Image<float> depth = core::ReadExrFloatChannel(out + "/depth.exr", "Y");
@@ -50,16 +50,17 @@ TEST(RenderCommand, EveryBackendWritesMetricDepthInChannelYAndMeta) {
 TEST(RenderCommand, SensorsWriteTheirOutputsDeterministically) {
   core::ScopedTempDir dir;
   const std::string base = " --mesh " + std::string(kHuman) + " --width 160 --height 120";
-  ASSERT_EQ(
-      Run("render" + base + " --sensor kinect_v1 --seed 3 --out " + (dir.path() / "a").string()),
-      0);
-  ASSERT_EQ(Run("--threads 1 render" + base + " --sensor kinect_v1 --seed 3 --out " +
-                (dir.path() / "b").string()),
+  ASSERT_EQ(RunQuietly("render" + base + " --sensor kinect_v1 --seed 3 --out " +
+                       (dir.path() / "a").string()),
+            0);
+  ASSERT_EQ(RunQuietly("--threads 1 render" + base + " --sensor kinect_v1 --seed 3 --out " +
+                       (dir.path() / "b").string()),
             0);
   const core::Image<float> a = core::ReadExrFloatChannel(dir.path() / "a/depth.exr", "Y");
   const core::Image<float> b = core::ReadExrFloatChannel(dir.path() / "b/depth.exr", "Y");
   EXPECT_TRUE(core::SameContents<float>(a.view(), b.view()));
-  ASSERT_EQ(Run("render" + base + " --sensor stereo --out " + (dir.path() / "s").string()), 0);
+  ASSERT_EQ(RunQuietly("render" + base + " --sensor stereo --out " + (dir.path() / "s").string()),
+            0);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "s/left.png"));
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "s/true_disparity.exr"));
 }
@@ -67,17 +68,18 @@ TEST(RenderCommand, SensorsWriteTheirOutputsDeterministically) {
 TEST(RenderCommand, BadInputExitsWithStatusTwo) {
   core::ScopedTempDir dir;
   const std::string out = " --out " + (dir.path() / "x").string();
-  EXPECT_EQ(Run("render --mesh /nonexistent.obj" + out), 2);
-  EXPECT_EQ(Run("render --mesh " + std::string(kHuman) + " --backend vulkan" + out), 2);
-  EXPECT_EQ(Run("render --mesh " + std::string(kHuman) + " --sensor lidar" + out), 2);
-  EXPECT_EQ(Run("render --mesh " + std::string(kHuman)), 2);  // --out is required.
+  EXPECT_EQ(RunQuietly("render --mesh /nonexistent.obj" + out), 2);
+  EXPECT_EQ(RunQuietly("render --mesh " + std::string(kHuman) + " --backend vulkan" + out), 2);
+  EXPECT_EQ(RunQuietly("render --mesh " + std::string(kHuman) + " --sensor lidar" + out), 2);
+  EXPECT_EQ(RunQuietly("render --mesh " + std::string(kHuman)), 2);  // --out is required.
 }
 
 TEST(BenchRenderCommand, WritesTheContractFields) {
   core::ScopedTempDir dir;
   const std::string json = (dir.path() / "bench.json").string();
-  ASSERT_EQ(Run("bench render --backends embree --threads-list 1 --min-time 0.01 --json " + json),
-            0);
+  ASSERT_EQ(
+      RunQuietly("bench render --backends embree --threads-list 1 --min-time 0.01 --json " + json),
+      0);
   const core::Json results = core::ReadJsonFile(json);
   ASSERT_EQ(results["cases"].size(), 2u);  // 320x240 and 640x480.
   for (const auto& c : results["cases"]) {
@@ -88,7 +90,7 @@ TEST(BenchRenderCommand, WritesTheContractFields) {
     EXPECT_NEAR(c["coverage"].get<double>(), 1.0 / 3.0, 0.05);
   }
   EXPECT_TRUE(results.contains("machine"));
-  EXPECT_EQ(Run("bench"), 2);  // A suite is required.
+  EXPECT_EQ(RunQuietly("bench"), 2);  // A suite is required.
 }
 
 }  // namespace
