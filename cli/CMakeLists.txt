@@ -15,8 +15,11 @@ endforeach()
 if(POSEBENCH_BUILD_TESTS AND cli_tests)
   # These tests run the real binary in a subprocess: exit codes and output formats are the contract.
   add_executable(posebench_cli_tests ${cli_tests})
-  # The tests link the libraries only to prepare inputs (e.g. a small dataset) for the binary.
-  target_link_libraries(posebench_cli_tests PRIVATE posebench::core posebench::scenes GTest::gmock GTest::gtest_main)
+  # The tests link the libraries only to prepare inputs (a small dataset, a model file) for the binary.
+  target_link_libraries(posebench_cli_tests PRIVATE GTest::gmock GTest::gtest_main)
+  foreach(module IN LISTS POSEBENCH_MODULES)
+    target_link_libraries(posebench_cli_tests PRIVATE posebench::${module})
+  endforeach()
   target_compile_definitions(posebench_cli_tests PRIVATE
     POSEBENCH_CLI_PATH="$<TARGET_FILE:posebench>" POSEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(posebench_cli_tests posebench)

@@ -11,6 +11,7 @@
 #include "core/json.h"
 #include "core/strings.h"
 #include "core/temp_dir.h"
+#include "forest/model_file.h"
 #include "scenes/dataset_writer.h"
 
 namespace posebench::cli {
@@ -142,6 +143,35 @@ TEST(Cli, VerifyExitsZeroOnAnIntactDatasetAndOneNamingAChangedFile) {
   EXPECT_EQ(changed.exit_code, 1);
   EXPECT_NE(changed.output.find("corrupt: frame2.txt"), std::string::npos) << changed.output;
   EXPECT_EQ(RunPosebench("verify " + (dir / "absent").string()).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace posebench::cli
+
+namespace posebench::cli {
+namespace {
+
+TEST(Cli, ForestInfoReadsAModelAndRefusesDamagedFilesWithStatusTwo) {
+  core::ScopedTempDir dir;
+  forest::RawModel model;
+  model.leaf_size = 1;
+  forest::RawTree tree;
+  tree.children = {-1};  // A single leaf.
+  tree.thresholds = {0.0f};
+  tree.leaf_data = {0.25f};
+  model.trees = {tree, tree};
+  const std::string bytes = forest::EncodeModel(model);
+  core::WriteFileAtomically(dir / "model.pbf", bytes);
+  const Result info = RunPosebench("forest info --json " + (dir / "model.pbf").string());
+  ASSERT_EQ(info.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(info.output)["trees"].size(), 2u);
+  core::WriteFileAtomically(dir / "truncated.pbf", bytes.substr(0, bytes.size() - 5));
+  EXPECT_EQ(RunPosebench("forest info " + (dir / "truncated.pbf").string()).exit_code, 2);
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x40;
+  core::WriteFileAtomically(dir / "flipped.pbf", flipped);
+  EXPECT_EQ(RunPosebench("forest info " + (dir / "flipped.pbf").string()).exit_code, 2);
+  EXPECT_EQ(RunPosebench("forest info " + (dir / "absent.pbf").string()).exit_code, 2);
 }
 
 }  // namespace
