@@ -14,7 +14,7 @@ packages=(
   # Linear algebra, geometry, solvers.
   libeigen3-dev libceres-dev libnanoflann-dev
   # Rendering: Embree 3 ray casting, OSMesa and EGL/GL rasterisation.
-  libembree-dev libosmesa6-dev libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
+  libembree-dev libosmesa6-dev libegl-dev libgl-dev libopengl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   # Mesh and image I/O, stereo matching.
   libassimp-dev libtinygltf-dev libopenexr-dev libpng-dev libopencv-dev
   # Hashes in dataset manifests (SHA-256).
