@@ -1,7 +1,7 @@
 // The triangle mesh every module exchanges: positions in metres, optional normals and UVs, named
 // per-vertex integer attributes (vertex id, part label, instance id) and float attributes (e.g. a
 // canonical-surface embedding, 3 floats per vertex), and materials per triangle. Loading from files
-// lives in render/ (assimp); this type only holds and checks the data.
+// lives in core/mesh_io.h (assimp); this type only holds and checks the data.
 #pragma once
 
 #include <array>
