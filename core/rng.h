@@ -37,6 +37,9 @@ enum class RngStream : uint64_t {
   kForestTree = 4,
   kForestNode = 5,
   kBootstrap = 6,
+  kPixelSampler = 7,
+  kTexture = 8,
+  kEstimatorSimulator = 9,
 };
 
 class Rng {

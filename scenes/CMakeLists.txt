@@ -1,1 +1,1 @@
-posebench_add_module(NAME scenes DEPS posebench::core)
+posebench_add_module(NAME scenes DEPS posebench::core posebench::render posebench::bodymodels)
