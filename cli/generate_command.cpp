@@ -24,7 +24,8 @@ struct GenerateArgs {
   bool resume = false;
 };
 
-void AddGenerateCommand(CLI::App& app, CommandRegistry& registry, const GlobalOptions& /*globals*/) {
+void AddGenerateCommand(CLI::App& app, CommandRegistry& registry,
+                        const GlobalOptions& /*globals*/) {
   auto args = std::make_shared<GenerateArgs>();
   std::vector<std::string> kinds;
   for (const auto& kind : scenes::DatasetKinds()) kinds.push_back(kind.name);
@@ -35,9 +36,11 @@ void AddGenerateCommand(CLI::App& app, CommandRegistry& registry, const GlobalOp
   command->add_option("CONFIG", args->config, "Dataset config (YAML)")->required();
   command->add_option("--out", args->out, "Output folder (new or empty, or the one to resume)")
       ->required();
-  command->add_option("--frames", args->frames, "Frames of the whole dataset (overrides the config)")
+  command
+      ->add_option("--frames", args->frames, "Frames of the whole dataset (overrides the config)")
       ->check(CLI::PositiveNumber);
-  command->add_option("--shard", args->shard, "Write only shard I of N (frames I*F/N .. (I+1)*F/N)");
+  command->add_option("--shard", args->shard,
+                      "Write only shard I of N (frames I*F/N .. (I+1)*F/N)");
   command->add_flag("--resume", args->resume,
                     "Continue an interrupted run in --out (same config), redoing nothing done");
   registry.Add(command, [args] {
@@ -53,10 +56,10 @@ void AddGenerateCommand(CLI::App& app, CommandRegistry& registry, const GlobalOp
     std::cout << loaded.generator->kind() << ": " << summary.frames_generated
               << " frame(s) generated";
     if (summary.frames_skipped > 0) std::cout << ", " << summary.frames_skipped << " already done";
-    std::cout << " (shard " << shard.index << "/" << shard.count << ", "
-              << summary.frames_in_shard << " frames) in " << summary.elapsed_s << " s, "
-              << summary.frames_per_s << " frames/s on " << core::DefaultThreadCount()
-              << " thread(s) -> " << args->out << '\n';
+    std::cout << " (shard " << shard.index << "/" << shard.count << ", " << summary.frames_in_shard
+              << " frames) in " << summary.elapsed_s << " s, " << summary.frames_per_s
+              << " frames/s on " << core::DefaultThreadCount() << " thread(s) -> " << args->out
+              << '\n';
     return 0;
   });
 }

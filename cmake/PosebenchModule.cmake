@@ -19,6 +19,12 @@ function(posebench_add_module)
     list(REMOVE_ITEM sources ${tests} ${benchmarks} ${fuzzers} ${ARG_EXCLUDE})
   endif()
 
+  # POSEBENCH_TEST_FILTER (a regular expression on test file names, e.g. "skeleton|generators")
+  # builds only the matching tests: lets one session test its files while others' are half-written.
+  if(POSEBENCH_TEST_FILTER AND tests)
+    list(FILTER tests INCLUDE REGEX "${POSEBENCH_TEST_FILTER}")
+  endif()
+
   set(target posebench_${ARG_NAME})
   add_library(${target} STATIC ${sources})
   add_library(posebench::${ARG_NAME} ALIAS ${target})

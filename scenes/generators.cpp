@@ -2,12 +2,16 @@
 
 #include "core/error.h"
 #include "core/strings.h"
+#include "scenes/skeleton_pairs.h"
 
 namespace posebench::scenes {
 
 const std::vector<DatasetKindInfo>& DatasetKinds() {
   static const std::vector<DatasetKindInfo> kinds = {
       // Each kind adds its entry here: {"name", "summary", &CreateNameGenerator}.
+      {"skeleton_pairs",
+       "(estimated, ground-truth) 20-joint skeleton pairs over mocap sequences (pose correction)",
+       &CreateSkeletonPairsGenerator},
   };
   return kinds;
 }

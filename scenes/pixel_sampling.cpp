@@ -20,8 +20,8 @@ std::vector<PixelCoord> SampleForegroundPixels(core::ImageView<const uint8_t> ma
   const auto n = static_cast<int64_t>(foreground.size());
   if (count < n) {
     // Partial Fisher-Yates: the first `count` entries become a uniform sample without replacement.
-    core::Rng rng = core::Rng::ForItem(seed, core::RngStream::kPixelSampler,
-                                       static_cast<uint64_t>(frame));
+    core::Rng rng =
+        core::Rng::ForItem(seed, core::RngStream::kPixelSampler, static_cast<uint64_t>(frame));
     for (int64_t i = 0; i < count; ++i) {
       const int64_t j = rng.UniformInt(i, n - 1);
       std::swap(foreground[static_cast<size_t>(i)], foreground[static_cast<size_t>(j)]);
@@ -32,7 +32,8 @@ std::vector<PixelCoord> SampleForegroundPixels(core::ImageView<const uint8_t> ma
   std::vector<PixelCoord> pixels;
   pixels.reserve(foreground.size());
   for (const int64_t index : foreground) {
-    pixels.push_back({static_cast<int>(index % mask.width()), static_cast<int>(index / mask.width())});
+    pixels.push_back(
+        {static_cast<int>(index % mask.width()), static_cast<int>(index / mask.width())});
   }
   return pixels;
 }
