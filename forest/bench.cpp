@@ -15,6 +15,7 @@
 #include "core/image.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/sha256.h"
 #include "core/thread_pool.h"
 #include "forest/features.h"
 #include "forest/leaves.h"
@@ -34,6 +35,13 @@ constexpr uint64_t kBenchPixelStream = 112;
 // got, next to the wall-clock times.
 double ProcessCpuSeconds() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
+// SHA-256 of a forest's model-file encoding: runs (and code versions) that should train the same
+// forest can be compared byte for byte.
+template <typename Params>
+std::string ModelSha256(const Forest<Params>& forest) {
+  return core::Sha256Hex(EncodeModel(ToRawModel(forest)));
 }
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -288,8 +296,10 @@ core::Json DenseBenchmark(const BenchOptions& o) {
   core::SetDefaultThreadCount(1);
   TrainSummary one;
   cpu = ProcessCpuSeconds();
-  Train(feature, objective, leaf, o.dense_train_samples, options, &one);
+  const auto forest_one = Train(feature, objective, leaf, o.dense_train_samples, options, &one);
   result["posebench_train_cpu_s_1_thread"] = ProcessCpuSeconds() - cpu;
+  result["model_sha256"]["dense"] = ModelSha256(forest);
+  result["one_and_all_threads_identical"] = ModelSha256(forest_one) == ModelSha256(forest);
   core::SetDefaultThreadCount(threads);
   result["posebench_train_s_1_thread"] = one.elapsed_s;
   core::Log(core::LogLevel::kInfo,
@@ -472,7 +482,7 @@ core::Json DepthBenchmark(const BenchOptions& o) {
   const ShannonObjective parts_objective(parts, o.parts);
   const ClassHistogramLeaf parts_leaf(parts, o.parts);
   double cpu = ProcessCpuSeconds();
-  Train(feature, parts_objective, parts_leaf, n, options, &shannon);
+  const auto shannon_forest = Train(feature, parts_objective, parts_leaf, n, options, &shannon);
   const double shannon_cpu_s = ProcessCpuSeconds() - cpu;
   result["shannon_train_s"] = shannon.elapsed_s;
   result["shannon_train_cpu_s"] = shannon_cpu_s;
@@ -488,7 +498,7 @@ core::Json DepthBenchmark(const BenchOptions& o) {
   const MsigObjective msig_objective(bins, kernel);
   const ClassHistogramLeaf bin_leaf(bins, v);
   cpu = ProcessCpuSeconds();
-  Train(feature, msig_objective, bin_leaf, n, options, &msig);
+  const auto msig_forest = Train(feature, msig_objective, bin_leaf, n, options, &msig);
   const double msig_cpu_s = ProcessCpuSeconds() - cpu;
   result["msig_train_s"] = msig.elapsed_s;
   result["msig_train_cpu_s"] = msig_cpu_s;
@@ -550,6 +560,9 @@ core::Json DepthBenchmark(const BenchOptions& o) {
       {"foreground_pixels_per_frame", static_cast<double>(fg_pixels) / o.inference_frames},
       {"foreground_only_frames_per_s", o.inference_frames / fg_s}};
   result["inference_pixels_per_s"] = frame_pixels / all_s;
+  result["model_sha256"] = {{"shannon", ModelSha256(shannon_forest)},
+                            {"msig", ModelSha256(msig_forest)},
+                            {"inference", ModelSha256(forest)}};
   return result;
 }
 
@@ -569,7 +582,11 @@ core::Json RunForestBenchmark(const BenchOptions& options) {
   // Other work on the machine slows every number here; the load average says how much there was.
   const std::string load_before = LoadAverage();
   core::Json result = DenseBenchmark(options);
-  result.update(DepthBenchmark(options));
+  core::Json depth = DepthBenchmark(options);
+  core::Json hashes = result["model_sha256"];
+  hashes.update(depth["model_sha256"]);
+  result.update(depth);
+  result["model_sha256"] = hashes;
   result["load_average_before"] = load_before;
   result["load_average_after"] = LoadAverage();
   result["notes"] =
