@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <opencv2/calib3d.hpp>
@@ -67,6 +68,12 @@ class KinectV1Sensor final : public Sensor {
       throw core::Error::BadInput("sensor kinect_v1",
                                   "needs baseline_m > 0, disparity_step_px "
                                   ">= 0 and min_depth_m < max_depth_m");
+    if (o.dot_window_px < 0 || o.dot_window_px > 63 || !(o.dot_density > 0 && o.dot_density <= 1) ||
+        !(o.dot_min_valid_fraction >= 0 && o.dot_min_valid_fraction <= 1) ||
+        !(o.dot_max_spread_px >= 0))
+      throw core::Error::BadInput("sensor kinect_v1",
+                                  "needs 0 <= dot_window_px <= 63, 0 < dot_density <= 1, "
+                                  "0 <= dot_min_valid_fraction <= 1 and dot_max_spread_px >= 0");
   }
   std::string name() const override { return "kinect_v1"; }
   core::Json Parameters() const override {
@@ -78,7 +85,11 @@ class KinectV1Sensor final : public Sensor {
             {"max_incidence_deg", o_.max_incidence_deg},
             {"min_depth_m", o_.min_depth_m},
             {"max_depth_m", o_.max_depth_m},
-            {"shadow_tolerance_m", o_.shadow_tolerance_m}};
+            {"shadow_tolerance_m", o_.shadow_tolerance_m},
+            {"dot_window_px", o_.dot_window_px},
+            {"dot_density", o_.dot_density},
+            {"dot_min_valid_fraction", o_.dot_min_valid_fraction},
+            {"dot_max_spread_px", o_.dot_max_spread_px}};
   }
 
   SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t seed,
@@ -126,12 +137,21 @@ class KinectV1Sensor final : public Sensor {
             if (z <= 0.0) continue;
           }
           if (o_.axial_noise) z += KinectAxialSigma(z, theta) * n_z;
-          if (o_.disparity_step_px > 0 && z > 0) {
+          if (z > 0) depth(x, y) = static_cast<float>(z);
+        }
+      }
+    });
+    if (o_.dot_window_px > 1) ApplyDotWindow(fb, depth);
+    core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
+      for (auto y = static_cast<int>(begin); y < end; ++y) {
+        for (int x = 0; x < k.width; ++x) {
+          double z = depth(x, y);
+          if (z <= 0.0) continue;
+          if (o_.disparity_step_px > 0) {
             const double d = std::round(fb / z / o_.disparity_step_px) * o_.disparity_step_px;
             z = d > 0 ? fb / d : 0.0;
           }
-          if (z < o_.min_depth_m || z > o_.max_depth_m) continue;
-          depth(x, y) = static_cast<float>(z);
+          depth(x, y) = (z < o_.min_depth_m || z > o_.max_depth_m) ? 0.0f : static_cast<float>(z);
         }
       }
     });
@@ -163,6 +183,69 @@ class KinectV1Sensor final : public Sensor {
       }
     }
     return farthest < p_projector.z() - o_.shadow_tolerance_m;
+  }
+
+  // The structured-light matcher's window (ICL-NUIM / simkinect model, reference.md section 6):
+  // a pixel keeps its depth only if, among the dots of the projected pattern inside the
+  // dot_window_px x dot_window_px window around it (clipped at the image border), at least
+  // dot_min_valid_fraction have a measurement and their disparities spread by at most
+  // dot_max_spread_px (standard deviation). Depth edges, thin structures and patchy regions lose
+  // their depth as on the real sensor. The pattern is a fixed pseudo-random set of pixels of
+  // density dot_density (the same for every frame, as the projector's is). O(1) per pixel with
+  // summed-area tables.
+  void ApplyDotWindow(double fb, core::Image<float>& depth) const {
+    const int w = depth.width(), h = depth.height(), r = o_.dot_window_px / 2;
+    const size_t stride = static_cast<size_t>(w) + 1;
+    // Summed-area tables over the dots: count, valid count, disparity sum and sum of squares.
+    std::vector<double> dots(stride * (h + 1), 0.0), valid(dots.size(), 0.0), sum(dots.size(), 0.0),
+        sum2(dots.size(), 0.0);
+    const uint64_t threshold = o_.dot_density >= 1.0
+                                   ? std::numeric_limits<uint64_t>::max()
+                                   : static_cast<uint64_t>(o_.dot_density * 0x1p64);
+    for (int y = 0; y < h; ++y) {
+      double row_dots = 0, row_valid = 0, row_sum = 0, row_sum2 = 0;
+      for (int x = 0; x < w; ++x) {
+        const uint64_t hash = core::HashCombine(
+            0x6b696e656374ull,  // "kinect": the pattern's seed.
+            (uint64_t{static_cast<uint32_t>(y)} << 32) | static_cast<uint32_t>(x));
+        if (hash < threshold) {
+          row_dots += 1;
+          if (depth(x, y) > 0.0f) {
+            const double d = fb / depth(x, y);
+            row_valid += 1;
+            row_sum += d;
+            row_sum2 += d * d;
+          }
+        }
+        const size_t i = (y + 1) * stride + (x + 1), up = y * stride + (x + 1);
+        dots[i] = dots[up] + row_dots;
+        valid[i] = valid[up] + row_valid;
+        sum[i] = sum[up] + row_sum;
+        sum2[i] = sum2[up] + row_sum2;
+      }
+    }
+    auto box = [&](const std::vector<double>& t, int x0, int y0, int x1, int y1) {
+      return t[y1 * stride + x1] - t[y0 * stride + x1] - t[y1 * stride + x0] + t[y0 * stride + x0];
+    };
+    const double max_var = o_.dot_max_spread_px * o_.dot_max_spread_px;
+    core::Image<float> out(w, h, 1, 0.0f);
+    core::ParallelFor(0, h, 8, [&](int64_t begin, int64_t end) {
+      for (auto y = static_cast<int>(begin); y < end; ++y) {
+        const int y0 = std::max(0, y - r), y1 = std::min(h, y + r + 1);
+        for (int x = 0; x < w; ++x) {
+          if (depth(x, y) <= 0.0f) continue;
+          const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1);
+          const double n_dots = box(dots, x0, y0, x1, y1);
+          const double n_valid = box(valid, x0, y0, x1, y1);
+          if (n_dots < 1 || n_valid < o_.dot_min_valid_fraction * n_dots) continue;
+          const double mean = box(sum, x0, y0, x1, y1) / n_valid;
+          const double var = box(sum2, x0, y0, x1, y1) / n_valid - mean * mean;
+          if (var > max_var) continue;
+          out(x, y) = depth(x, y);
+        }
+      }
+    });
+    depth = std::move(out);
   }
 
   KinectV1Options o_;
@@ -359,6 +442,10 @@ std::unique_ptr<Sensor> CreateSensor(std::string_view name, const core::ConfigNo
     o.min_depth_m = c.Get("min_depth_m", o.min_depth_m);
     o.max_depth_m = c.Get("max_depth_m", o.max_depth_m);
     o.shadow_tolerance_m = c.Get("shadow_tolerance_m", o.shadow_tolerance_m);
+    o.dot_window_px = c.Get("dot_window_px", o.dot_window_px);
+    o.dot_density = c.Get("dot_density", o.dot_density);
+    o.dot_min_valid_fraction = c.Get("dot_min_valid_fraction", o.dot_min_valid_fraction);
+    o.dot_max_spread_px = c.Get("dot_max_spread_px", o.dot_max_spread_px);
     sensor = MakeKinectV1Sensor(o);
   } else if (name == "tof") {
     TofOptions o;

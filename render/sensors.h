@@ -58,6 +58,12 @@ struct KinectV1Options {
   double min_depth_m = 0.4;
   double max_depth_m = 4.5;
   double shadow_tolerance_m = 0.01;
+  // The matcher's window over the dot pattern (0 or 1 disables it): depth survives where enough
+  // of the window's dots are measured and agree; see ApplyDotWindow in sensors.cpp.
+  int dot_window_px = 9;
+  double dot_density = 0.25;
+  double dot_min_valid_fraction = 1.0 / 1.2;  // simkinect's threshold
+  double dot_max_spread_px = 0.35;            // Disparity standard deviation within the window.
 };
 
 struct TofOptions {

@@ -100,6 +100,7 @@ TEST(KinectV1Sensor, ProjectorShadowFallsOnTheSideAwayFromTheProjector) {
   auto renderer = RendererFor({wall, box});
   KinectV1Options options;
   options.lateral_noise = false;
+  options.dot_window_px = 0;  // The matcher's window would also clear the box's edges.
   const core::Camera camera = AxisCamera(200, 100, 300);
   const SensorFrame frame = MakeKinectV1Sensor(options)->Capture(*renderer, camera, 3, 0);
   // The box covers u = 99.5 +- 300 * 0.2 / 2, pixels 70..129. The projector's ray past the box's
@@ -133,6 +134,30 @@ TEST(KinectV1Sensor, GrazingSurfacesDropOut) {
     EXPECT_EQ(frame.depth_m(4, 4) > 0.0f, expect_valid) << angle_deg;
     EXPECT_GT(frame.ideal_depth_m(4, 4), 0.0f);
   }
+}
+
+TEST(KinectV1Sensor, DotWindowClearsDepthEdgesAndThinStructures) {
+  // A 3-pixel-wide pole and a 40-pixel-wide board 1 m in front of a wall at 3 m.
+  const core::Camera camera = AxisCamera(160, 120, 200);
+  // Pixel u covers x = (u - 79.5) z / 200 m at depth z = 2 m: 0.01 m per pixel.
+  const core::TriangleMesh wall = MakeRectangle(-10, -10, 10, 10, 3.0);
+  const core::TriangleMesh pole = MakeRectangle(-0.6, -0.3, -0.57, 0.3, 2.0);  // u 20..22
+  const core::TriangleMesh board = MakeRectangle(0.1, -0.3, 0.5, 0.3, 2.0);    // u 90..129
+  auto renderer = RendererFor({wall, pole, board});
+  KinectV1Options options;
+  options.lateral_noise = false;
+  options.projector_shadow = false;
+  const SensorFrame windowed = MakeKinectV1Sensor(options)->Capture(*renderer, camera, 3, 0);
+  options.dot_window_px = 0;
+  const SensorFrame plain = MakeKinectV1Sensor(options)->Capture(*renderer, camera, 3, 0);
+  const int y = 60;
+  // Without the window every pixel is measured; with it the pole vanishes, the board keeps its
+  // interior, and pixels within the window's half width of the board's edges lose their depth.
+  for (int x = 0; x < 160; ++x) EXPECT_GT(plain.depth_m(x, y), 0.0f) << x;
+  for (int x = 20; x <= 22; ++x) EXPECT_EQ(windowed.depth_m(x, y), 0.0f) << x;
+  for (int x = 96; x <= 123; ++x) EXPECT_NEAR(windowed.depth_m(x, y), 2.0f, 0.05f) << x;
+  for (int x : {89, 90, 91, 128, 129, 130}) EXPECT_EQ(windowed.depth_m(x, y), 0.0f) << x;
+  for (int x = 40; x <= 80; ++x) EXPECT_NEAR(windowed.depth_m(x, y), 3.0f, 0.1f) << x;
 }
 
 TEST(KinectV1Sensor, SameSeedSameBytesAnyThreadCount) {
