@@ -1,5 +1,6 @@
 #include "core/exr.h"
 
+#include <algorithm>
 #include <exception>
 #include <list>
 #include <set>
@@ -8,6 +9,7 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 
@@ -41,6 +43,25 @@ Imf::Compression ToImf(ExrCompression compression) {
   return Imf::ZIP_COMPRESSION;
 }
 
+// An in-memory Imf::OStream, so that EXR bytes can be hashed and bundled before writing.
+class MemoryOStream final : public Imf::OStream {
+ public:
+  MemoryOStream() : Imf::OStream("memory") {}
+  void write(const char c[], int n) override {
+    const size_t end = position_ + static_cast<size_t>(n);
+    if (end > bytes_.size()) bytes_.resize(end);
+    std::copy(c, c + n, bytes_.begin() + static_cast<std::ptrdiff_t>(position_));
+    position_ = end;
+  }
+  uint64_t tellp() override { return position_; }
+  void seekp(uint64_t pos) override { position_ = static_cast<size_t>(pos); }
+  std::string TakeBytes() && { return std::move(bytes_); }
+
+ private:
+  std::string bytes_;
+  size_t position_ = 0;
+};
+
 }  // namespace
 
 const ExrChannel* ExrImage::Find(std::string_view name) const {
@@ -50,12 +71,13 @@ const ExrChannel* ExrImage::Find(std::string_view name) const {
   return nullptr;
 }
 
-void WriteExr(const std::filesystem::path& path, int width, int height,
-              std::span<const ExrChannelView> channels, ExrCompression compression) {
+std::string EncodeExr(int width, int height, std::span<const ExrChannelView> channels,
+                      ExrCompression compression, std::string_view where) {
+  const std::string path_string(where);
   if (width <= 0 || height <= 0)
-    throw Error::Internal(StrCat(path.string(), ": EXR size must be positive"));
+    throw Error::Internal(StrCat(path_string, ": EXR size must be positive"));
   if (channels.empty())
-    throw Error::Internal(StrCat(path.string(), ": EXR needs at least one channel"));
+    throw Error::Internal(StrCat(path_string, ": EXR needs at least one channel"));
   std::set<std::string> names;
   for (const auto& channel : channels) {
     const bool is_uint = channel.type == ExrPixelType::kUint;
@@ -64,15 +86,15 @@ void WriteExr(const std::filesystem::path& path, int width, int height,
     const int c = is_uint ? channel.uints.channels() : channel.floats.channels();
     if (channel.name.empty() || !names.insert(channel.name).second) {
       throw Error::Internal(
-          StrCat(path.string(), ": EXR channel names must be unique and non-empty"));
+          StrCat(path_string, ": EXR channel names must be unique and non-empty"));
     }
     if (w != width || h != height || c != 1) {
-      throw Error::Internal(StrCat(path.string(), ": EXR channel '", channel.name, "' is ", w, "x",
-                                   h, "x", c, ", expected ", width, "x", height, "x1"));
+      throw Error::Internal(StrCat(path_string, ": EXR channel '", channel.name, "' is ", w, "x", h,
+                                   "x", c, ", expected ", width, "x", height, "x1"));
     }
   }
 
-  AtomicOutputFile file(path);
+  MemoryOStream stream;
   try {
     Imf::Header header(width, height);
     header.compression() = ToImf(compression);
@@ -105,15 +127,20 @@ void WriteExr(const std::filesystem::path& path, int width, int height,
                        sizeof(float), sizeof(float) * channel.floats.row_stride()));
       }
     }
-    Imf::OutputFile out(file.temp_path().c_str(), header);
+    Imf::OutputFile out(stream, header);
     out.setFrameBuffer(frame_buffer);
     out.writePixels(height);
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
-    throw Error::Internal(StrCat(path.string(), ": cannot write EXR: ", e.what()));
+    throw Error::Internal(StrCat(path_string, ": cannot write EXR: ", e.what()));
   }
-  file.Commit();
+  return std::move(stream).TakeBytes();
+}
+
+void WriteExr(const std::filesystem::path& path, int width, int height,
+              std::span<const ExrChannelView> channels, ExrCompression compression) {
+  WriteFileAtomically(path, EncodeExr(width, height, channels, compression, path.string()));
 }
 
 void WriteExr(const std::filesystem::path& path, const std::string& channel_name,

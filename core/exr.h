@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/image.h"
@@ -47,6 +48,11 @@ struct ExrImage {
 void WriteExr(const std::filesystem::path& path, int width, int height,
               std::span<const ExrChannelView> channels,
               ExrCompression compression = ExrCompression::kZip);
+// The bytes of the EXR file WriteExr would write (for callers that hash or bundle them before
+// writing); errors name `where`.
+std::string EncodeExr(int width, int height, std::span<const ExrChannelView> channels,
+                      ExrCompression compression = ExrCompression::kZip,
+                      std::string_view where = "EXR");
 // Writes one float32 (or half) channel.
 void WriteExr(const std::filesystem::path& path, const std::string& channel_name,
               ImageView<const float> image, ExrPixelType type = ExrPixelType::kFloat,

@@ -2,6 +2,8 @@
 
 #include "core/error.h"
 #include "core/strings.h"
+#include "scenes/human_depth.h"
+#include "scenes/human_stereo.h"
 #include "scenes/skeleton_pairs.h"
 
 namespace posebench::scenes {
@@ -9,6 +11,12 @@ namespace posebench::scenes {
 const std::vector<DatasetKindInfo>& DatasetKinds() {
   static const std::vector<DatasetKindInfo> kinds = {
       // Each kind adds its entry here: {"name", "summary", &CreateNameGenerator}.
+      {"human_depth",
+       "bodies seen by a depth sensor: depth, 31 parts, MSIG correspondences, joints",
+       &CreateHumanDepthGenerator},
+      {"human_stereo",
+       "clothed bodies seen by a stereo rig: RGB pair, SGBM and true disparity, masks",
+       &CreateHumanStereoGenerator},
       {"skeleton_pairs",
        "(estimated, ground-truth) 20-joint skeleton pairs over mocap sequences (pose correction)",
        &CreateSkeletonPairsGenerator},

@@ -1,0 +1,211 @@
+// Contact sheets of the human dataset kinds for docs/datasets.md, drawn with posebench's own code
+// from datasets generated with the quick configs. Disabled by default (it loads the MakeHuman body
+// and writes into the source tree); regenerate with
+//
+//   build/human-rel/bin/posebench_scenes_tests --gtest_also_run_disabled_tests \
+//       --gtest_filter='HumanSheets.*'
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/png.h"
+#include "core/temp_dir.h"
+#include "render/visualize.h"
+#include "scenes/generators.h"
+#include "scenes/human_dataset.h"
+
+namespace posebench::scenes {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kFrames = 8;
+constexpr int kScale = 2;  // Tiles are the frames downsampled by this factor.
+
+// Averages kScale x kScale blocks of an 8-bit RGB image.
+core::Image<uint8_t> Shrink(const core::Image<uint8_t>& rgb) {
+  core::Image<uint8_t> out(rgb.width() / kScale, rgb.height() / kScale, 3);
+  for (int y = 0; y < out.height(); ++y) {
+    for (int x = 0; x < out.width(); ++x) {
+      for (int c = 0; c < 3; ++c) {
+        int sum = 0;
+        for (int dy = 0; dy < kScale; ++dy) {
+          for (int dx = 0; dx < kScale; ++dx) sum += rgb(kScale * x + dx, kScale * y + dy, c);
+        }
+        out(x, y, c) = static_cast<uint8_t>(sum / (kScale * kScale));
+      }
+    }
+  }
+  return out;
+}
+
+Eigen::Vector3f Hsv(float h, float s, float v) {
+  const float i = std::floor(h * 6.0f);
+  const float f = h * 6.0f - i;
+  const float p = v * (1 - s), q = v * (1 - f * s), t = v * (1 - (1 - f) * s);
+  switch (static_cast<int>(i) % 6) {
+    case 0:
+      return {v, t, p};
+    case 1:
+      return {q, v, p};
+    case 2:
+      return {p, v, t};
+    case 3:
+      return {p, q, v};
+    case 4:
+      return {t, p, v};
+    default:
+      return {v, p, q};
+  }
+}
+
+core::Image<uint8_t> ColourParts(const core::Image<uint8_t>& parts) {
+  core::Image<uint8_t> rgb(parts.width(), parts.height(), 3, 0);
+  for (int y = 0; y < parts.height(); ++y) {
+    for (int x = 0; x < parts.width(); ++x) {
+      const int p = parts(x, y);
+      if (p == kBackgroundPart) continue;
+      const float hue = std::fmod(static_cast<float>(p) * 0.61803f, 1.0f);
+      const Eigen::Vector3f c = Hsv(hue, p % 2 == 0 ? 0.9f : 0.55f, p % 3 == 0 ? 0.75f : 1.0f);
+      for (int k = 0; k < 3; ++k) rgb(x, y, k) = static_cast<uint8_t>(255.0f * c[k]);
+    }
+  }
+  return rgb;
+}
+
+// Canonical xyz mapped to RGB over the rest body's extent (x +-0.9 m, y 0..1.8 m, z +-0.3 m).
+core::Image<uint8_t> ColourCorrespondences(const core::Image<float>& xyz,
+                                           const core::Image<uint8_t>& mask) {
+  core::Image<uint8_t> rgb(xyz.width(), xyz.height(), 3, 0);
+  const float lo[3] = {-0.9f, 0.0f, -0.3f}, hi[3] = {0.9f, 1.8f, 0.3f};
+  for (int y = 0; y < xyz.height(); ++y) {
+    for (int x = 0; x < xyz.width(); ++x) {
+      if (!mask(x, y)) continue;
+      for (int k = 0; k < 3; ++k) {
+        const float t = std::clamp((xyz(x, y, k) - lo[k]) / (hi[k] - lo[k]), 0.0f, 1.0f);
+        rgb(x, y, k) = static_cast<uint8_t>(40 + 215 * t);
+      }
+    }
+  }
+  return rgb;
+}
+
+// Marks joints on an RGB image: green squares when visible, red when not.
+void DrawJoints(core::Image<uint8_t>& rgb, const HumanFrame& f) {
+  for (size_t j = 0; j < f.joints_px.size(); ++j) {
+    const int u = static_cast<int>(std::lround(f.joints_px[j].x()));
+    const int v = static_cast<int>(std::lround(f.joints_px[j].y()));
+    const uint8_t colour[3] = {static_cast<uint8_t>(f.joint_visible[j] ? 0 : 255),
+                               static_cast<uint8_t>(f.joint_visible[j] ? 255 : 0), 0};
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        if (!rgb.view().Contains(u + dx, v + dy)) continue;
+        for (int c = 0; c < 3; ++c) rgb(u + dx, v + dy, c) = colour[c];
+      }
+    }
+  }
+}
+
+// Stereo mask (white) against the true silhouette: both = white, stereo only = magenta, GT only
+// = dark green.
+core::Image<uint8_t> CompareMasks(const HumanFrame& f) {
+  core::Image<uint8_t> rgb(f.mask.width(), f.mask.height(), 3, 0);
+  for (int y = 0; y < rgb.height(); ++y) {
+    for (int x = 0; x < rgb.width(); ++x) {
+      const bool s = f.mask(x, y), g = f.gt_mask(x, y);
+      const uint8_t c[3] = {static_cast<uint8_t>(s ? 255 : 0),
+                            static_cast<uint8_t>(s && g ? 255 : (g ? 110 : 0)),
+                            static_cast<uint8_t>(s ? 255 : 0)};
+      for (int k = 0; k < 3; ++k) rgb(x, y, k) = c[k];
+    }
+  }
+  return rgb;
+}
+
+core::Image<uint8_t> ColourDisparity(const core::Image<float>& disparity, double max_px) {
+  // Turbo over disparity: near (large disparity) red, like depth's colouring.
+  core::Image<float> inverse(disparity.width(), disparity.height());
+  for (size_t i = 0; i < disparity.size(); ++i)
+    inverse.data()[i] =
+        disparity.data()[i] > 0 ? static_cast<float>(max_px) / disparity.data()[i] : 0;
+  return render::ColourizeDepth(inverse, 1.0, 8.0);
+}
+
+void WriteSheet(const std::vector<std::vector<core::Image<uint8_t>>>& rows, const fs::path& out) {
+  const int tw = rows[0][0].width(), th = rows[0][0].height(), gap = 2;
+  const int cols = static_cast<int>(rows[0].size());
+  core::Image<uint8_t> sheet(cols * (tw + gap) - gap,
+                             static_cast<int>(rows.size()) * (th + gap) - gap, 3, 255);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const core::Image<uint8_t>& tile = rows[r][static_cast<size_t>(c)];
+      for (int y = 0; y < th; ++y) {
+        for (int x = 0; x < tw; ++x) {
+          for (int k = 0; k < 3; ++k)
+            sheet(c * (tw + gap) + x, static_cast<int>(r) * (th + gap) + y, k) = tile(x, y, k);
+        }
+      }
+    }
+  }
+  fs::create_directories(out.parent_path());
+  core::WritePng(out, sheet.view(), {.compression_level = 9});
+}
+
+HumanDataset Generate(const std::string& kind, const core::ScopedTempDir& dir) {
+  const fs::path config =
+      fs::path(POSEBENCH_SOURCE_DIR) / "scenes/configs" / (kind + "_quick.yaml");
+  const LoadedGenerator loaded = LoadGenerator(config, kFrames);
+  GenerateOptions options;
+  options.frames = kFrames;
+  options.progress.mode = core::ProgressMode::kSilent;
+  GenerateDataset(*loaded.generator, dir / kind, options);
+  return HumanDataset::Open(dir / kind);
+}
+
+const fs::path kOut = fs::path(POSEBENCH_SOURCE_DIR) / "docs/images/datasets";
+
+TEST(HumanSheets, DISABLED_WriteHumanDepthSheet) {
+  core::ScopedTempDir dir;
+  const HumanDataset data = Generate("human_depth", dir);
+  std::vector<std::vector<core::Image<uint8_t>>> rows;
+  for (int64_t k = 0; k < kFrames; ++k) {
+    HumanFrameBuffers all;
+    all.correspondences = true;
+    const HumanFrame f = data.Read(k, all);
+    core::Image<uint8_t> joints = render::ColourizeDepth(f.depth_m, 0.5, 8.0);
+    DrawJoints(joints, f);
+    std::vector<core::Image<uint8_t>> row;
+    row.push_back(Shrink(render::ColourizeDepth(f.depth_m, 0.5, 8.0)));
+    row.push_back(Shrink(ColourParts(f.parts)));
+    row.push_back(Shrink(ColourCorrespondences(f.correspondence, f.mask)));
+    row.push_back(Shrink(joints));
+    rows.push_back(std::move(row));
+  }
+  WriteSheet(rows, kOut / "human_depth.png");
+}
+
+TEST(HumanSheets, DISABLED_WriteHumanStereoSheet) {
+  core::ScopedTempDir dir;
+  const HumanDataset data = Generate("human_stereo", dir);
+  std::vector<std::vector<core::Image<uint8_t>>> rows;
+  for (int64_t k = 0; k < kFrames; ++k) {
+    HumanFrameBuffers all;
+    all.stereo = true;
+    const HumanFrame f = data.Read(k, all);
+    core::Image<uint8_t> left = f.left_rgb.Clone();
+    DrawJoints(left, f);
+    std::vector<core::Image<uint8_t>> row;
+    row.push_back(Shrink(left));
+    row.push_back(Shrink(f.right_rgb));
+    row.push_back(Shrink(ColourDisparity(f.disparity_px, 64.0)));
+    row.push_back(Shrink(ColourDisparity(f.gt_disparity_px, 64.0)));
+    row.push_back(Shrink(CompareMasks(f)));
+    rows.push_back(std::move(row));
+  }
+  WriteSheet(rows, kOut / "human_stereo.png");
+}
+
+}  // namespace
+}  // namespace posebench::scenes
