@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -25,10 +26,23 @@ void AddBenchForestCommand(CLI::App& app, CommandRegistry& registry,
   command->add_flag("--quick", *quick, "A small run (smoke test): 20k dense samples, 8 images");
   command->add_option("--seed", options->seed, "Seed of the generated data and forests");
   command->add_flag("!--no-opencv", options->run_opencv, "Skip the OpenCV reference");
+  auto skip = std::make_shared<std::vector<std::string>>();
+  command
+      ->add_option("--skip", *skip,
+                   "Parts to leave out (shorter runs): dense, dense-1-thread, shannon, msig, "
+                   "inference")
+      ->check(CLI::IsMember({"dense", "dense-1-thread", "shannon", "msig", "inference"}));
   command->add_option("--save-model", options->save_model,
                       "Also save the 3-tree depth-feature forest to this model file");
-  registry.Add(command, [json, options, quick] {
+  registry.Add(command, [json, options, quick, skip] {
     forest::BenchOptions o = *options;
+    for (const std::string& part : *skip) {
+      if (part == "dense") o.run_dense = false;
+      if (part == "dense-1-thread") o.run_dense_one_thread = false;
+      if (part == "shannon") o.run_shannon = false;
+      if (part == "msig") o.run_msig = false;
+      if (part == "inference") o.run_inference = false;
+    }
     if (*quick) {
       o.dense_train_samples = 15000;
       o.dense_test_samples = 5000;
@@ -38,6 +52,7 @@ void AddBenchForestCommand(CLI::App& app, CommandRegistry& registry,
     }
     core::Json results = forest::RunForestBenchmark(o);
     results["quick"] = *quick;
+    results["skipped"] = *skip;
     WriteBenchJson(*json, results);
     std::cout << results.dump(2) << '\n';
     return 0;

@@ -292,19 +292,21 @@ core::Json DenseBenchmark(const BenchOptions& o) {
   result["posebench_accuracy"] = accuracy_of(forest);
   result["posebench_nodes"] = summary.num_nodes;
   result["posebench_depth_reached"] = summary.max_depth_reached;
-  // The same training on one thread, for the per-core comparison.
-  core::SetDefaultThreadCount(1);
-  TrainSummary one;
-  cpu = ProcessCpuSeconds();
-  const auto forest_one = Train(feature, objective, leaf, o.dense_train_samples, options, &one);
-  result["posebench_train_cpu_s_1_thread"] = ProcessCpuSeconds() - cpu;
   result["model_sha256"]["dense"] = ModelSha256(forest);
-  result["one_and_all_threads_identical"] = ModelSha256(forest_one) == ModelSha256(forest);
-  core::SetDefaultThreadCount(threads);
-  result["posebench_train_s_1_thread"] = one.elapsed_s;
-  core::Log(core::LogLevel::kInfo,
-            core::StrCat("bench forest: posebench dense ", summary.elapsed_s, " s (", threads,
-                         " threads), ", one.elapsed_s, " s (1 thread)"));
+  if (o.run_dense_one_thread) {
+    // The same training on one thread, for the per-core comparison.
+    core::SetDefaultThreadCount(1);
+    TrainSummary one;
+    cpu = ProcessCpuSeconds();
+    const auto forest_one = Train(feature, objective, leaf, o.dense_train_samples, options, &one);
+    result["posebench_train_cpu_s_1_thread"] = ProcessCpuSeconds() - cpu;
+    core::SetDefaultThreadCount(threads);
+    result["posebench_train_s_1_thread"] = one.elapsed_s;
+    result["one_and_all_threads_identical"] = ModelSha256(forest_one) == ModelSha256(forest);
+    core::Log(core::LogLevel::kInfo,
+              core::StrCat("bench forest: posebench dense ", summary.elapsed_s, " s (", threads,
+                           " threads), ", one.elapsed_s, " s (1 thread)"));
+  }
 
   if (o.run_opencv) {
     const int cv_threads = cv::getNumThreads();
@@ -346,7 +348,9 @@ core::Json DenseBenchmark(const BenchOptions& o) {
     result["opencv_accuracy"] =
         static_cast<double>(correct) / static_cast<double>(o.dense_test_samples);
     result["speedup_vs_opencv"] = cv_train_s / summary.elapsed_s;
-    result["speedup_vs_opencv_1_thread"] = cv_train_s / one.elapsed_s;
+    if (o.run_dense_one_thread)
+      result["speedup_vs_opencv_1_thread"] =
+          cv_train_s / result["posebench_train_s_1_thread"].get<double>();
     core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: opencv dense ", cv_train_s, " s"));
   }
   return result;
@@ -478,35 +482,45 @@ core::Json DepthBenchmark(const BenchOptions& o) {
                              {"min_samples_split", 10},
                              {"threads", threads}};
 
-  TrainSummary shannon;
   const ShannonObjective parts_objective(parts, o.parts);
   const ClassHistogramLeaf parts_leaf(parts, o.parts);
-  double cpu = ProcessCpuSeconds();
-  const auto shannon_forest = Train(feature, parts_objective, parts_leaf, n, options, &shannon);
-  const double shannon_cpu_s = ProcessCpuSeconds() - cpu;
-  result["shannon_train_s"] = shannon.elapsed_s;
-  result["shannon_train_cpu_s"] = shannon_cpu_s;
-  result["depth_feature_evals_per_cpu_s"] =
-      static_cast<double>(shannon.feature_evaluations) / shannon_cpu_s;
-  result["shannon_depth_reached"] = shannon.max_depth_reached;
-  result["depth_feature_evaluations"] = shannon.feature_evaluations;
-  result["depth_feature_evals_per_s_per_core"] =
-      static_cast<double>(shannon.feature_evaluations) / shannon.elapsed_s / threads;
-  core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: shannon ", shannon.elapsed_s, " s"));
+  double cpu = 0.0, shannon_cpu_s = 0.0;
+  TrainSummary shannon;
+  if (o.run_shannon) {
+    cpu = ProcessCpuSeconds();
+    const auto shannon_forest = Train(feature, parts_objective, parts_leaf, n, options, &shannon);
+    shannon_cpu_s = ProcessCpuSeconds() - cpu;
+    result["model_sha256"]["shannon"] = ModelSha256(shannon_forest);
+    result["shannon_train_s"] = shannon.elapsed_s;
+    result["shannon_train_cpu_s"] = shannon_cpu_s;
+    result["depth_feature_evals_per_cpu_s"] =
+        static_cast<double>(shannon.feature_evaluations) / shannon_cpu_s;
+    result["shannon_depth_reached"] = shannon.max_depth_reached;
+    result["depth_feature_evaluations"] = shannon.feature_evaluations;
+    result["depth_feature_evals_per_s_per_core"] =
+        static_cast<double>(shannon.feature_evaluations) / shannon.elapsed_s / threads;
+    core::Log(core::LogLevel::kInfo,
+              core::StrCat("bench forest: shannon ", shannon.elapsed_s, " s"));
+  }
 
-  TrainSummary msig;
-  const MsigObjective msig_objective(bins, kernel);
-  const ClassHistogramLeaf bin_leaf(bins, v);
-  cpu = ProcessCpuSeconds();
-  const auto msig_forest = Train(feature, msig_objective, bin_leaf, n, options, &msig);
-  const double msig_cpu_s = ProcessCpuSeconds() - cpu;
-  result["msig_train_s"] = msig.elapsed_s;
-  result["msig_train_cpu_s"] = msig_cpu_s;
-  result["msig_over_shannon_cpu"] = msig_cpu_s / shannon_cpu_s;
-  result["msig_depth_reached"] = msig.max_depth_reached;
-  result["msig_over_shannon"] = msig.elapsed_s / shannon.elapsed_s;
-  core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: msig ", msig.elapsed_s, " s"));
+  if (o.run_msig) {
+    TrainSummary msig;
+    const MsigObjective msig_objective(bins, kernel);
+    const ClassHistogramLeaf bin_leaf(bins, v);
+    cpu = ProcessCpuSeconds();
+    const auto msig_forest = Train(feature, msig_objective, bin_leaf, n, options, &msig);
+    const double msig_cpu_s = ProcessCpuSeconds() - cpu;
+    result["model_sha256"]["msig"] = ModelSha256(msig_forest);
+    result["msig_train_s"] = msig.elapsed_s;
+    result["msig_train_cpu_s"] = msig_cpu_s;
+    if (o.run_shannon) {
+      result["msig_over_shannon_cpu"] = msig_cpu_s / shannon_cpu_s;
+    }
+    result["msig_depth_reached"] = msig.max_depth_reached;
+    core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: msig ", msig.elapsed_s, " s"));
+  }
 
+  if (!o.run_inference) return result;
   // Inference: inference_trees trees of depth up to 20 on parts, then whole 320 x 240 frames.
   TrainOptions inference_options = options;
   inference_options.num_trees = o.inference_trees;
@@ -560,9 +574,7 @@ core::Json DepthBenchmark(const BenchOptions& o) {
       {"foreground_pixels_per_frame", static_cast<double>(fg_pixels) / o.inference_frames},
       {"foreground_only_frames_per_s", o.inference_frames / fg_s}};
   result["inference_pixels_per_s"] = frame_pixels / all_s;
-  result["model_sha256"] = {{"shannon", ModelSha256(shannon_forest)},
-                            {"msig", ModelSha256(msig_forest)},
-                            {"inference", ModelSha256(forest)}};
+  result["model_sha256"]["inference"] = ModelSha256(forest);
   return result;
 }
 
@@ -581,12 +593,14 @@ static std::string LoadAverage() {
 core::Json RunForestBenchmark(const BenchOptions& options) {
   // Other work on the machine slows every number here; the load average says how much there was.
   const std::string load_before = LoadAverage();
-  core::Json result = DenseBenchmark(options);
-  core::Json depth = DepthBenchmark(options);
-  core::Json hashes = result["model_sha256"];
-  hashes.update(depth["model_sha256"]);
-  result.update(depth);
-  result["model_sha256"] = hashes;
+  core::Json result = options.run_dense ? DenseBenchmark(options) : core::Json::object();
+  if (options.run_shannon || options.run_msig || options.run_inference) {
+    core::Json depth = DepthBenchmark(options);
+    core::Json hashes = result.value("model_sha256", core::Json::object());
+    hashes.update(depth.value("model_sha256", core::Json::object()));
+    result.update(depth);
+    result["model_sha256"] = hashes;
+  }
   result["load_average_before"] = load_before;
   result["load_average_after"] = LoadAverage();
   result["notes"] =

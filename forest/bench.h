@@ -22,6 +22,12 @@ struct BenchOptions {
   int dense_thresholds = 128;
   int dense_min_samples_split = 10;
   bool run_opencv = true;
+  // Parts to run (all by default); smaller runs for profiling and quick comparisons.
+  bool run_dense = true;
+  bool run_dense_one_thread = true;  // The dense training again on one thread.
+  bool run_shannon = true;           // Depth-feature training with Shannon (PARTS).
+  bool run_msig = true;              // The same with MSIG.
+  bool run_inference = true;
   int depth_images = 60;  // Procedural 320 x 240 depth images for training.
   int depth_pixels_per_image = 2000;
   int depth_candidates = 100;
