@@ -68,6 +68,12 @@ SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where
         if (value.is_number()) entry.timings_s[name] = value.get<double>();
       }
     }
+    if (const auto curves = e.find("curves"); curves != e.end()) {
+      if (!curves->is_object())
+        throw core::Error::BadInput(core::StrCat(entry_where, ".curves"), "must be an object");
+      for (const auto& [name, value] : curves->items())
+        entry.curves[name] = CurveFromJson(value, core::StrCat(entry_where, ".curves.", name));
+    }
     results.entries.push_back(std::move(entry));
   }
   return results;
@@ -88,16 +94,68 @@ core::Json SuiteResultsToJson(const SuiteResults& results) {
     }
     core::Json timings = core::Json::object();
     for (const auto& [name, seconds] : entry.timings_s) timings[name] = seconds;
-    entries.push_back({{"task", entry.task},
+    core::Json json = {{"task", entry.task},
                        {"method", entry.method},
                        {"dataset", entry.dataset},
                        {"metrics", metrics},
-                       {"timings", timings}});
+                       {"timings", timings}};
+    if (!entry.curves.empty()) {
+      core::Json curves = core::Json::object();
+      for (const auto& [name, curve] : entry.curves) curves[name] = CurveToJson(curve);
+      json["curves"] = curves;
+    }
+    entries.push_back(std::move(json));
   }
   return {{"suite", results.suite},
           {"commit", results.commit},
           {"machine", results.machine},
           {"entries", entries}};
+}
+
+core::Json CurveToJson(const Curve& curve) {
+  core::Json x = core::Json::array(), y = core::Json::array();
+  for (double v : curve.x) x.push_back(NumberJson(v));
+  for (double v : curve.y) y.push_back(NumberJson(v));
+  core::Json json = {{"x_label", curve.x_label}, {"y_label", curve.y_label}, {"x", x}, {"y", y}};
+  if (!curve.x_names.empty()) json["x_names"] = curve.x_names;
+  return json;
+}
+
+Curve CurveFromJson(const core::Json& json, std::string_view where) {
+  if (!json.is_object()) throw core::Error::BadInput(where, "must be an object");
+  Curve curve;
+  curve.x_label = StringMember(json, "x_label", where);
+  curve.y_label = StringMember(json, "y_label", where);
+  const auto numbers = [&](const char* key) {
+    const core::Json& list = Member(json, key, where);
+    if (!list.is_array())
+      throw core::Error::BadInput(core::StrCat(where, ".", key), "must be a list");
+    std::vector<double> values;
+    for (const core::Json& v : list) {
+      if (v.is_null()) {
+        values.push_back(std::nan(""));
+      } else if (v.is_number()) {
+        values.push_back(v.get<double>());
+      } else {
+        throw core::Error::BadInput(core::StrCat(where, ".", key), "must hold numbers");
+      }
+    }
+    return values;
+  };
+  curve.x = numbers("x");
+  curve.y = numbers("y");
+  if (curve.x.size() != curve.y.size())
+    throw core::Error::BadInput(where, "x and y must have the same length");
+  if (const auto names = json.find("x_names"); names != json.end()) {
+    if (!names->is_array())
+      throw core::Error::BadInput(core::StrCat(where, ".x_names"), "must be a list");
+    for (const core::Json& n : *names) {
+      if (!n.is_string())
+        throw core::Error::BadInput(core::StrCat(where, ".x_names"), "must hold strings");
+      curve.x_names.push_back(n.get<std::string>());
+    }
+  }
+  return curve;
 }
 
 void WriteSuiteResults(const std::filesystem::path& path, const SuiteResults& results) {

@@ -18,12 +18,23 @@
 
 namespace posebench::benchmarks {
 
+// A curve of an entry for the leaderboard plots (worst-joint accuracy over D, accuracy per joint):
+// y[i] at x[i]; x_names, when not empty, names each x (e.g. joints). Never compared.
+struct Curve {
+  std::string x_label;
+  std::string y_label;
+  std::vector<double> x;
+  std::vector<double> y;
+  std::vector<std::string> x_names;
+};
+
 struct ResultEntry {
   std::string task;
   std::string method;
   std::string dataset;
   std::map<std::string, metrics::Estimate> metrics;
   std::map<std::string, double> timings_s;  // Wall-clock timings; never compared (machines differ).
+  std::map<std::string, Curve> curves;      // Optional "curves" member; never compared.
 };
 
 struct SuiteResults {
@@ -38,6 +49,8 @@ SuiteResults ReadSuiteResults(const std::filesystem::path& path);
 SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where);
 core::Json SuiteResultsToJson(const SuiteResults& results);
 void WriteSuiteResults(const std::filesystem::path& path, const SuiteResults& results);
+core::Json CurveToJson(const Curve& curve);
+Curve CurveFromJson(const core::Json& json, std::string_view where);
 
 // Whether larger values of a metric are better, from its name: accuracies, AP and F-measure are
 // higher-is-better; errors (msJE, names ending in "error" or "_m") lower-is-better. Unknown names

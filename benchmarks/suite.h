@@ -1,0 +1,82 @@
+// Benchmark suites (benchmarks/suites/*.yaml): dataset configs x methods x metrics, run end to end
+// by `posebench bench --suite NAME`. Datasets and models are cached by the hash of everything that
+// determines them, so a second run reuses them; predictions are scored with benchmarks/tasks.h and
+// written as results/<suite>/results.json plus leaderboards (benchmarks/leaderboard.h).
+//
+//   name: smoke
+//   bootstrap: {resamples: 200, seed: 1}
+//   datasets:                                   # name -> a dataset config, frames, overrides
+//     train: {config: ../../scenes/configs/human_depth_quick.yaml, frames: 40, set: [seed=11]}
+//     test:  {config: ../../scenes/configs/human_depth_quick.yaml, frames: 20, set: [seed=12]}
+//   runs:
+//     - {method: shotton_parts, train: train, test: test, params: {num_trees: 1},
+//        metrics: [mAP@0.10, msJE]}          # metrics: optional, default every metric of the task
+//
+// Paths in a suite are relative to the suite file. `set` entries are "dotted.key=value" overrides
+// of the dataset config (the value is parsed as YAML), e.g. "camera.width=160".
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "benchmarks/results.h"
+#include "core/json.h"
+
+namespace posebench::benchmarks {
+
+struct SuiteDataset {
+  std::string name;
+  std::filesystem::path config;  // Absolute, or relative to the working directory.
+  int64_t frames = 0;            // 0: the config's value.
+  std::vector<std::string> set;  // "dotted.key=value" overrides.
+};
+
+struct SuiteRun {
+  std::string method;
+  core::Json params = core::Json::object();  // Resolved by the method.
+  std::string train;                         // Dataset names.
+  std::string test;
+  std::vector<std::string> metrics;  // Empty: all.
+};
+
+struct Suite {
+  std::string name;
+  std::filesystem::path file;
+  int bootstrap_resamples = 1000;
+  uint64_t bootstrap_seed = 1;
+  std::vector<SuiteDataset> datasets;
+  std::vector<SuiteRun> runs;
+};
+
+// `name_or_path`: a suite file, or a name looked up as benchmarks/suites/<name>.yaml under the
+// working directory and then under the source tree posebench was built from.
+std::filesystem::path FindSuiteFile(const std::string& name_or_path);
+// Reads and validates a suite (unknown keys, unknown methods, undefined dataset names, unknown
+// metrics are bad-input Errors naming the file and key).
+Suite LoadSuite(const std::filesystem::path& path);
+
+struct RunSuiteOptions {
+  std::filesystem::path out_dir;    // results/<suite>
+  std::filesystem::path cache_dir;  // Empty: $POSEBENCH_CACHE_DIR or ~/.cache/posebench.
+  core::Json machine = core::Json::object();
+  std::string commit;
+};
+
+struct RunSuiteSummary {
+  SuiteResults results;
+  double elapsed_s = 0.0;
+  int datasets_generated = 0, datasets_reused = 0;
+  int models_trained = 0, models_reused = 0;
+};
+
+// Generates or reuses the datasets, trains or reuses the models, predicts, scores, and writes
+// results.json, leaderboard.md and leaderboard.html into options.out_dir.
+RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options);
+
+// The text of a dataset config with `set` overrides applied; errors name the suite entry.
+std::string ApplyConfigOverrides(const std::string& yaml, const std::vector<std::string>& set,
+                                 std::string_view where);
+
+}  // namespace posebench::benchmarks

@@ -1,0 +1,27 @@
+# full: paper-scale settings (Shotton 2011: 3 trees of depth 20, 2,000 pixels per image, 2,000
+# candidate features and 50 thresholds per node) for bigger machines; hours on 2 cores.
+name: full
+bootstrap: {resamples: 1000, seed: 1}
+datasets:
+  human_depth_full_train:
+    config: ../../scenes/configs/human_depth_full.yaml
+    frames: 20000
+    set: [seed=301, output.correspondences=false]
+  human_depth_full_test:
+    config: ../../scenes/configs/human_depth_full.yaml
+    frames: 2000
+    set: [seed=302, output.correspondences=false]
+runs:
+  - method: shotton_parts
+    train: human_depth_full_train
+    test: human_depth_full_test
+    params:
+      num_trees: 3
+      max_depth: 20
+      pixels_per_image: 2000
+      candidate_features: 2000
+      candidate_thresholds: 50
+      validation_fraction: 0.05
+  - method: mean_pose
+    train: human_depth_full_train
+    test: human_depth_full_test

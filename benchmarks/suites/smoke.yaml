@@ -1,0 +1,29 @@
+# smoke: the CI suite (scripts/test.sh runs it and compares with results/smoke/results.json).
+# Tiny on purpose: 1-2 minutes on 2 cores with a release build. Numbers mean little; what CI checks
+# is that they do not change unnoticed.
+name: smoke
+bootstrap: {resamples: 200, seed: 1}
+datasets:
+  human_depth_smoke_train:
+    config: ../../scenes/configs/human_depth_quick.yaml
+    frames: 48
+    set: [seed=101, camera.width=160, camera.height=120, output.correspondences=false]
+  human_depth_smoke_test:
+    config: ../../scenes/configs/human_depth_quick.yaml
+    frames: 16
+    set: [seed=102, camera.width=160, camera.height=120, output.correspondences=false]
+runs:
+  - method: shotton_parts
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test
+    params:
+      num_trees: 1
+      max_depth: 12
+      pixels_per_image: 300
+      candidate_features: 100
+      candidate_thresholds: 16
+      validation_fraction: 0.25
+      grid: {probability_thresholds: [0.05, 0.14], bandwidths_m: [0.065, 0.1], push_backs_m: [0.0, 0.039]}
+  - method: mean_pose
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test

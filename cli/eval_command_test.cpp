@@ -1,0 +1,191 @@
+// `posebench eval`, `export-gt`, `train`, `predict` on a tiny generated human_depth dataset, run
+// through the real binary: exit codes, the joint prediction format and the metric names are the
+// contract (issue 7).
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include "core/file.h"
+#include "core/json.h"
+#include "core/strings.h"
+#include "core/temp_dir.h"
+
+namespace posebench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr.
+};
+
+Result Run(const std::string& arguments) {
+  const std::string command = std::string(POSEBENCH_CLI_PATH) + " --quiet " + arguments + " 2>&1";
+  Result result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+// The capsule body at 64x48: seconds even under the sanitizers.
+constexpr std::string_view kTinyConfig = R"(kind: human_depth
+seed: 21
+frames: 6
+body: {model: capsule, kernel_points: 64, shapes: [3, 7, 12]}
+pose: {clips: [bvh_01_01], perturbations_per_pose: 0, min_mean_joint_distance_m: 0.3}
+camera: {width: 64, height: 48, distance_min_m: 2.0, distance_max_m: 3.0}
+output: {correspondences: false}
+)";
+
+fs::path GenerateTinyDataset(const fs::path& dir, const std::string& name, int seed) {
+  const fs::path config = dir / (name + ".yaml");
+  std::string text(kTinyConfig);
+  text.replace(text.find("seed: 21"), 8, core::StrCat("seed: ", seed));
+  core::WriteFileAtomically(config, text);
+  const Result r =
+      Run(core::StrCat("generate ", config.string(), " --out ", (dir / name).string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return dir / name;
+}
+
+TEST(EvalCommand, ExportedGroundTruthScoresPerfectlyAndBadFilesExitTwoNamingTheLine) {
+  core::ScopedTempDir temp("posebench-eval-test");
+  const fs::path data = GenerateTinyDataset(temp.path(), "d", 21);
+  const fs::path gt = temp.path() / "gt.jsonl";
+  ASSERT_EQ(Run(core::StrCat("export-gt --task human_joints --dataset ", data.string(), " --out ",
+                             gt.string()))
+                .exit_code,
+            0);
+  // The contract's format: one line per frame, "frame" and 20 rows of 3 numbers.
+  std::ifstream in(gt);
+  int lines = 0;
+  for (std::string line; std::getline(in, line); ++lines) {
+    const core::Json json = core::Json::parse(line);
+    EXPECT_EQ(json["frame"].get<int>(), lines);
+    ASSERT_EQ(json["joints"].size(), 20u);
+    for (const auto& row : json["joints"]) ASSERT_EQ(row.size(), 3u);
+  }
+  EXPECT_EQ(lines, 6);
+
+  const fs::path out = temp.path() / "eval.json";
+  const Result r =
+      Run(core::StrCat("eval --task human_joints --dataset ", data.string(), " --predictions ",
+                       gt.string(), " --json ", out.string(), " --bootstrap-resamples 50"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const core::Json eval = core::ReadJsonFile(out);
+  for (const char* name : {"worst_joint_acc@0.10", "joint_acc@0.10", "mAP@0.10"}) {
+    ASSERT_TRUE(eval["metrics"].contains(name)) << name;
+    EXPECT_DOUBLE_EQ(eval["metrics"][name]["value"].get<double>(), 1.0) << name;
+    EXPECT_DOUBLE_EQ(eval["metrics"][name]["ci_low"].get<double>(), 1.0) << name;
+  }
+  EXPECT_DOUBLE_EQ(eval["metrics"]["msJE"]["value"].get<double>(), 0.0);
+
+  // A prediction 0.2 m off on one joint of every frame: that joint is never within 0.1 m.
+  std::string shifted;
+  std::ifstream again(gt);
+  for (std::string line; std::getline(again, line);) {
+    core::Json json = core::Json::parse(line);
+    json["joints"][3][2] = json["joints"][3][2].get<double>() + 0.2;
+    shifted += json.dump() + "\n";
+  }
+  const fs::path shifted_file = temp.path() / "shifted.jsonl";
+  core::WriteFileAtomically(shifted_file, shifted);
+  ASSERT_EQ(Run(core::StrCat("eval --task human_joints --dataset ", data.string(),
+                             " --predictions ", shifted_file.string(), " --json ", out.string()))
+                .exit_code,
+            0);
+  const core::Json worse = core::ReadJsonFile(out);
+  EXPECT_DOUBLE_EQ(worse["metrics"]["worst_joint_acc@0.10"]["value"].get<double>(), 0.0);
+  EXPECT_NEAR(worse["metrics"]["joint_acc@0.10"]["value"].get<double>(), 19.0 / 20.0, 1e-12);
+  EXPECT_NEAR(worse["metrics"]["msJE"]["value"].get<double>(), 0.2, 1e-9);
+
+  // Bad files: one line naming the file and line, exit 2, and --json untouched.
+  const std::string before = core::ReadFileToString(out);
+  const fs::path bad = temp.path() / "bad.jsonl";
+  core::WriteFileAtomically(bad, "{\"frame\": 0, \"joints\": []}\n");
+  Result b = Run(core::StrCat("eval --task human_joints --dataset ", data.string(),
+                              " --predictions ", bad.string(), " --json ", out.string()));
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_THAT(b.output, HasSubstr(bad.string() + ":1"));
+  core::WriteFileAtomically(
+      bad, core::StrCat(shifted.substr(0, shifted.find('\n') + 1), "{\"frame\": 99, \"joints\": ",
+                        core::Json::parse(shifted.substr(0, shifted.find('\n')))["joints"].dump(),
+                        "}\n"));
+  b = Run(core::StrCat("eval --task human_joints --dataset ", data.string(), " --predictions ",
+                       bad.string(), " --json ", out.string()));
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_THAT(b.output, HasSubstr(bad.string() + ":2"));
+  EXPECT_EQ(core::ReadFileToString(out), before);
+  EXPECT_EQ(Run(core::StrCat("eval --task no_such_task --dataset ", data.string(),
+                             " --predictions ", gt.string()))
+                .exit_code,
+            2);
+}
+
+TEST(MethodsCommand, TrainAndPredictWriteScorableFilesDeterministically) {
+  core::ScopedTempDir temp("posebench-methods-test");
+  const fs::path train = GenerateTinyDataset(temp.path(), "train", 31);
+  const fs::path test = GenerateTinyDataset(temp.path(), "test", 32);
+  const fs::path params = temp.path() / "params.yaml";
+  core::WriteFileAtomically(params,
+                            "num_trees: 1\nmax_depth: 6\npixels_per_image: 100\n"
+                            "candidate_features: 20\ncandidate_thresholds: 8\n"
+                            "grid: {probability_thresholds: [0.1], bandwidths_m: [0.065], "
+                            "push_backs_m: [0.0, 0.04]}\n");
+  for (const char* method : {"shotton_parts", "mean_pose"}) {
+    SCOPED_TRACE(method);
+    std::string predictions[2];
+    for (int threads : {1, 2}) {
+      const fs::path model = temp.path() / core::StrCat(method, threads, ".model");
+      const fs::path out = temp.path() / core::StrCat(method, threads, ".jsonl");
+      const Result t = Run(core::StrCat(
+          "--threads ", threads, " train --method ", method, " --dataset ", train.string(),
+          " --out ", model.string(),
+          std::string(method) == "shotton_parts" ? " --params " + params.string() : std::string()));
+      ASSERT_EQ(t.exit_code, 0) << t.output;
+      const Result p =
+          Run(core::StrCat("--threads ", threads, " predict --method ", method, " --model ",
+                           model.string(), " --dataset ", test.string(), " --out ", out.string()));
+      ASSERT_EQ(p.exit_code, 0) << p.output;
+      predictions[threads - 1] = core::ReadFileToString(out);
+    }
+    EXPECT_EQ(predictions[0], predictions[1]);
+    const fs::path out = temp.path() / core::StrCat(method, "1.jsonl");
+    const Result e = Run(core::StrCat("eval --task human_joints --dataset ", test.string(),
+                                      " --predictions ", out.string()));
+    EXPECT_EQ(e.exit_code, 0) << e.output;
+    EXPECT_THAT(e.output, HasSubstr("mAP@0.10"));
+  }
+  // Wrong model type, unknown method, unknown parameter: exit 2.
+  EXPECT_EQ(Run(core::StrCat("predict --method shotton_parts --model ",
+                             (temp.path() / "mean_pose1.model").string(), " --dataset ",
+                             test.string(), " --out ", (temp.path() / "x.jsonl").string()))
+                .exit_code,
+            2);
+  EXPECT_EQ(Run(core::StrCat("train --method nope --dataset ", train.string(), " --out ",
+                             (temp.path() / "x.model").string()))
+                .exit_code,
+            2);
+  core::WriteFileAtomically(params, "num_tress: 1\n");
+  const Result bad =
+      Run(core::StrCat("train --method shotton_parts --dataset ", train.string(), " --out ",
+                       (temp.path() / "x.model").string(), " --params ", params.string()));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("num_tress"));
+}
+
+}  // namespace
+}  // namespace posebench::cli

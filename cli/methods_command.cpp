@@ -1,0 +1,74 @@
+// `posebench train --method M --dataset D --out MODEL [--params FILE.yaml]`,
+// `posebench predict --method M --model MODEL --dataset D --out P` and `posebench methods`: the
+// methods of methods/method.h, trained and run one at a time.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/cli.h"
+#include "core/strings.h"
+#include "methods/method.h"
+
+namespace posebench::cli {
+namespace {
+
+void AddMethodsCommands(CLI::App& app, CommandRegistry& registry,
+                        const GlobalOptions& /*globals*/) {
+  std::vector<std::string> names;
+  for (const auto& m : methods::Methods()) names.emplace_back(m->name());
+  const std::string list = core::StrJoin(names, ", ");
+
+  struct TrainArgs {
+    std::string method, dataset, out, params;
+  };
+  auto train = std::make_shared<TrainArgs>();
+  auto* train_command = app.add_subcommand(
+      "train", core::StrCat("Train a method on a dataset (methods: ", list, ")"));
+  train_command->add_option("--method", train->method, "Method name")->required();
+  train_command->add_option("--dataset", train->dataset, "Training dataset folder")->required();
+  train_command->add_option("--out", train->out, "Model file to write")->required();
+  train_command->add_option("--params", train->params, "Method parameters (YAML map)");
+  registry.Add(train_command, [train] {
+    const methods::Method& method = methods::FindMethod(train->method);
+    const core::Json params = methods::ResolveParamsFromFile(method, train->params);
+    const methods::TrainSummary summary = method.Train(train->dataset, params, train->out);
+    std::cout << method.name() << ": trained on " << summary.train_frames << " frame(s)";
+    if (summary.validation_frames > 0)
+      std::cout << " (+" << summary.validation_frames << " validation)";
+    std::cout << " in " << summary.elapsed_s << " s -> " << train->out << '\n';
+    if (!summary.details.empty()) std::cout << summary.details.dump() << '\n';
+    return 0;
+  });
+
+  struct PredictArgs {
+    std::string method, model, dataset, out;
+  };
+  auto predict = std::make_shared<PredictArgs>();
+  auto* predict_command = app.add_subcommand(
+      "predict", "Predict every frame of a dataset with a trained model into a prediction file");
+  predict_command->add_option("--method", predict->method, "Method name")->required();
+  predict_command->add_option("--model", predict->model, "Model file from `posebench train`")
+      ->required();
+  predict_command->add_option("--dataset", predict->dataset, "Dataset folder")->required();
+  predict_command->add_option("--out", predict->out, "Prediction file to write")->required();
+  registry.Add(predict_command, [predict] {
+    const methods::Method& method = methods::FindMethod(predict->method);
+    const methods::PredictSummary summary =
+        method.Predict(predict->model, predict->dataset, predict->out);
+    std::cout << method.name() << ": " << summary.frames << " frame(s) in " << summary.elapsed_s
+              << " s -> " << predict->out << '\n';
+    return 0;
+  });
+
+  auto* list_command = app.add_subcommand("methods", "List the methods and their tasks");
+  registry.Add(list_command, [] {
+    for (const auto& m : methods::Methods())
+      std::cout << m->name() << "\t" << m->task() << "\t" << m->summary() << '\n';
+    return 0;
+  });
+}
+
+POSEBENCH_REGISTER_COMMAND(72, AddMethodsCommands);
+
+}  // namespace
+}  // namespace posebench::cli

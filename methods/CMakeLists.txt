@@ -1,0 +1,2 @@
+posebench_add_module(NAME methods DEPS posebench::core posebench::forest posebench::scenes posebench::metrics
+                     posebench::bodymodels)
