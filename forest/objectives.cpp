@@ -62,6 +62,13 @@ double FastXLogX(double x, const double* table) {
 
 }  // namespace
 
+namespace internal {
+const double* XLogXIntegerTable() {
+  static_assert(kXLogXTableSize == kTableSize);
+  return XLogXTable().data();
+}
+}  // namespace internal
+
 double WeightedClassEntropy(const double* class_weights, int num_classes) {
   const double* table = XLogXTable().data();
   double n = 0.0, sum = 0.0;

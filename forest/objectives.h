@@ -4,6 +4,7 @@
 // the caller's targets, which must outlive them; sample s indexes those targets.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -25,6 +26,30 @@ enum ObjectiveTag : uint32_t {
 // n log n - sum_c c log c = n * H for class weights c summing to n (Shannon entropy in nats).
 double WeightedClassEntropy(const double* class_weights, int num_classes);
 
+namespace internal {
+// x ln x for the integers 0..kXLogXTableSize-1 (the values WeightedClassEntropy uses for integer
+// weights), so that integer class counts score bit-identically without converting to double.
+constexpr int kXLogXTableSize = 1 << 16;
+const double* XLogXIntegerTable();
+// x ln x for any integer count, equal to the table where it has the value.
+inline double XLogXOfCount(int64_t c, const double* table) {
+  if (c < kXLogXTableSize) return table[c];
+  const auto x = static_cast<double>(c);
+  return x * std::log(x);
+}
+// WeightedClassEntropy of integer counts, bit-identical to it on the same counts (zero classes
+// add exactly 0, so they need no branch).
+inline double WeightedCountEntropy(const int32_t* counts, int num_classes, const double* table) {
+  int64_t n = 0;
+  double sum = 0.0;
+  for (int c = 0; c < num_classes; ++c) {
+    n += counts[c];
+    sum += XLogXOfCount(counts[c], table);
+  }
+  return XLogXOfCount(n, table) - sum;
+}
+}  // namespace internal
+
 // Shannon entropy of class histograms (Shotton 2011 PARTS; Hough paper Eq. 2: U1 = -|A| sum P ln
 // P).
 class ShannonObjective {
@@ -42,6 +67,9 @@ class ShannonObjective {
     return WeightedClassEntropy(stats, num_classes_);
   }
   int num_classes() const { return num_classes_; }
+  // The labels when every sample weighs 1 (plain Shannon), else nullptr: the trainer then counts
+  // classes in integers, which scores exactly as the double statistics do.
+  const int32_t* UnitWeightLabels() const { return weights_.empty() ? labels_.data() : nullptr; }
 
  protected:
   std::span<const int32_t> labels_;

@@ -2,11 +2,57 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "core/strings.h"
 
 namespace posebench::forest {
 namespace internal {
+namespace {
+
+// Ascending sort of floats by an LSD radix sort on their order-preserving bit keys (4 passes of
+// 8 bits, passes where every key has the same digit skipped): the same sorted values std::sort
+// gives (only -0 / +0 may swap, and they compare equal), several times faster on the few hundred
+// responses a node's thresholds come from.
+void SortFloats(std::vector<float>& values) {
+  const size_t n = values.size();
+  if (n < 64) {
+    std::sort(values.begin(), values.end());
+    return;
+  }
+  thread_local std::vector<uint32_t> keys, scratch;
+  keys.resize(n);
+  scratch.resize(n);
+  uint32_t histogram[4][256] = {};
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t u;
+    std::memcpy(&u, &values[i], sizeof(u));
+    u = (u & 0x80000000u) != 0 ? ~u : u | 0x80000000u;
+    keys[i] = u;
+    for (int d = 0; d < 4; ++d) ++histogram[d][(u >> (8 * d)) & 0xffu];
+  }
+  uint32_t* from = keys.data();
+  uint32_t* to = scratch.data();
+  for (int d = 0; d < 4; ++d) {
+    uint32_t* h = histogram[d];
+    if (h[(from[0] >> (8 * d)) & 0xffu] == n) continue;  // One digit value: nothing moves.
+    uint32_t sum = 0;
+    for (int b = 0; b < 256; ++b) {
+      const uint32_t c = h[b];
+      h[b] = sum;
+      sum += c;
+    }
+    for (size_t i = 0; i < n; ++i) to[h[(from[i] >> (8 * d)) & 0xffu]++] = from[i];
+    std::swap(from, to);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t u = from[i];
+    u = (u & 0x80000000u) != 0 ? u & 0x7fffffffu : ~u;
+    std::memcpy(&values[i], &u, sizeof(u));
+  }
+}
+
+}  // namespace
 
 void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode mode,
                       core::Rng& rng, std::vector<float>& thresholds, std::vector<float>& pool) {
@@ -31,7 +77,7 @@ void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode
       pool.resize(m);
       for (auto& v : pool) v = responses[rng.UniformInt(n)];
     }
-    std::sort(pool.begin(), pool.end());
+    SortFloats(pool);
     pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
     if (pool.size() < 2) return;
     // Threshold v sends responses < v left; the smallest distinct value is never a threshold.

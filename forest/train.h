@@ -27,6 +27,7 @@
 #include "core/rng.h"
 #include "core/thread_pool.h"
 #include "forest/forest.h"
+#include "forest/objectives.h"
 
 namespace posebench::forest {
 
@@ -108,28 +109,111 @@ struct SplitChoice {
 // T + 1 bins give every left/right split (O(T * stat)). gains[k] is the impurity reduction per
 // sample for "left if response < thresholds[k]" (paper eqs: MSIG Eq. 5, stereo Eq. 2), or -inf
 // when one side has fewer than min_samples_leaf samples.
+// Sorted thresholds padded with +inf to 2^k - 1 entries, so that "how many thresholds are <= r"
+// is a fixed number of branch-free steps (the comparisons are data-dependent and mispredict as
+// branches). Equal to a binary search over the thresholds for every r, NaN included (0).
+class ThresholdBins {
+ public:
+  void Build(std::span<const float> thresholds) {
+    t_ = thresholds.size();
+    size_t size = 1;
+    while (size - 1 < t_) size *= 2;
+    top_ = size / 2;
+    padded_.assign(size - 1, std::numeric_limits<float>::infinity());
+    std::copy(thresholds.begin(), thresholds.end(), padded_.begin());
+  }
+  size_t Bin(float r) const {
+    const float* p = padded_.data();
+    size_t lo = 0;
+    for (size_t step = top_; step > 0; step >>= 1)
+      lo += step & (size_t{0} - static_cast<size_t>(p[lo + step - 1] <= r));
+    return lo < t_ ? lo : t_;  // r = +inf counts the padding too.
+  }
+  // Bin of four responses at once: four independent search chains keep the loads overlapped.
+  void Bin4(const float* r, size_t* out) const {
+    const float* p = padded_.data();
+    size_t a = 0, b = 0, c = 0, d = 0;
+    for (size_t step = top_; step > 0; step >>= 1) {
+      const size_t m = step - 1;
+      a += step & (size_t{0} - static_cast<size_t>(p[a + m] <= r[0]));
+      b += step & (size_t{0} - static_cast<size_t>(p[b + m] <= r[1]));
+      c += step & (size_t{0} - static_cast<size_t>(p[c + m] <= r[2]));
+      d += step & (size_t{0} - static_cast<size_t>(p[d + m] <= r[3]));
+    }
+    out[0] = a < t_ ? a : t_;
+    out[1] = b < t_ ? b : t_;
+    out[2] = c < t_ ? c : t_;
+    out[3] = d < t_ ? d : t_;
+  }
+
+ private:
+  std::vector<float> padded_;
+  size_t top_ = 0, t_ = 0;
+};
+
+// Scores every threshold of one candidate feature in one pass: each sample's statistics go into
+// the bin of thresholds <= its response (O(n log T)), then prefix sums over the T + 1 bins give
+// every left/right split (O(T * stat)). gains[k] is the impurity reduction per sample for "left if
+// response < thresholds[k]" (paper eqs: MSIG Eq. 5, stereo Eq. 2), or -inf when one side has fewer
+// than min_samples_leaf samples.
 template <typename Objective>
 void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> samples,
                         std::span<const float> responses, std::span<const float> thresholds,
                         int mode, int min_samples_leaf, std::vector<double>& bins,
                         std::vector<int64_t>& counts, std::span<double> gains) {
-  const int s = objective.stat_size();
   const size_t num_bins = thresholds.size() + 1;
+  const size_t t = thresholds.size();
+  thread_local ThresholdBins search;
+  search.Build(thresholds);
+  // Unweighted class counts (Shannon, PARTS) in integers: the same gains as the double path
+  // below, bit for bit (WeightedCountEntropy), at a fraction of the cost.
+  if constexpr (requires { objective.UnitWeightLabels(); }) {
+    if (const int32_t* labels = objective.UnitWeightLabels()) {
+      const auto c = static_cast<size_t>(objective.num_classes());
+      thread_local std::vector<int32_t> hist;
+      thread_local std::vector<int32_t> right;
+      hist.assign(num_bins * c, 0);
+      right.resize(c);
+      int32_t* h = hist.data();
+      size_t i = 0;
+      for (; i + 4 <= samples.size(); i += 4) {
+        size_t bin[4];
+        search.Bin4(responses.data() + i, bin);
+        for (size_t q = 0; q < 4; ++q)
+          ++h[bin[q] * c + static_cast<size_t>(labels[samples[i + q]])];
+      }
+      for (; i < samples.size(); ++i)
+        ++h[search.Bin(responses[i]) * c + static_cast<size_t>(labels[samples[i]])];
+      for (size_t b = 1; b < num_bins; ++b)
+        for (size_t k = 0; k < c; ++k) h[b * c + k] += h[(b - 1) * c + k];
+      const double* table = XLogXIntegerTable();
+      const int32_t* total = h + t * c;
+      const auto n = static_cast<int64_t>(samples.size());
+      const double parent = WeightedCountEntropy(total, static_cast<int>(c), table);
+      int64_t n_left = 0;
+      for (size_t k = 0; k < t; ++k) {
+        const int32_t* left = h + k * c;
+        n_left = 0;
+        for (size_t j = 0; j < c; ++j) {
+          n_left += left[j];
+          right[j] = total[j] - left[j];
+        }
+        if (n_left < min_samples_leaf || n - n_left < min_samples_leaf) {
+          gains[k] = -std::numeric_limits<double>::infinity();
+          continue;
+        }
+        gains[k] = (parent - WeightedCountEntropy(left, static_cast<int>(c), table) -
+                    WeightedCountEntropy(right.data(), static_cast<int>(c), table)) /
+                   static_cast<double>(n);
+      }
+      return;
+    }
+  }
+  const int s = objective.stat_size();
   bins.assign(num_bins * static_cast<size_t>(s), 0.0);
   counts.assign(num_bins, 0);
-  const float* thr = thresholds.data();
-  const size_t t = thresholds.size();
   for (size_t i = 0; i < samples.size(); ++i) {
-    const float r = responses[i];
-    // Number of thresholds <= r: the bin whose samples go right of every threshold up to it.
-    // Branch-free binary search (the comparisons are data-dependent and mispredict otherwise).
-    size_t lo = 0, len = t;
-    while (len > 0) {
-      const size_t half = len / 2;
-      const bool right_of = thr[lo + half] <= r;
-      lo = right_of ? lo + half + 1 : lo;
-      len = right_of ? len - half - 1 : half;
-    }
+    const size_t lo = search.Bin(responses[i]);
     objective.Add(samples[i], bins.data() + lo * static_cast<size_t>(s));
     ++counts[lo];
   }
