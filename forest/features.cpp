@@ -38,6 +38,38 @@ DepthComparisonFeature::DepthComparisonFeature(const DepthImageSamples& samples,
     inv_depth_[i] =
         1.0f / (d > 0.0f && d < options.background_depth_m ? d : options.background_depth_m);
   }
+  records_.resize(samples.pixels.size());
+  for (size_t i = 0; i < samples.pixels.size(); ++i) {
+    const PixelSample& px = samples.pixels[i];
+    records_[i] = {static_cast<float>(px.x), static_cast<float>(px.y), inv_depth_[i], px.image};
+  }
+  for (const core::ImageView<const float>& image : samples.depth_m)
+    images_.push_back({image.data(), image.width(), image.height(), image.row_stride()});
+}
+
+void DepthComparisonFeature::Responses(const Params& p, std::span<const uint32_t> samples,
+                                       float* out) const {
+  const float background = options_.background_depth_m;
+  // The same float operations as Probe, so the responses are bit-identical to Response. (A
+  // branch-free variant that always loads was measured slower: most probes leave the image or
+  // land on background, and those branches predict well.)
+  auto probe = [background](const ImageRecord& image, float px, float py, float dx, float dy) {
+    const float fx = std::clamp(px + dx, -1.0f, 65536.0f);
+    const float fy = std::clamp(py + dy, -1.0f, 65536.0f);
+    const int x = static_cast<int>(fx + 0.5f);
+    const int y = static_cast<int>(fy + 0.5f);
+    if (fx < -0.5f || fy < -0.5f || x >= image.width || y >= image.height) return background;
+    const float d = image.data[y * image.row_stride + x];
+    return d > 0.0f && d < background ? d : background;
+  };
+  const SampleRecord* records = records_.data();
+  const ImageRecord* images = images_.data();
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const SampleRecord& r = records[samples[i]];
+    const ImageRecord& image = images[r.image];
+    out[i] = probe(image, r.x, r.y, p.u_x * r.inv_d, p.u_y * r.inv_d) -
+             probe(image, r.x, r.y, p.v_x * r.inv_d, p.v_y * r.inv_d);
+  }
 }
 
 DepthComparisonFeature::Params DepthComparisonFeature::Draw(core::Rng& rng) const {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -89,6 +90,9 @@ class DepthComparisonFeature {
     return std::isfinite(p.u_x) && std::isfinite(p.u_y) && std::isfinite(p.v_x) &&
            std::isfinite(p.v_y);
   }
+  // out[i] = Response(p, samples[i]), bit for bit, from per-sample records laid out for one pass
+  // (the trainer's hot loop).
+  void Responses(const Params& p, std::span<const uint32_t> samples, float* out) const;
 
  private:
   float Probe(const core::ImageView<const float>& image, const PixelSample& px, float dx,
@@ -104,9 +108,22 @@ class DepthComparisonFeature {
     return d > 0.0f && d < options_.background_depth_m ? d : options_.background_depth_m;
   }
 
+  // Per sample: its pixel as floats, 1 / d(x) and its image, contiguous for Responses.
+  struct SampleRecord {
+    float x, y, inv_d;
+    uint32_t image;
+  };
+  struct ImageRecord {
+    const float* data;
+    int width, height;
+    std::ptrdiff_t row_stride;
+  };
+
   const DepthImageSamples* samples_;
   Options options_;
   std::vector<float> inv_depth_;  // 1 / d(x) per sample (background: 1 / background_depth_m).
+  std::vector<SampleRecord> records_;
+  std::vector<ImageRecord> images_;
 };
 
 // Per-channel integral images (summed-area tables, doubles) of multi-channel float images.

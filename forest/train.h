@@ -368,8 +368,11 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
           const std::span<const uint32_t> node_samples(samples.data() + o.begin,
                                                        static_cast<size_t>(o.end - o.begin));
           responses.resize(node_samples.size());
-          for (size_t i = 0; i < node_samples.size(); ++i)
-            responses[i] = feature.Response(r.params, node_samples[i]);
+          if constexpr (requires { feature.Responses(r.params, node_samples, responses.data()); })
+            feature.Responses(r.params, node_samples, responses.data());
+          else
+            for (size_t i = 0; i < node_samples.size(); ++i)
+              responses[i] = feature.Response(r.params, node_samples[i]);
           internal::ChooseThresholds(responses, options.candidate_thresholds,
                                      options.threshold_mode, rng, thresholds, pool);
           if (thresholds.empty()) continue;
