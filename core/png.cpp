@@ -56,7 +56,7 @@ int ColorTypeFor(int channels) {
 
 // Returns false and fills state->message on failure. rows[y] points at row y of the image.
 bool EncodeRows(png_bytep const* rows, int width, int height, int channels, int bit_depth,
-                int compression_level, std::string* out, PngErrorState* state) {
+                int compression_level, bool row_filters, std::string* out, PngErrorState* state) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, state, OnPngError, OnPngWarning);
   if (png == nullptr) return false;
   png_infop info = png_create_info_struct(png);
@@ -71,6 +71,7 @@ bool EncodeRows(png_bytep const* rows, int width, int height, int channels, int 
   }
   png_set_write_fn(png, &writer, WriteToMemory, FlushMemory);
   png_set_compression_level(png, compression_level);
+  if (!row_filters) png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
                bit_depth, ColorTypeFor(channels), PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
@@ -102,7 +103,8 @@ std::string Encode(ImageView<const T> image, const PngWriteOptions& options) {
                 1024);
   PngErrorState state;
   if (!EncodeRows(rows.data(), image.width(), image.height(), image.channels(),
-                  static_cast<int>(8 * sizeof(T)), options.compression_level, &bytes, &state)) {
+                  static_cast<int>(8 * sizeof(T)), options.compression_level, options.row_filters,
+                  &bytes, &state)) {
     throw Error::Internal(StrCat("cannot encode PNG: ", state.message));
   }
   return bytes;

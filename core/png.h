@@ -13,6 +13,9 @@ namespace posebench::core {
 struct PngWriteOptions {
   // zlib level 0 (none) .. 9 (smallest). Datasets favour speed; 3 is close to 6 in size here.
   int compression_level = 3;
+  // Adaptive per-row filters (libpng's default). Off writes every row unfiltered: several times
+  // faster for masks and label images, whose runs of equal values compress well without them.
+  bool row_filters = true;
 };
 
 void WritePng(const std::filesystem::path& path, ImageView<const uint8_t> image,
