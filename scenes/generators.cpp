@@ -4,6 +4,7 @@
 #include "core/strings.h"
 #include "scenes/human_depth.h"
 #include "scenes/human_stereo.h"
+#include "scenes/object_rgbd.h"
 #include "scenes/skeleton_pairs.h"
 
 namespace posebench::scenes {
@@ -17,6 +18,8 @@ const std::vector<DatasetKindInfo>& DatasetKinds() {
       {"human_stereo",
        "clothed bodies seen by a stereo rig: RGB pair, SGBM and true disparity, masks",
        &CreateHumanStereoGenerator},
+      {"object_rgbd", "tabletop RGB-D scenes of zoo objects in the BOP layout (Hough-forest paper)",
+       &CreateObjectRgbdGenerator},
       {"skeleton_pairs",
        "(estimated, ground-truth) 20-joint skeleton pairs over mocap sequences (pose correction)",
        &CreateSkeletonPairsGenerator},

@@ -1,0 +1,761 @@
+#include "scenes/object_rgbd.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <numbers>
+
+#include "core/error.h"
+#include "core/json.h"
+#include "core/png.h"
+#include "core/rng.h"
+#include "core/thread_pool.h"
+#include "render/renderer.h"
+#include "render/sensors.h"
+#include "render/shapes.h"
+#include "scenes/object_zoo.h"
+
+namespace posebench::scenes {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+using OrderedJson = nlohmann::ordered_json;
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+constexpr int kPlacementAttempts = 100;
+constexpr int kCameraAttempts = 32;
+constexpr double kCameraClearance_m = 0.05;  // Of every bounding sphere in front of the camera.
+
+struct Options {
+  std::vector<std::string> object_names;  // obj_id = 1 + index.
+  int objects_min = 3;
+  int objects_max = 8;
+  bool repeats = true;
+  double lying_probability = 0.2;
+  double colour_jitter = 0.15;
+  int distractors_min = 0;
+  int distractors_max = 3;
+  double distractor_size_min_m = 0.03;
+  double distractor_size_max_m = 0.12;
+  double table_size_m = 2.0;
+  double placement_radius_m = 0.35;
+  double min_gap_m = 0.005;
+  int texture_px = 256;
+  double texture_period_m = 0.3;
+  int width = 640;
+  int height = 480;
+  double horizontal_fov_deg = 58.0;
+  int views_per_scene = 4;
+  double distance_min_m = 0.5;
+  double distance_max_m = 1.5;
+  double elevation_min_deg = 30.0;
+  double elevation_max_deg = 80.0;
+  double target_jitter_m = 0.05;
+  double ambient_min = 0.2;
+  double ambient_max = 0.5;
+  double light_elevation_min_deg = 30.0;
+  std::string sensor_model = "kinect_v1";
+  std::string split = "train";
+  double depth_scale_mm = 0.1;
+  int png_compression = 1;
+  std::string backend = "embree";
+};
+
+Options ReadOptions(GeneratorConfig& c) {
+  Options o;
+  const std::vector<std::string> all = ZooObjectNames();
+  o.object_names = c.Get<std::vector<std::string>>("objects.names", all);
+  if (o.object_names.empty())
+    throw core::Error::BadInput(c.Where("objects.names"), "must name at least one object");
+  for (size_t i = 0; i < o.object_names.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (o.object_names[i] == o.object_names[j]) {
+        throw core::Error::BadInput(c.Where("objects.names"),
+                                    core::StrCat("'", o.object_names[i], "' is listed twice"));
+      }
+    }
+  }
+  o.objects_min = c.GetInRange("objects.count_min", o.objects_min, 1, 16);
+  o.objects_max = c.GetInRange("objects.count_max", o.objects_max, o.objects_min, 16);
+  o.repeats = c.Get("objects.repeats", o.repeats);
+  if (!o.repeats && o.objects_max > static_cast<int>(o.object_names.size())) {
+    throw core::Error::BadInput(
+        c.Where("objects.count_max"),
+        core::StrCat("is ", o.objects_max, " but objects.repeats is false and only ",
+                     o.object_names.size(), " objects are named"));
+  }
+  o.lying_probability = c.GetInRange("objects.lying_probability", o.lying_probability, 0.0, 1.0);
+  o.colour_jitter = c.GetInRange("objects.colour_jitter", o.colour_jitter, 0.0, 0.5);
+  o.distractors_min = c.GetInRange("distractors.count_min", o.distractors_min, 0, 16);
+  o.distractors_max =
+      c.GetInRange("distractors.count_max", o.distractors_max, o.distractors_min, 16);
+  o.distractor_size_min_m =
+      c.GetInRange("distractors.size_min_m", o.distractor_size_min_m, 0.01, 0.3);
+  o.distractor_size_max_m =
+      c.GetInRange("distractors.size_max_m", o.distractor_size_max_m, o.distractor_size_min_m, 0.3);
+  o.table_size_m = c.GetInRange("table.size_m", o.table_size_m, 0.3, 20.0);
+  o.placement_radius_m =
+      c.GetInRange("table.placement_radius_m", o.placement_radius_m, 0.05, 0.5 * o.table_size_m);
+  o.min_gap_m = c.GetInRange("table.min_gap_m", o.min_gap_m, 0.0, 0.1);
+  o.texture_px = c.GetInRange("table.texture_px", o.texture_px, 16, 2048);
+  o.texture_period_m = c.GetInRange("table.texture_period_m", o.texture_period_m, 0.01, 10.0);
+  o.width = c.GetInRange("camera.width", o.width, 16, 8192);
+  o.height = c.GetInRange("camera.height", o.height, 16, 8192);
+  o.horizontal_fov_deg =
+      c.GetInRange("camera.horizontal_fov_deg", o.horizontal_fov_deg, 10.0, 150.0);
+  o.views_per_scene = c.GetInRange("camera.views_per_scene", o.views_per_scene, 1, 1000);
+  o.distance_min_m = c.GetInRange("camera.distance_min_m", o.distance_min_m, 0.2, 10.0);
+  o.distance_max_m =
+      c.GetInRange("camera.distance_max_m", o.distance_max_m, o.distance_min_m, 10.0);
+  o.elevation_min_deg = c.GetInRange("camera.elevation_min_deg", o.elevation_min_deg, 5.0, 85.0);
+  o.elevation_max_deg =
+      c.GetInRange("camera.elevation_max_deg", o.elevation_max_deg, o.elevation_min_deg, 85.0);
+  o.target_jitter_m = c.GetInRange("camera.target_jitter_m", o.target_jitter_m, 0.0, 1.0);
+  o.ambient_min = c.GetInRange("lighting.ambient_min", o.ambient_min, 0.0, 1.0);
+  o.ambient_max = c.GetInRange("lighting.ambient_max", o.ambient_max, o.ambient_min, 1.0);
+  o.light_elevation_min_deg =
+      c.GetInRange("lighting.elevation_min_deg", o.light_elevation_min_deg, 0.0, 90.0);
+  o.sensor_model = c.GetChoice("sensor.model", o.sensor_model, {"ideal", "kinect_v1", "tof"});
+  o.split = c.Get<std::string>("output.split", o.split);
+  const bool split_ok =
+      !o.split.empty() && std::all_of(o.split.begin(), o.split.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
+      });
+  if (!split_ok) {
+    throw core::Error::BadInput(c.Where("output.split"),
+                                "must be a folder name of letters, digits, '_' or '-'");
+  }
+  o.depth_scale_mm = c.GetInRange("output.depth_scale_mm", o.depth_scale_mm, 0.001, 10.0);
+  o.png_compression = c.GetInRange("output.png_compression_level", o.png_compression, 0, 9);
+  o.backend = c.GetChoice("render.backend", o.backend, render::KnownBackends());
+  return o;
+}
+
+// An object placed in a scene: annotated (obj_id >= 1) or a distractor (obj_id 0).
+struct Instance {
+  std::shared_ptr<const ZooObject> object;
+  int obj_id = 0;
+  Eigen::Isometry3d T_world_from_model = Eigen::Isometry3d::Identity();
+  Vector3f colour_scale = Vector3f::Ones();
+  double bounding_radius_m = 0.0;  // Of the vertices about the model origin.
+};
+
+struct View {
+  core::Camera camera;
+  render::Light light;
+};
+
+struct SceneLayout {
+  std::vector<Instance> instances;  // Annotated objects first (in gt_id order), then distractors.
+  std::vector<View> views;
+  Vector3f background_rgb = Vector3f::Zero();
+};
+
+double BoundingRadius(const core::TriangleMesh& mesh) {
+  double r = 0.0;
+  for (const auto& p : mesh.positions) r = std::max(r, static_cast<double>(p.norm()));
+  return r;
+}
+
+// Periodic value noise in [0, 1] on a lattice of `cells` x `cells` (wraps at u, v = 1).
+class PeriodicNoise {
+ public:
+  PeriodicNoise(core::Rng& rng, int cells) : cells_(cells), values_(cells * cells) {
+    for (auto& v : values_) v = rng.Uniform();
+  }
+  double operator()(double u, double v) const {
+    const double x = u * cells_, y = v * cells_;
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    const double ax = Smooth(x - x0), ay = Smooth(y - y0);
+    auto at = [&](int i, int j) {
+      return values_[static_cast<size_t>(((j % cells_) + cells_) % cells_ * cells_ +
+                                         ((i % cells_) + cells_) % cells_)];
+    };
+    const double top = (1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0);
+    const double bottom = (1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1);
+    return (1 - ay) * top + ay * bottom;
+  }
+
+ private:
+  static double Smooth(double t) { return t * t * (3 - 2 * t); }
+  int cells_;
+  std::vector<double> values_;
+};
+
+// A tileable table texture (wood grain, checker, cloth or stone), RGB 8-bit, from kTexture.
+std::shared_ptr<const core::Image<uint8_t>> MakeTableTexture(uint64_t seed, int64_t frame,
+                                                             int size_px) {
+  core::Rng rng = core::Rng::ForItem(seed, core::RngStream::kTexture, static_cast<uint64_t>(frame));
+  auto colour = [&] {
+    return Vector3d(rng.Uniform(0.15, 0.95), rng.Uniform(0.15, 0.95), rng.Uniform(0.15, 0.95));
+  };
+  const Vector3d a = colour(), b = colour();
+  const auto pattern = rng.UniformInt(4);
+  const PeriodicNoise coarse(rng, 4), medium(rng, 8), fine(rng, 32);
+  const int checks = 2 * static_cast<int>(rng.UniformInt(1, 4));
+  auto image = std::make_shared<core::Image<uint8_t>>(size_px, size_px, 3);
+  for (int y = 0; y < size_px; ++y) {
+    for (int x = 0; x < size_px; ++x) {
+      const double u = (x + 0.5) / size_px, v = (y + 0.5) / size_px;
+      double t = 0.0;
+      switch (pattern) {
+        case 0:  // Wood: rings along u bent by noise.
+          t = 0.5 + 0.5 * std::sin(2 * kPi * (6 * v + 1.5 * coarse(u, v) + 0.3 * medium(u, v)));
+          t = 0.7 * t + 0.3 * fine(u, v);
+          break;
+        case 1:  // Checker with a little noise.
+          t = ((static_cast<int>(u * checks) + static_cast<int>(v * checks)) % 2 == 0) ? 0.15
+                                                                                       : 0.85;
+          t = 0.85 * t + 0.15 * fine(u, v);
+          break;
+        case 2:  // Cloth: a fine weave.
+          t = 0.5 + 0.25 * std::sin(2 * kPi * 32 * u) * std::sin(2 * kPi * 32 * v) +
+              0.25 * (medium(u, v) - 0.5);
+          break;
+        default:  // Stone: fractal noise.
+          t = 0.5 * coarse(u, v) + 0.3 * medium(u, v) + 0.2 * fine(u, v);
+          break;
+      }
+      t = std::clamp(t, 0.0, 1.0);
+      const Vector3d c = (1 - t) * a + t * b;
+      for (int k = 0; k < 3; ++k)
+        (*image)(x, y, k) = static_cast<uint8_t>(std::lround(255.0 * std::clamp(c[k], 0.0, 1.0)));
+    }
+  }
+  return image;
+}
+
+// The table: a textured square at z = 0 facing +z.
+core::TriangleMesh MakeTable(double size_m, double period_m,
+                             std::shared_ptr<const core::Image<uint8_t>> texture) {
+  core::TriangleMesh mesh;
+  const auto h = static_cast<float>(0.5 * size_m);
+  const auto tiles = static_cast<float>(size_m / period_m);
+  mesh.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+  mesh.normals.assign(4, Vector3f::UnitZ());
+  mesh.uvs = {{0, 0}, {tiles, 0}, {tiles, tiles}, {0, tiles}};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  core::Material material;
+  material.name = "table";
+  material.diffuse_rgb = Vector3f::Ones();
+  material.diffuse_texture = std::move(texture);
+  mesh.materials.push_back(std::move(material));
+  return mesh;
+}
+
+// Silhouette of a mesh seen by `intrinsics`: the pixels whose centre lies inside a projected
+// triangle (so exactly the pixels whose centre ray hits the mesh, as the renderer samples them).
+// Every vertex must be in front of the camera. Also returns the bounding box of the silhouette
+// beyond the image border (BOP's bbox_obj includes the truncated part), searched within the image
+// enlarged by its size on each side.
+struct Silhouette {
+  core::Image<uint8_t> mask;  // 255 inside.
+  int64_t px_count = 0;
+  std::array<int, 4> bbox = {-1, -1, -1, -1};  // x, y, w, h as bop_toolkit (w = x_max - x_min).
+};
+
+Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
+                     const std::vector<core::TriangleMesh::Triangle>& triangles,
+                     const core::PinholeIntrinsics& k) {
+  Silhouette s;
+  s.mask = core::Image<uint8_t>(k.width, k.height, 1, 0);
+  std::vector<Vector2d> uv(p_camera.size());
+  for (size_t i = 0; i < p_camera.size(); ++i) uv[i] = k.Project(p_camera[i]);
+  const int x_lo = -k.width, x_hi = 2 * k.width - 1, y_lo = -k.height, y_hi = 2 * k.height - 1;
+  int bx0 = x_hi + 1, by0 = y_hi + 1, bx1 = x_lo - 1, by1 = y_lo - 1;
+  for (const auto& tri : triangles) {
+    const Vector2d& a = uv[tri[0]];
+    const Vector2d& b = uv[tri[1]];
+    const Vector2d& c = uv[tri[2]];
+    if (p_camera[tri[0]].z() <= 0 || p_camera[tri[1]].z() <= 0 || p_camera[tri[2]].z() <= 0)
+      continue;  // Only if no camera of kCameraAttempts cleared every object.
+    const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    if (area == 0.0 || !std::isfinite(area)) continue;
+    const double sign = area > 0 ? 1.0 : -1.0;
+    const int x0 = std::max(x_lo, static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()}))));
+    const int x1 = std::min(x_hi, static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}))));
+    const int y0 = std::max(y_lo, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
+    const int y1 = std::min(y_hi, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const Vector2d p(x, y);
+        auto edge = [&](const Vector2d& e0, const Vector2d& e1) {
+          return sign * ((e1 - e0).x() * (p - e0).y() - (e1 - e0).y() * (p - e0).x());
+        };
+        if (edge(a, b) < 0 || edge(b, c) < 0 || edge(c, a) < 0) continue;
+        bx0 = std::min(bx0, x), bx1 = std::max(bx1, x), by0 = std::min(by0, y),
+        by1 = std::max(by1, y);
+        if (x >= 0 && x < k.width && y >= 0 && y < k.height) s.mask(x, y) = 255;
+      }
+    }
+  }
+  for (const uint8_t v : s.mask.pixels()) s.px_count += v != 0;
+  if (bx1 >= bx0) s.bbox = {bx0, by0, bx1 - bx0, by1 - by0};
+  return s;
+}
+
+std::array<int, 4> MaskBbox(const core::Image<uint8_t>& mask) {
+  int x0 = mask.width(), y0 = mask.height(), x1 = -1, y1 = -1;
+  for (int y = 0; y < mask.height(); ++y) {
+    for (int x = 0; x < mask.width(); ++x) {
+      if (mask(x, y) == 0) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  if (x1 < 0) return {-1, -1, -1, -1};
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+OrderedJson RowMajor(const Eigen::Matrix3d& r) {
+  OrderedJson a = OrderedJson::array();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a.push_back(r(i, j));
+  return a;
+}
+OrderedJson Vector(const Vector3d& v) {
+  return OrderedJson::array({v.x(), v.y(), v.z()});
+}
+
+// bop_toolkit's layout: one line per image id (in increasing order), its list items one per line.
+std::string FormatPerImageJson(const std::vector<std::pair<int, OrderedJson>>& entries) {
+  std::string out = "{\n";
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const auto& [id, value] = entries[i];
+    out += core::StrCat("  \"", id, "\": ");
+    if (value.is_array()) {
+      out += "[\n";
+      for (size_t j = 0; j < value.size(); ++j)
+        out += core::StrCat("    ", value[j].dump(), j + 1 < value.size() ? ",\n" : "\n");
+      out += "  ]";
+    } else {
+      out += value.dump();
+    }
+    out += i + 1 < entries.size() ? ",\n" : "\n";
+  }
+  out += "}\n";
+  return out;
+}
+
+// Binary little-endian PLY in millimetres with normals and vertex colours, as BOP's models
+// (bop_toolkit's load_ply reads x y z nx ny nz red green blue and "vertex_indices" faces).
+std::string EncodeModelPly(const ZooObject& object) {
+  const core::TriangleMesh& mesh = object.mesh;
+  std::vector<Vector3f> colour(mesh.num_vertices(), Vector3f::Constant(0.8f));
+  std::vector<bool> coloured(mesh.num_vertices(), false);
+  std::vector<Vector3f> material_rgb;
+  for (const auto& m : mesh.materials) {
+    Vector3f rgb = m.diffuse_rgb;
+    if (m.diffuse_texture != nullptr && !m.diffuse_texture->empty()) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      const auto& t = *m.diffuse_texture;
+      for (int y = 0; y < t.height(); ++y)
+        for (int x = 0; x < t.width(); ++x)
+          for (int c = 0; c < 3; ++c) mean[c] += t(x, y, t.channels() >= 3 ? c : 0);
+      rgb = rgb.cwiseProduct((mean / (255.0 * t.width() * t.height())).cast<float>());
+    }
+    material_rgb.push_back(rgb);
+  }
+  for (size_t t = 0; t < mesh.num_triangles(); ++t) {
+    const size_t m = mesh.triangle_materials.empty() ? 0 : mesh.triangle_materials[t];
+    if (m >= material_rgb.size()) continue;
+    for (const uint32_t v : mesh.triangles[t]) {
+      if (!coloured[v]) colour[v] = material_rgb[m], coloured[v] = true;
+    }
+  }
+  const bool normals = mesh.normals.size() == mesh.num_vertices();
+  std::string out =
+      core::StrCat("ply\nformat binary_little_endian 1.0\ncomment posebench object_rgbd model ",
+                   object.name, ", millimetres\nelement vertex ", mesh.num_vertices(),
+                   "\nproperty float x\nproperty float y\nproperty float z\n",
+                   normals ? "property float nx\nproperty float ny\nproperty float nz\n" : "",
+                   "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face ",
+                   mesh.num_triangles(), "\nproperty list uchar int vertex_indices\nend_header\n");
+  auto put = [&out](const auto& value) {
+    char bytes[sizeof(value)];
+    std::memcpy(bytes, &value, sizeof(value));
+    out.append(bytes, sizeof(value));
+  };
+  for (size_t i = 0; i < mesh.num_vertices(); ++i) {
+    for (int c = 0; c < 3; ++c) put(static_cast<float>(mesh.positions[i][c] * 1000.0));
+    if (normals)
+      for (int c = 0; c < 3; ++c) put(mesh.normals[i][c]);
+    for (int c = 0; c < 3; ++c)
+      put(static_cast<uint8_t>(std::lround(255.0f * std::clamp(colour[i][c], 0.0f, 1.0f))));
+  }
+  for (const auto& tri : mesh.triangles) {
+    put(uint8_t{3});
+    for (const uint32_t v : tri) put(static_cast<int32_t>(v));
+  }
+  return out;
+}
+
+std::string SceneDir(const Options& o, int64_t scene) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06lld", static_cast<long long>(scene));
+  return core::StrCat(o.split, "/", name);
+}
+std::string ImageName(int im_id) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.png", im_id);
+  return name;
+}
+std::string MaskName(int im_id, int gt_id) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d_%06d.png", im_id, gt_id);
+  return name;
+}
+
+class ObjectRgbdGenerator final : public KindGenerator {
+ public:
+  ObjectRgbdGenerator(Options options, uint64_t seed,
+                      std::vector<std::shared_ptr<const ZooObject>> objects,
+                      std::unique_ptr<render::Sensor> sensor,
+                      std::unique_ptr<render::Renderer> first_renderer)
+      : o_(std::move(options)),
+        seed_(seed),
+        objects_(std::move(objects)),
+        sensor_(std::move(sensor)) {
+    intrinsics_ =
+        core::PinholeIntrinsics::FromHorizontalFov(o_.width, o_.height, o_.horizontal_fov_deg);
+    renderers_.push_back(std::move(first_renderer));
+  }
+
+  std::vector<OutputFile> DatasetFiles() const override {
+    std::vector<OutputFile> files;
+    OrderedJson camera = {
+        {"cx", intrinsics_.cx},      {"cy", intrinsics_.cy}, {"depth_scale", o_.depth_scale_mm},
+        {"fx", intrinsics_.fx},      {"fy", intrinsics_.fy}, {"height", intrinsics_.height},
+        {"width", intrinsics_.width}};
+    files.push_back({"camera.json", camera.dump(2) + "\n"});
+    std::vector<std::pair<int, OrderedJson>> info;
+    std::vector<std::pair<int, OrderedJson>> names;
+    for (size_t i = 0; i < objects_.size(); ++i) {
+      const ZooObject& object = *objects_[i];
+      const int obj_id = static_cast<int>(i) + 1;
+      char ply[32];
+      std::snprintf(ply, sizeof(ply), "models/obj_%06d.ply", obj_id);
+      files.push_back({ply, EncodeModelPly(object)});
+      const Eigen::AlignedBox3f box = object.mesh.Bounds();
+      const Vector3d min_mm = box.min().cast<double>() * 1000.0;
+      const Vector3d size_mm = box.sizes().cast<double>() * 1000.0;
+      OrderedJson entry = {{"diameter", object.diameter_m * 1000.0},
+                           {"min_x", min_mm.x()},
+                           {"min_y", min_mm.y()},
+                           {"min_z", min_mm.z()},
+                           {"size_x", size_mm.x()},
+                           {"size_y", size_mm.y()},
+                           {"size_z", size_mm.z()}};
+      if (!object.symmetries_discrete.empty()) {
+        OrderedJson list = OrderedJson::array();
+        for (const auto& t : object.symmetries_discrete) {
+          Eigen::Matrix4d m = t.matrix();
+          m.block<3, 1>(0, 3) *= 1000.0;
+          OrderedJson flat = OrderedJson::array();
+          for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) flat.push_back(m(r, c));
+          list.push_back(flat);
+        }
+        entry["symmetries_discrete"] = list;
+      }
+      if (!object.symmetries_continuous.empty()) {
+        OrderedJson list = OrderedJson::array();
+        for (const auto& s : object.symmetries_continuous)
+          list.push_back({{"axis", Vector(s.axis)}, {"offset", Vector(s.offset_m * 1000.0)}});
+        entry["symmetries_continuous"] = list;
+      }
+      info.emplace_back(obj_id, entry);
+      names.emplace_back(obj_id, OrderedJson(object.name));
+    }
+    files.push_back({"models/models_info.json", FormatPerImageJson(info)});
+    files.push_back({"models/models_names.json", FormatPerImageJson(names)});
+    return files;
+  }
+
+  std::vector<OutputFile> GenerateFrame(int64_t frame) const override {
+    const SceneLayout layout = Layout(frame);
+    const auto texture = MakeTableTexture(seed_, frame, o_.texture_px);
+
+    // The render scene: every instance posed in the world, then the table.
+    std::vector<core::TriangleMesh> meshes;
+    std::vector<uint32_t> triangle_end;  // Cumulative triangle count per mesh.
+    uint32_t triangles = 0;
+    for (const Instance& instance : layout.instances) {
+      const core::TriangleMesh& model = instance.object->mesh;
+      core::TriangleMesh posed;
+      posed.positions.reserve(model.num_vertices());
+      const Eigen::Matrix3f r = instance.T_world_from_model.linear().cast<float>();
+      const Vector3f t = instance.T_world_from_model.translation().cast<float>();
+      for (const auto& p : model.positions) posed.positions.push_back(r * p + t);
+      for (const auto& n : model.normals) posed.normals.push_back(r * n);
+      posed.uvs = model.uvs;
+      posed.triangles = model.triangles;
+      posed.triangle_materials = model.triangle_materials;
+      posed.materials = model.materials;
+      for (auto& m : posed.materials)
+        m.diffuse_rgb = m.diffuse_rgb.cwiseProduct(instance.colour_scale).cwiseMin(1.0f);
+      triangles += static_cast<uint32_t>(model.num_triangles());
+      triangle_end.push_back(triangles);
+      meshes.push_back(std::move(posed));
+    }
+    meshes.push_back(MakeTable(o_.table_size_m, o_.texture_period_m, texture));
+    render::Renderer& renderer = ThreadRenderer();
+    renderer.SetScene(meshes);
+
+    const std::string dir = SceneDir(o_, frame);
+    const core::PngWriteOptions png{o_.png_compression};
+    // Masks are runs of 0 and 255: unfiltered rows compress as well and encode 5x faster.
+    const core::PngWriteOptions mask_png{o_.png_compression, /*row_filters=*/false};
+    std::vector<OutputFile> files;
+    std::vector<std::pair<int, OrderedJson>> scene_camera, scene_gt, scene_gt_info;
+    int num_annotated = 0;
+    for (const Instance& instance : layout.instances) num_annotated += instance.obj_id > 0;
+
+    render::GBuffer g;  // Reused by every view.
+    for (int im = 0; im < static_cast<int>(layout.views.size()); ++im) {
+      const View& view = layout.views[static_cast<size_t>(im)];
+      const core::Camera& camera = view.camera;
+      render::RenderRequest request;
+      request.buffers.rgb = true;
+      request.light = view.light;
+      request.background_rgb = layout.background_rgb;
+      renderer.Render(camera, request, g);
+      const render::SensorFrame sensed = sensor_->Capture(
+          renderer, camera, seed_, static_cast<uint64_t>(frame) * o_.views_per_scene + im);
+
+      // Depth PNG: depth_m * 1000 / depth_scale, 0 where invalid or beyond 16 bits.
+      core::Image<uint16_t> depth_png(o_.width, o_.height, 1, 0);
+      int64_t idx = 0;
+      for (const float d : sensed.depth_m.pixels()) {
+        const double units = d * 1000.0 / o_.depth_scale_mm;
+        depth_png.data()[idx++] =
+            (d > 0 && units < 65535.5) ? static_cast<uint16_t>(std::lround(units)) : 0;
+      }
+      // Visible masks: the pixels whose nearest surface belongs to the instance (from the triangle
+      // ids; distractors and the table come after the annotated instances).
+      std::vector<core::Image<uint8_t>> visible;
+      std::vector<int64_t> visib(static_cast<size_t>(num_annotated), 0);
+      for (int i = 0; i < num_annotated; ++i) visible.emplace_back(o_.width, o_.height, 1, 0);
+      for (size_t p = 0; p < g.triangle_id.size(); ++p) {
+        const uint32_t id = g.triangle_id.data()[p];
+        if (id == 0 || num_annotated == 0 ||
+            id > triangle_end[static_cast<size_t>(num_annotated) - 1])
+          continue;
+        const auto instance =
+            static_cast<size_t>(std::upper_bound(triangle_end.begin(), triangle_end.end(), id - 1) -
+                                triangle_end.begin());
+        visible[instance].data()[p] = 255;
+        ++visib[instance];
+      }
+
+      files.push_back({core::StrCat(dir, "/rgb/", ImageName(im)), core::EncodePng(g.rgb, png)});
+      files.push_back(
+          {core::StrCat(dir, "/depth/", ImageName(im)), core::EncodePng(depth_png, png)});
+
+      const Eigen::Isometry3d T_camera_from_world = camera.T_world_from_camera.inverse();
+      OrderedJson gt = OrderedJson::array(), gt_info = OrderedJson::array();
+      for (int gt_id = 0; gt_id < num_annotated; ++gt_id) {
+        const Instance& instance = layout.instances[static_cast<size_t>(gt_id)];
+        const Eigen::Isometry3d T_camera_from_model =
+            T_camera_from_world * instance.T_world_from_model;
+        const core::TriangleMesh& model = instance.object->mesh;
+        std::vector<Vector3d> p_camera;
+        p_camera.reserve(model.num_vertices());
+        for (const auto& p : model.positions)
+          p_camera.push_back(T_camera_from_model * p.cast<double>());
+        const Silhouette full = Rasterize(p_camera, model.triangles, intrinsics_);
+        int64_t valid = 0;
+        for (size_t p = 0; p < full.mask.size(); ++p)
+          valid += full.mask.data()[p] != 0 && sensed.depth_m.data()[p] > 0;
+        const int64_t visib_px = visib[static_cast<size_t>(gt_id)];
+        const core::Image<uint8_t>& visible_mask = visible[static_cast<size_t>(gt_id)];
+        gt.push_back({{"cam_R_m2c", RowMajor(T_camera_from_model.linear())},
+                      {"cam_t_m2c", Vector(T_camera_from_model.translation() * 1000.0)},
+                      {"obj_id", instance.obj_id}});
+        const std::array<int, 4> bbox_obj =
+            visib_px > 0 ? full.bbox : std::array<int, 4>{-1, -1, -1, -1};
+        const std::array<int, 4> bbox_visib = MaskBbox(visible_mask);
+        gt_info.push_back(
+            {{"bbox_obj", bbox_obj},
+             {"bbox_visib", bbox_visib},
+             {"px_count_all", full.px_count},
+             {"px_count_valid", valid},
+             {"px_count_visib", visib_px},
+             {"visib_fract",
+              full.px_count > 0 ? static_cast<double>(visib_px) / static_cast<double>(full.px_count)
+                                : 0.0}});
+        files.push_back({core::StrCat(dir, "/mask/", MaskName(im, gt_id)),
+                         core::EncodePng(full.mask, mask_png)});
+        files.push_back({core::StrCat(dir, "/mask_visib/", MaskName(im, gt_id)),
+                         core::EncodePng(visible_mask, mask_png)});
+      }
+      const Eigen::Isometry3d& T_cw = T_camera_from_world;
+      scene_camera.emplace_back(im, OrderedJson{{"cam_K", RowMajor(intrinsics_.K())},
+                                                {"cam_R_w2c", RowMajor(T_cw.linear())},
+                                                {"cam_t_w2c", Vector(T_cw.translation() * 1000.0)},
+                                                {"depth_scale", o_.depth_scale_mm}});
+      scene_gt.emplace_back(im, gt);
+      scene_gt_info.emplace_back(im, gt_info);
+    }
+    files.push_back({dir + "/scene_camera.json", FormatPerImageJson(scene_camera)});
+    files.push_back({dir + "/scene_gt.json", FormatPerImageJson(scene_gt)});
+    files.push_back({dir + "/scene_gt_info.json", FormatPerImageJson(scene_gt_info)});
+    return files;
+  }
+
+ private:
+  // Objects, distractors, cameras and lights of scene `frame`, from Rng(seed, kSceneFrame, frame).
+  SceneLayout Layout(int64_t frame) const {
+    core::Rng rng =
+        core::Rng::ForItem(seed_, core::RngStream::kSceneFrame, static_cast<uint64_t>(frame));
+    SceneLayout layout;
+    const int num_objects = static_cast<int>(rng.UniformInt(o_.objects_min, o_.objects_max));
+    const int num_distractors =
+        static_cast<int>(rng.UniformInt(o_.distractors_min, o_.distractors_max));
+    std::vector<int> order(objects_.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    if (!o_.repeats) rng.Shuffle(order.begin(), order.end());
+
+    std::vector<Instance> candidates;
+    for (int i = 0; i < num_objects; ++i) {
+      const int index =
+          o_.repeats ? static_cast<int>(rng.UniformInt(static_cast<uint32_t>(objects_.size())))
+                     : order[static_cast<size_t>(i)];
+      Instance instance;
+      instance.object = objects_[static_cast<size_t>(index)];
+      instance.obj_id = index + 1;
+      candidates.push_back(std::move(instance));
+    }
+    for (int i = 0; i < num_distractors; ++i) {
+      Instance instance;
+      instance.object = std::make_shared<const ZooObject>(
+          MakeDistractor(rng, o_.distractor_size_min_m, o_.distractor_size_max_m));
+      candidates.push_back(std::move(instance));
+    }
+
+    // Resting placement (footprint circles about each model origin never overlap, so the objects,
+    // which all stand on the plane, cannot interpenetrate).
+    struct Footprint {
+      Vector2d centre;
+      double radius;
+    };
+    std::vector<Footprint> placed;
+    for (Instance& instance : candidates) {
+      const ZooObject& object = *instance.object;
+      size_t rest = 0;
+      if (object.resting_rotations.size() > 1 && rng.Bernoulli(o_.lying_probability))
+        rest = 1 + rng.UniformInt(static_cast<uint32_t>(object.resting_rotations.size() - 1));
+      const Eigen::Matrix3d& R_rest = object.resting_rotations[rest];
+      double min_z = std::numeric_limits<double>::max(), radius = 0.0;
+      for (const auto& p : object.mesh.positions) {
+        const Vector3d q = R_rest * p.cast<double>();
+        min_z = std::min(min_z, q.z());
+        radius = std::max(radius, q.head<2>().norm());
+      }
+      for (int c = 0; c < 3; ++c)
+        instance.colour_scale[c] =
+            static_cast<float>(1.0 + o_.colour_jitter * rng.Uniform(-1.0, 1.0));
+      bool ok = false;
+      for (int attempt = 0; attempt < kPlacementAttempts && !ok; ++attempt) {
+        const double yaw = rng.Uniform(0.0, 2 * kPi);
+        const double rho = o_.placement_radius_m * std::sqrt(rng.Uniform());
+        const double phi = rng.Uniform(0.0, 2 * kPi);
+        const Vector2d centre(rho * std::cos(phi), rho * std::sin(phi));
+        ok = std::all_of(placed.begin(), placed.end(), [&](const Footprint& f) {
+          return (f.centre - centre).norm() >= f.radius + radius + o_.min_gap_m;
+        });
+        if (!ok) continue;
+        placed.push_back({centre, radius});
+        instance.T_world_from_model.linear() =
+            Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix() * R_rest;
+        instance.T_world_from_model.translation() = Vector3d(centre.x(), centre.y(), -min_z);
+        instance.bounding_radius_m = BoundingRadius(object.mesh);
+        layout.instances.push_back(std::move(instance));
+      }
+    }
+
+    layout.background_rgb = Vector3f(static_cast<float>(rng.Uniform(0.05, 0.9)),
+                                     static_cast<float>(rng.Uniform(0.05, 0.9)),
+                                     static_cast<float>(rng.Uniform(0.05, 0.9)));
+    for (int v = 0; v < o_.views_per_scene; ++v) {
+      View view;
+      for (int attempt = 0; attempt < kCameraAttempts; ++attempt) {
+        const double distance = rng.Uniform(o_.distance_min_m, o_.distance_max_m);
+        const double elevation = rng.Uniform(o_.elevation_min_deg, o_.elevation_max_deg) * kDeg;
+        const double azimuth = rng.Uniform(0.0, 2 * kPi);
+        const double jr = o_.target_jitter_m * std::sqrt(rng.Uniform());
+        const double jphi = rng.Uniform(0.0, 2 * kPi);
+        const Vector3d target(jr * std::cos(jphi), jr * std::sin(jphi), 0.0);
+        const Vector3d eye = target + distance * Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                                          std::cos(elevation) * std::sin(azimuth),
+                                                          std::sin(elevation));
+        view.camera = render::LookAt(intrinsics_, eye, target, Vector3d::UnitZ());
+        // Every object's bounding sphere lies in front of the camera (so rasterising its
+        // silhouette never meets a vertex behind the camera).
+        const bool clear =
+            std::all_of(layout.instances.begin(), layout.instances.end(), [&](const Instance& i) {
+              const Vector3d c = view.camera.CameraFromWorld(i.T_world_from_model.translation());
+              return c.z() > i.bounding_radius_m + kCameraClearance_m;
+            });
+        if (clear) break;
+      }
+      const double light_elevation = rng.Uniform(o_.light_elevation_min_deg, 90.0) * kDeg;
+      const double light_azimuth = rng.Uniform(0.0, 2 * kPi);
+      const Vector3d to_light_world(std::cos(light_elevation) * std::cos(light_azimuth),
+                                    std::cos(light_elevation) * std::sin(light_azimuth),
+                                    std::sin(light_elevation));
+      view.light.direction_to_light_camera =
+          view.camera.T_world_from_camera.linear().transpose() * to_light_world;
+      view.light.ambient = rng.Uniform(o_.ambient_min, o_.ambient_max);
+      layout.views.push_back(view);
+    }
+    return layout;
+  }
+
+  // One renderer per pool thread, created on first use (renderers hold the scene of the frame
+  // their thread is generating).
+  render::Renderer& ThreadRenderer() const {
+    const auto index = static_cast<size_t>(core::ThreadPool::CurrentThreadIndex());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (renderers_.size() <= index) renderers_.resize(index + 1);
+    if (renderers_[index] == nullptr) renderers_[index] = render::CreateRenderer(o_.backend);
+    return *renderers_[index];
+  }
+
+  Options o_;
+  uint64_t seed_;
+  std::vector<std::shared_ptr<const ZooObject>> objects_;
+  std::unique_ptr<render::Sensor> sensor_;
+  core::PinholeIntrinsics intrinsics_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::unique_ptr<render::Renderer>> renderers_;
+};
+
+}  // namespace
+
+std::unique_ptr<KindGenerator> CreateObjectRgbdGenerator(GeneratorConfig& config,
+                                                         const GeneratorContext& context) {
+  Options options = ReadOptions(config);
+  const core::ConfigNode sensor_node = config.node().Child("sensor");
+  std::unique_ptr<render::Sensor> sensor = render::CreateSensor(options.sensor_model, &sensor_node);
+  const core::Json sensor_parameters = sensor->Parameters();
+  for (const auto& [key, value] : sensor_parameters.items())
+    config.Record(core::StrCat("sensor.", key), value);
+  std::vector<std::shared_ptr<const ZooObject>> objects;
+  for (size_t i = 0; i < options.object_names.size(); ++i) {
+    objects.push_back(GetZooObject(options.object_names[i],
+                                   config.Where(core::StrCat("objects.names[", i, "]"))));
+  }
+  // Starting the backend here makes a backend that cannot run fail before anything renders.
+  std::unique_ptr<render::Renderer> renderer = render::CreateRenderer(options.backend);
+  return std::make_unique<ObjectRgbdGenerator>(std::move(options), context.seed, std::move(objects),
+                                               std::move(sensor), std::move(renderer));
+}
+
+}  // namespace posebench::scenes
