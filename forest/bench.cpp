@@ -17,6 +17,7 @@
 #include "core/rng.h"
 #include "core/sha256.h"
 #include "core/thread_pool.h"
+#include "forest/depth_inference.h"
 #include "forest/features.h"
 #include "forest/leaves.h"
 #include "forest/model_file.h"
@@ -564,16 +565,50 @@ core::Json DepthBenchmark(const BenchOptions& o) {
     PredictAverage(forest, fg_feature, static_cast<int64_t>(foreground.pixels.size()), out);
     fg_s += Seconds(start);
   }
+  // The whole-image evaluator (depth_inference.h): every pixel, then surface pixels only.
+  const DepthForestEvaluator evaluator(forest, feature_options);
+  double image_all_s = 0.0, image_fg_s = 0.0;
+  std::vector<float> reference(out.size());
+  bool evaluator_matches = true;
+  for (int i = 0; i < o.inference_frames; ++i) {
+    const core::ImageView<const float> depth = test.frames[static_cast<size_t>(i)].depth_m.view();
+    start = std::chrono::steady_clock::now();
+    evaluator.PredictAverage(depth, out, {.skip_background = false});
+    image_all_s += Seconds(start);
+    start = std::chrono::steady_clock::now();
+    evaluator.PredictAverage(depth, out, {.skip_background = true});
+    image_fg_s += Seconds(start);
+    if (i == 0) {
+      DepthImageSamples frame;
+      frame.depth_m.push_back(depth);
+      for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x)
+          frame.pixels.push_back({0, static_cast<uint16_t>(x), static_cast<uint16_t>(y)});
+      const DepthComparisonFeature all_feature(frame, feature_options);
+      PredictAverage(forest, all_feature, static_cast<int64_t>(frame.pixels.size()), reference);
+      std::vector<float> every(out.size());
+      evaluator.PredictAverage(depth, every, {.skip_background = false});
+      evaluator_matches = every == reference;
+    }
+  }
   const double frame_pixels = static_cast<double>(kWidth) * kHeight * o.inference_frames;
   result["inference"] = {
       {"trees", o.inference_trees},
       {"depth_reached", inference_train.max_depth_reached},
       {"frames", o.inference_frames},
       {"threads", threads},
-      {"all_pixels_frames_per_s", o.inference_frames / all_s},
+      {"generic_all_pixels_frames_per_s", o.inference_frames / all_s},
+      {"generic_foreground_only_frames_per_s", o.inference_frames / fg_s},
       {"foreground_pixels_per_frame", static_cast<double>(fg_pixels) / o.inference_frames},
-      {"foreground_only_frames_per_s", o.inference_frames / fg_s}};
-  result["inference_pixels_per_s"] = frame_pixels / all_s;
+      {"all_pixels_frames_per_s", o.inference_frames / image_all_s},
+      {"foreground_only_frames_per_s", o.inference_frames / image_fg_s},
+      {"evaluator_equals_generic", evaluator_matches},
+      {"notes",
+       "generic_*: PredictAverage over a DepthComparisonFeature built per frame (pixel list); "
+       "the others: DepthForestEvaluator on the depth image, every pixel (all_pixels) or only "
+       "pixels with a surface, background left at zero (foreground_only, the Kinect pipeline "
+       "after segmentation)"}};
+  result["inference_pixels_per_s"] = frame_pixels / image_all_s;
   result["model_sha256"]["inference"] = ModelSha256(forest);
   return result;
 }
