@@ -4,10 +4,16 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(REMOVE_ITEM cli_sources ${cli_tests})
+if(POSEBENCH_TEST_FILTER AND cli_tests)  # See cmake/PosebenchModule.cmake.
+  list(FILTER cli_tests INCLUDE REGEX "${POSEBENCH_TEST_FILTER}")
+endif()
 
 add_executable(posebench ${cli_sources})
 target_include_directories(posebench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(posebench PRIVATE posebench_flags CLI11::CLI11)
+# Lets commands find the repository's configs (scenes/configs, benchmarks/suites) when run from
+# elsewhere in the build tree.
+target_compile_definitions(posebench PRIVATE POSEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 foreach(module IN LISTS POSEBENCH_MODULES)
   target_link_libraries(posebench PRIVATE posebench::${module})
 endforeach()

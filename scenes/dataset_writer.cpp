@@ -97,6 +97,17 @@ bool IsEmptyFolder(const fs::path& dir) {
   return fs::is_directory(dir) && fs::directory_iterator(dir) == fs::directory_iterator();
 }
 
+// True when `dir` holds nothing but temporary files (a run killed before its first manifest
+// write leaves at most the manifest's temporary file).
+bool HoldsOnlyTemporaryFiles(const fs::path& dir) {
+  if (!fs::is_directory(dir)) return false;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_directory()) continue;
+    if (!core::IsTemporaryFileName(entry.path().filename().string())) return false;
+  }
+  return true;
+}
+
 Manifest BaseManifest(const FrameGenerator& generator, int64_t frames,
                       const std::string& config_sha) {
   Manifest m;
@@ -137,21 +148,29 @@ GenerateSummary GenerateDataset(const FrameGenerator& generator, const fs::path&
     }
     RemoveTemporaryFiles(out_dir);
   } else if (fs::exists(out_dir) && !IsEmptyFolder(out_dir)) {
-    throw core::Error::BadInput(
-        where, "exists, is not empty and holds no posebench dataset; choose another folder");
+    if (!HoldsOnlyTemporaryFiles(out_dir)) {
+      throw core::Error::BadInput(
+          where, "exists, is not empty and holds no posebench dataset; choose another folder");
+    }
+    RemoveTemporaryFiles(out_dir);
   }
-  fs::create_directories(out_dir / kBookkeepingFolder / "frames");
 
+  // The (incomplete) manifest is the first file written, so that a run killed at any later
+  // moment leaves a folder that --resume recognises.
   Manifest manifest = BaseManifest(generator, options.frames, config_sha);
   if (options.shard.count > 1) manifest.shard = options.shard;
-  core::WriteFileAtomically(out_dir / kConfigFile, config_yaml);
+  const std::vector<OutputFile> dataset_outputs = generator.DatasetFiles();
   std::map<std::string, std::string> dataset_files{{std::string(kConfigFile), config_sha}};
-  for (const auto& file : generator.DatasetFiles()) {
+  for (const auto& file : dataset_outputs) {
     CheckRelativePath(file.relative_path, generator.kind());
-    dataset_files[file.relative_path] = WriteOutput(out_dir, file);
+    dataset_files[file.relative_path] = core::Sha256Hex(file.bytes);
   }
   manifest.files = dataset_files;
+  fs::create_directories(out_dir);
   WriteManifest(out_dir, manifest);  // complete = false until every frame is recorded.
+  fs::create_directories(out_dir / kBookkeepingFolder / "frames");
+  core::WriteFileAtomically(out_dir / kConfigFile, config_yaml);
+  for (const auto& file : dataset_outputs) WriteOutput(out_dir, file);
 
   const auto [begin, end] = ShardFrames(options.frames, options.shard);
   std::vector<std::optional<std::map<std::string, std::string>>> done(

@@ -1,0 +1,137 @@
+// `posebench bench generate --json FILE`: dataset generation speed per kind, writing to disk, on
+// the current thread count. Each kind runs its benchmark config (scenes/configs/bench/<kind>.yaml,
+// at the resolutions of the issue's targets) for --frames frames into a temporary folder; the time
+// to load the generator (body, rig, meshes) is reported apart from the frames.
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/bench.h"
+#include "cli/cli.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/strings.h"
+#include "core/temp_dir.h"
+#include "core/thread_pool.h"
+#include "scenes/dataset.h"
+#include "scenes/generators.h"
+
+namespace posebench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BenchGenerateArgs {
+  std::string json;
+  std::vector<std::string> kinds;
+  int64_t frames = 200;
+  std::string config_dir;
+  std::string work_dir;
+  bool quick = false;
+};
+
+// Frames/s targets of issue #5 on 2 cores (0: report only).
+double TargetFramesPerS(const std::string& kind) {
+  if (kind == "human_depth") return 150.0;
+  if (kind == "object_rgbd") return 30.0;
+  return 0.0;
+}
+
+fs::path DefaultConfigDir() {
+  const fs::path relative = "scenes/configs/bench";
+  if (fs::is_directory(relative)) return relative;
+  return fs::path(POSEBENCH_SOURCE_DIR) / relative;
+}
+
+core::Json BenchKind(const std::string& kind, const fs::path& config, int64_t frames,
+                     const fs::path& work_dir) {
+  const auto load_start = std::chrono::steady_clock::now();
+  const scenes::LoadedGenerator loaded = scenes::LoadGenerator(config, frames);
+  const double load_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
+  const fs::path out = work_dir / kind;
+  scenes::GenerateOptions options;
+  options.frames = loaded.frames;
+  const scenes::GenerateSummary summary = scenes::GenerateDataset(*loaded.generator, out, options);
+
+  const scenes::Dataset dataset = scenes::Dataset::Open(out);
+  uintmax_t bytes = 0;
+  for (const auto& [path, sha] : dataset.manifest().files) bytes += fs::file_size(out / path);
+  std::error_code ec;
+  fs::remove_all(out, ec);
+
+  core::Json result = {
+      {"config", config.string()},
+      {"frames", summary.frames_generated},
+      {"load_s", load_s},
+      {"generate_s", summary.elapsed_s},
+      {"frames_per_s", summary.frames_per_s},
+      {"bytes_per_frame", static_cast<double>(bytes) / static_cast<double>(frames)}};
+  const double target = TargetFramesPerS(kind);
+  if (target > 0.0) {
+    result["target_frames_per_s"] = target;
+    result["meets_target"] = summary.frames_per_s >= target;
+  }
+  core::LogInfo(kind, ": ", summary.frames_generated, " frames in ", summary.elapsed_s,
+                " s = ", summary.frames_per_s, " frames/s (load ", load_s, " s, ",
+                static_cast<double>(bytes) / static_cast<double>(frames) / 1024.0, " KiB/frame)");
+  return result;
+}
+
+void AddBenchGenerateCommand(CLI::App& app, CommandRegistry& registry,
+                             const GlobalOptions& /*globals*/) {
+  CLI::App* command = BenchCommand(app)->add_subcommand(
+      "generate", "Dataset generation speed per kind, writing to disk");
+  auto args = std::make_shared<BenchGenerateArgs>();
+  command->add_option("--json", args->json, "Write the results as one JSON object to this file")
+      ->required();
+  command->add_option("--kinds", args->kinds, "Kinds to run (default: every kind)");
+  command->add_option("--frames", args->frames, "Frames per kind")->check(CLI::PositiveNumber);
+  command->add_option("--config-dir", args->config_dir,
+                      "Folder of <kind>.yaml benchmark configs (default: scenes/configs/bench)");
+  command->add_option("--work-dir", args->work_dir,
+                      "Where the datasets are written (default: a temporary folder; removed)");
+  command->add_flag("--quick", args->quick, "A smoke run: 8 frames per kind");
+  registry.Add(command, [args] {
+    std::vector<std::string> kinds = args->kinds;
+    if (kinds.empty()) {
+      for (const auto& kind : scenes::DatasetKinds()) kinds.push_back(kind.name);
+    }
+    const fs::path config_dir =
+        args->config_dir.empty() ? DefaultConfigDir() : fs::path(args->config_dir);
+    std::unique_ptr<core::ScopedTempDir> temp;
+    fs::path work_dir = args->work_dir;
+    if (work_dir.empty()) {
+      temp = std::make_unique<core::ScopedTempDir>("posebench-bench-generate");
+      work_dir = temp->path();
+    }
+    const int64_t frames = args->quick ? 8 : args->frames;
+    core::Json results = {
+        {"benchmark", "generate"}, {"frames_per_kind", frames}, {"quick", args->quick}};
+    core::Json per_kind = core::Json::object();
+    for (const auto& kind : kinds) {
+      const fs::path config = config_dir / (kind + ".yaml");
+      if (!fs::is_regular_file(config)) {
+        throw core::Error::BadInput(config.string(), "no benchmark config for this kind");
+      }
+      per_kind[kind] = BenchKind(kind, config, frames, work_dir);
+    }
+    results["kinds"] = per_kind;
+    results["blender_reference"] =
+        "Blender-based generators: seconds to a minute per image in their users' reports "
+        "(reference.md section 8; not measured here)";
+    WriteBenchJson(args->json, results);
+    std::cout << results.dump(2) << '\n';
+    return 0;
+  });
+}
+
+POSEBENCH_REGISTER_COMMAND(91, AddBenchGenerateCommand);
+
+}  // namespace
+}  // namespace posebench::cli

@@ -1,0 +1,180 @@
+// `posebench generate` and `merge` through the real binary: exit codes, the manifest contract,
+// determinism across threads and shards, resume after SIGKILL, bad configs.
+#include <chrono>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cli/cli_testing.h"
+#include "core/file.h"
+#include "core/json.h"
+#include "core/rng.h"
+#include "core/strings.h"
+#include "core/temp_dir.h"
+
+namespace posebench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using testing::RunPosebenchCommand;
+
+const std::string kQuickConfig =
+    std::string(POSEBENCH_SOURCE_DIR) + "/scenes/configs/skeleton_pairs_quick.yaml";
+
+std::string Quote(const fs::path& path) {
+  return "'" + path.string() + "'";
+}
+
+// Files under `dir` whose names mark a partial write (core/file.h's temporary names).
+std::vector<std::string> TemporaryFiles(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.path().filename().string().find("posebench-tmp") != std::string::npos)
+      found.push_back(entry.path().string());
+  }
+  return found;
+}
+
+TEST(Generate, WritesAManifestWithTheContractKeys) {
+  const core::ScopedTempDir temp;
+  const fs::path out = temp.path() / "pairs";
+  const auto result = RunPosebenchCommand(
+      core::StrCat("--quiet generate ", Quote(kQuickConfig), " --out ", Quote(out), " --frames 4"));
+  ASSERT_EQ(result.exit_code, 0) << result.error;
+  const core::Json manifest = core::ReadJsonFile(out / "manifest.json");
+  EXPECT_EQ(manifest.at("kind"), "skeleton_pairs");
+  EXPECT_EQ(manifest.at("frames"), 4);
+  EXPECT_EQ(manifest.at("seed"), 1);
+  EXPECT_EQ(manifest.at("complete"), true);
+  ASSERT_TRUE(manifest.at("files").is_object());
+  EXPECT_TRUE(manifest.at("files").contains("frames/000003.json"));
+  for (const auto& [path, sha] : manifest.at("files").items()) {
+    EXPECT_EQ(sha.get<std::string>().size(), 64u) << path;
+  }
+  // The resolved config records the override and every default.
+  const std::string config = core::ReadFileToString(out / "config.yaml");
+  EXPECT_THAT(config, HasSubstr("frames: 4"));
+  EXPECT_THAT(config, HasSubstr("sigma_visible_m: 0.015"));
+  EXPECT_EQ(RunPosebenchCommand("verify " + Quote(out)).exit_code, 0);
+}
+
+TEST(Generate, ThreadsAndShardsGiveTheSameManifest) {
+  const core::ScopedTempDir temp;
+  const std::string base = core::StrCat("--quiet generate ", Quote(kQuickConfig), " --frames 6 ");
+  ASSERT_EQ(
+      RunPosebenchCommand("--threads 1 " + base + "--out " + Quote(temp.path() / "t1")).exit_code,
+      0);
+  ASSERT_EQ(
+      RunPosebenchCommand("--threads 2 " + base + "--out " + Quote(temp.path() / "t2")).exit_code,
+      0);
+  std::string shards;
+  for (int i = 0; i < 3; ++i) {
+    const fs::path shard = temp.path() / core::StrCat("s", i);
+    ASSERT_EQ(
+        RunPosebenchCommand(core::StrCat(base, "--shard ", i, "/3 --out ", Quote(shard))).exit_code,
+        0);
+    shards += " " + Quote(shard);
+  }
+  const auto merged = RunPosebenchCommand("merge" + shards + " --out " + Quote(temp.path() / "m"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.error;
+  const std::string manifest = core::ReadFileToString(temp.path() / "t1" / "manifest.json");
+  EXPECT_EQ(manifest, core::ReadFileToString(temp.path() / "t2" / "manifest.json"));
+  EXPECT_EQ(manifest, core::ReadFileToString(temp.path() / "m" / "manifest.json"));
+}
+
+TEST(Generate, BadConfigsExitTwoNamingTheKeyAndLeaveOutputAlone) {
+  const core::ScopedTempDir temp;
+  const fs::path config = temp.path() / "bad.yaml";
+  core::WriteFileAtomically(config, core::ReadFileToString(kQuickConfig) + "camera_typo: 1\n");
+  const fs::path out = temp.path() / "existing";
+  fs::create_directories(out);
+  core::WriteFileAtomically(out / "keep.txt", "precious");
+  const auto result =
+      RunPosebenchCommand(core::StrCat("generate ", Quote(config), " --out ", Quote(out)));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.error, HasSubstr("camera_typo"));
+  EXPECT_EQ(std::count(result.error.begin(), result.error.end(), '\n'), 1) << result.error;
+  EXPECT_EQ(core::ReadFileToString(out / "keep.txt"), "precious");
+  EXPECT_FALSE(fs::exists(out / "manifest.json"));
+
+  EXPECT_EQ(RunPosebenchCommand(core::StrCat("generate ", Quote(temp.path() / "absent.yaml"),
+                                             " --out ", Quote(temp.path() / "x")))
+                .exit_code,
+            2);
+  EXPECT_EQ(RunPosebenchCommand(core::StrCat("generate ", Quote(kQuickConfig),
+                                             " --shard 3/3 --out ", Quote(temp.path() / "y")))
+                .exit_code,
+            2);
+  // A complete dataset in --out is never overwritten by a fresh run.
+  const fs::path done = temp.path() / "done";
+  ASSERT_EQ(RunPosebenchCommand(core::StrCat("--quiet generate ", Quote(kQuickConfig),
+                                             " --frames 2 --out ", Quote(done)))
+                .exit_code,
+            0);
+  const std::string manifest = core::ReadFileToString(done / "manifest.json");
+  EXPECT_EQ(RunPosebenchCommand(core::StrCat("--quiet generate ", Quote(kQuickConfig),
+                                             " --frames 3 --out ", Quote(done)))
+                .exit_code,
+            2);
+  EXPECT_EQ(core::ReadFileToString(done / "manifest.json"), manifest);
+}
+
+// Completion records in a dataset folder: frames done so far.
+int64_t FramesRecorded(const fs::path& dir) {
+  std::error_code ec;
+  int64_t n = 0;
+  for (fs::directory_iterator it(dir / ".posebench" / "frames", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    ++n;
+  }
+  return n;
+}
+
+TEST(Generate, ResumesAfterSigkillWithoutPartialFiles) {
+  const core::ScopedTempDir temp;
+  const int64_t frames = 96;
+  const std::string base =
+      core::StrCat("--quiet generate ", Quote(kQuickConfig), " --frames ", frames, " ");
+  const fs::path reference = temp.path() / "reference";
+  ASSERT_EQ(RunPosebenchCommand(base + "--out " + Quote(reference)).exit_code, 0);
+
+  // The first run is killed at a random moment of its start-up; the others after a random number
+  // of further frames, i.e. in the middle of writing.
+  const fs::path out = temp.path() / "killed";
+  core::Rng rng(2026);
+  int killed_runs = 0;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    const int64_t kill_after = FramesRecorded(out) + 1 + rng.UniformInt(12u);
+    const pid_t pid =
+        testing::SpawnPosebench(base + "--out " + Quote(out) + (attempt > 0 ? " --resume" : ""));
+    ASSERT_GT(pid, 0);
+    if (attempt == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50 + rng.UniformInt(400u)));
+    } else {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+      while (FramesRecorded(out) < kill_after && FramesRecorded(out) < frames &&
+             std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    }
+    ::kill(pid, SIGKILL);
+    const int status = testing::WaitFor(pid);
+    if (status == -SIGKILL) {
+      ++killed_runs;
+    } else {
+      ASSERT_EQ(status, 0) << "attempt " << attempt;  // It finished before the kill.
+    }
+  }
+  const auto resumed = RunPosebenchCommand(base + "--out " + Quote(out) + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.error;
+  EXPECT_GE(killed_runs, 3);
+  EXPECT_EQ(core::ReadFileToString(out / "manifest.json"),
+            core::ReadFileToString(reference / "manifest.json"));
+  EXPECT_THAT(TemporaryFiles(out), ::testing::IsEmpty());
+  EXPECT_EQ(RunPosebenchCommand("verify " + Quote(out)).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace posebench::cli
