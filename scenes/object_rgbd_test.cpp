@@ -360,6 +360,9 @@ camera:
   width: 320
   height: 240
   views_per_scene: 2
+sensor:
+  model: kinect_v1
+  dot_window_px: 1
 )";
   Generate(yaml, tmp / "bop", 2);
   const BopDataset bop = BopDataset::Open(tmp / "bop");
@@ -411,7 +414,7 @@ camera:
   }
   const fs::path out = fs::path(POSEBENCH_SOURCE_DIR) / "docs" / "images" / "datasets";
   fs::create_directories(out);
-  core::WritePng(out / "object_rgbd_contact_sheet.png", sheet);
+  core::WritePng(out / "object_rgbd_contact_sheet.png", sheet, {9});
 }
 
 }  // namespace

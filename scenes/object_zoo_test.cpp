@@ -216,7 +216,7 @@ TEST(ObjectZoo, DISABLED_WritesZooPicture) {
   const std::filesystem::path out =
       std::filesystem::path(POSEBENCH_SOURCE_DIR) / "docs" / "images" / "datasets";
   std::filesystem::create_directories(out);
-  core::WritePng(out / "object_zoo.png", sheet);
+  core::WritePng(out / "object_zoo.png", sheet, {9});
 }
 
 }  // namespace
