@@ -303,9 +303,23 @@ MsigObjective::MsigObjective(std::span<const int32_t> bins, const MetricSpaceKer
 void MsigObjective::SweepWeightedImpurities(std::span<const double> raw_bins,
                                             std::span<double> left, std::span<double> right,
                                             int /*mode*/) const {
+  const auto v = static_cast<size_t>(kernel_->num_points);
+  const size_t num_bins = raw_bins.size() / v;
+  thread_local std::vector<MsigBinEntry> entries;
+  entries.clear();
+  for (size_t b = 0; b < num_bins; ++b) {
+    const double* pi = raw_bins.data() + b * v;
+    for (size_t j = 0; j < v; ++j)
+      if (pi[j] != 0.0)
+        entries.push_back({static_cast<uint32_t>(b), static_cast<int32_t>(j), pi[j]});
+  }
+  SweepEntries(entries, num_bins, left, right);
+}
+
+void MsigObjective::SweepEntries(std::span<const MsigBinEntry> entries, size_t num_bins,
+                                 std::span<double> left, std::span<double> right) const {
   const MetricSpaceKernel& k = *kernel_;
   const auto v = static_cast<size_t>(k.num_points);
-  const size_t num_bins = raw_bins.size() / v;
   // Per row: raw smoothed mass g (Eq. 12 times N) and its g ln g, for both sides.
   thread_local std::vector<double> gl, gr, xl, xr;
   gl.assign(v, 0.0);
@@ -314,15 +328,12 @@ void MsigObjective::SweepWeightedImpurities(std::span<const double> raw_bins,
   xr.assign(v, 0.0);
   // Right starts with every sample: g_R = K pi (unnormalised), S_R = sum g ln g, mass_R = sum g.
   double n_right = 0.0, mass_right = 0.0, s_right = 0.0;
-  for (size_t b = 0; b < num_bins; ++b) {
-    const double* pi = raw_bins.data() + b * v;
-    for (size_t j = 0; j < v; ++j) {
-      if (pi[j] == 0.0) continue;
-      n_right += pi[j];
-      for (int32_t m = k.col_begin[j]; m < k.col_begin[j + 1]; ++m)
-        gr[static_cast<size_t>(k.col_row[static_cast<size_t>(m)])] +=
-            pi[j] * k.col_weight[static_cast<size_t>(m)];
-    }
+  for (const MsigBinEntry& e : entries) {
+    const auto j = static_cast<size_t>(e.point);
+    n_right += e.count;
+    for (int32_t m = k.col_begin[j]; m < k.col_begin[j + 1]; ++m)
+      gr[static_cast<size_t>(k.col_row[static_cast<size_t>(m)])] +=
+          e.count * k.col_weight[static_cast<size_t>(m)];
   }
   for (size_t i = 0; i < v; ++i) {
     mass_right += gr[i];
@@ -335,15 +346,16 @@ void MsigObjective::SweepWeightedImpurities(std::span<const double> raw_bins,
   };
   right[num_bins - 1] = weighted(s_right, mass_right, n_right);
   double n_left = 0.0, mass_left = 0.0, s_left = 0.0;
+  size_t next = 0;
   for (size_t b = 0; b + 1 < num_bins; ++b) {
-    const double* pi = raw_bins.data() + b * v;
-    for (size_t j = 0; j < v; ++j) {
-      if (pi[j] == 0.0) continue;
-      n_left += pi[j];
-      n_right -= pi[j];
+    for (; next < entries.size() && entries[next].bin == b; ++next) {
+      const MsigBinEntry& e = entries[next];
+      const auto j = static_cast<size_t>(e.point);
+      n_left += e.count;
+      n_right -= e.count;
       for (int32_t m = k.col_begin[j]; m < k.col_begin[j + 1]; ++m) {
         const auto i = static_cast<size_t>(k.col_row[static_cast<size_t>(m)]);
-        const double delta = pi[j] * k.col_weight[static_cast<size_t>(m)];
+        const double delta = e.count * k.col_weight[static_cast<size_t>(m)];
         gl[i] += delta;
         const double new_xl = XLogX(gl[i]);
         s_left += new_xl - xl[i];

@@ -184,6 +184,14 @@ struct MetricSpaceKernel {
 double MsigWeightedEntropy(const double* histogram, const MetricSpaceKernel& kernel,
                            std::vector<double>& g, std::vector<int32_t>& touched);
 
+// One occupied cell of a candidate's per-threshold-bin histograms: `count` samples in threshold
+// bin `bin` whose discretised target is U' point `point`.
+struct MsigBinEntry {
+  uint32_t bin;
+  int32_t point;
+  double count;
+};
+
 // Metric Space Information Gain (MSIG paper Eq. 5 with Eq. 14): the statistics are the histogram
 // over U' of the samples' discretised targets alpha(u) (Eq. 13).
 class MsigObjective {
@@ -202,6 +210,11 @@ class MsigObjective {
   // incrementally: O(T V + N M) per candidate instead of O(T (V + N M)).
   void SweepWeightedImpurities(std::span<const double> raw_bins, std::span<double> left,
                                std::span<double> right, int mode) const;
+  // The same sweep from the occupied cells only, sorted by (bin, point): what the dense version
+  // computes, bit for bit, without touching the (T + 1) x V empty cells of small nodes.
+  void SweepEntries(std::span<const MsigBinEntry> entries, size_t num_bins, std::span<double> left,
+                    std::span<double> right) const;
+  int32_t TargetBin(uint32_t sample) const { return bins_[sample]; }
 
  private:
   std::span<const int32_t> bins_;

@@ -209,6 +209,49 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
       return;
     }
   }
+  // Sweep objectives over a point set (MSIG) on a node small next to its (T + 1) x V cells: the
+  // occupied cells, sorted by (bin, point), are all the sweep reads.
+  if constexpr (requires(std::span<const MsigBinEntry> e, std::span<double> out) {
+                  objective.SweepEntries(e, num_bins, out, out);
+                  objective.TargetBin(uint32_t{0});
+                }) {
+    const auto v = static_cast<size_t>(objective.stat_size());
+    if (samples.size() * 8 < num_bins * v) {
+      thread_local std::vector<uint32_t> keys;
+      thread_local std::vector<MsigBinEntry> entries;
+      counts.assign(num_bins, 0);
+      keys.resize(samples.size());
+      for (size_t i = 0; i < samples.size(); ++i) {
+        const size_t lo = search.Bin(responses[i]);
+        ++counts[lo];
+        keys[i] =
+            static_cast<uint32_t>(lo * v + static_cast<size_t>(objective.TargetBin(samples[i])));
+      }
+      std::sort(keys.begin(), keys.end());
+      entries.clear();
+      for (size_t i = 0; i < keys.size();) {
+        size_t e = i + 1;
+        while (e < keys.size() && keys[e] == keys[i]) ++e;
+        entries.push_back({static_cast<uint32_t>(keys[i] / v), static_cast<int32_t>(keys[i] % v),
+                           static_cast<double>(e - i)});
+        i = e;
+      }
+      for (size_t b = 1; b < num_bins; ++b) counts[b] += counts[b - 1];
+      const int64_t n_total = counts[t];
+      thread_local std::vector<double> left_wi, right_wi;
+      left_wi.resize(t + 1);
+      right_wi.resize(t + 1);
+      objective.SweepEntries(entries, num_bins, left_wi, right_wi);
+      const double parent_wi = right_wi[t];
+      for (size_t k = 0; k < t; ++k) {
+        const int64_t n_left = counts[k];
+        gains[k] = n_left < min_samples_leaf || n_total - n_left < min_samples_leaf
+                       ? -std::numeric_limits<double>::infinity()
+                       : (parent_wi - left_wi[k] - right_wi[k]) / static_cast<double>(n_total);
+      }
+      return;
+    }
+  }
   const int s = objective.stat_size();
   bins.assign(num_bins * static_cast<size_t>(s), 0.0);
   counts.assign(num_bins, 0);
