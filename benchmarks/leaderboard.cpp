@@ -110,20 +110,23 @@ std::string LeaderboardMarkdown(const SuiteResults& results) {
     md << "## " << task << "\n\n";
     const auto metrics = MetricNames(results, task);
     const auto timings = TimingNames(results, task);
-    md << "| method | dataset |";
-    for (const auto& m : metrics) md << " " << m << " |";
-    for (const auto& t : timings) md << " " << t << " |";
-    md << "\n|---|---|";
-    for (size_t i = 0; i < metrics.size() + timings.size(); ++i) md << "---|";
-    md << "\n";
-    for (const auto& e : results.entries) {
-      if (e.task != task) continue;
-      md << "| " << e.method << " | " << e.dataset << " |";
-      for (const auto& m : metrics) md << " " << Cell(e, m) << " |";
-      for (const auto& t : timings) md << " " << Timing(e, t) << " |";
+    const auto table = [&](const std::vector<std::string>& columns, bool timing) {
+      md << "| method | dataset |";
+      for (const auto& c : columns) md << " " << c << " |";
+      md << "\n|---|---|";
+      for (size_t i = 0; i < columns.size(); ++i) md << "---|";
       md << "\n";
-    }
-    md << "\n";
+      for (const auto& e : results.entries) {
+        if (e.task != task) continue;
+        md << "| " << e.method << " | " << e.dataset << " |";
+        for (const auto& c : columns) md << " " << (timing ? Timing(e, c) : Cell(e, c)) << " |";
+        md << "\n";
+      }
+      md << "\n";
+    };
+    table(metrics, false);
+    md << "Timings (seconds; not compared):\n\n";
+    table(timings, true);
   }
   std::set<std::string> methods;
   for (const auto& e : results.entries) methods.insert(e.method);
@@ -164,7 +167,7 @@ std::string CurveSvg(const SuiteResults& results, const std::string& curve_name,
   if (unit_y) y_max = 1.0;
   if (y_max <= 0.0) y_max = 1.0;
   if (x_max <= x_min) x_max = x_min + 1.0;
-  const double w = 640, h = categorical ? 330 : 300, left = 56, right = 16, top = 30;
+  const double w = 520, h = categorical ? 330 : 300, left = 56, right = 48, top = 30;
   const double bottom = categorical ? 100 : 44;
   const double pw = w - left - right, ph = h - top - bottom;
   const auto px = [&](double x) { return left + (x - x_min) / (x_max - x_min) * pw; };
@@ -218,10 +221,10 @@ std::string CurveSvg(const SuiteResults& results, const std::string& curve_name,
     svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\""
         << points.str() << "\"/>\n";
     const double ly = top + 14 + 16.0 * static_cast<double>(k);
-    svg << "<rect x=\"" << left + pw - 190 << "\" y=\"" << ly - 9
+    svg << "<rect x=\"" << left + 8 << "\" y=\"" << ly - 9
         << "\" width=\"12\" height=\"12\" fill=\"" << colour << "\"/>\n";
-    svg << "<text x=\"" << left + pw - 172 << "\" y=\"" << ly + 1 << "\" font-size=\"11\">"
-        << EscapeHtml(core::StrCat(entries[k]->method, " / ", entries[k]->dataset)) << "</text>\n";
+    svg << "<text x=\"" << left + 26 << "\" y=\"" << ly + 1 << "\" font-size=\"11\">"
+        << EscapeHtml(entries[k]->method) << "</text>\n";
   }
   svg << "</svg>\n";
   return svg.str();
@@ -233,7 +236,7 @@ std::string LeaderboardHtml(const SuiteResults& results) {
        << "<title>posebench leaderboard: " << EscapeHtml(results.suite) << "</title>\n"
        << "<style>\nbody{font-family:sans-serif;margin:24px;color:#222;max-width:1100px}\n"
        << "table{border-collapse:collapse;margin:12px 0}td,th{border:1px solid #bbb;"
-          "padding:4px 8px;font-size:13px;text-align:right}th{background:#eee}"
+          "padding:4px 8px;font-size:13px;text-align:right;white-space:nowrap}th{background:#eee}"
           "td:first-child,td:nth-child(2){text-align:left}\n"
        << ".plots{display:flex;flex-wrap:wrap;gap:16px}\n.note{color:#555;font-size:13px}\n"
        << "</style>\n</head>\n<body>\n";
@@ -249,12 +252,20 @@ std::string LeaderboardHtml(const SuiteResults& results) {
     const auto metrics = MetricNames(results, task);
     const auto timings = TimingNames(results, task);
     for (const auto& m : metrics) html << "<th>" << EscapeHtml(m) << "</th>";
-    for (const auto& t : timings) html << "<th>" << EscapeHtml(t) << "</th>";
     html << "</tr>\n";
     for (const auto& e : results.entries) {
       if (e.task != task) continue;
       html << "<tr><td>" << EscapeHtml(e.method) << "</td><td>" << EscapeHtml(e.dataset) << "</td>";
       for (const auto& m : metrics) html << "<td>" << EscapeHtml(Cell(e, m)) << "</td>";
+      html << "</tr>\n";
+    }
+    html << "</table>\n<p class=\"note\">Timings (seconds; not compared):</p>\n<table>\n"
+         << "<tr><th>method</th><th>dataset</th>";
+    for (const auto& t : timings) html << "<th>" << EscapeHtml(t) << "</th>";
+    html << "</tr>\n";
+    for (const auto& e : results.entries) {
+      if (e.task != task) continue;
+      html << "<tr><td>" << EscapeHtml(e.method) << "</td><td>" << EscapeHtml(e.dataset) << "</td>";
       for (const auto& t : timings) html << "<td>" << Timing(e, t) << "</td>";
       html << "</tr>\n";
     }

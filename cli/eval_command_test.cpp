@@ -26,7 +26,7 @@ struct Result {
   std::string output;  // stdout and stderr.
 };
 
-Result Run(const std::string& arguments) {
+Result RunCli(const std::string& arguments) {
   const std::string command = std::string(POSEBENCH_CLI_PATH) + " --quiet " + arguments + " 2>&1";
   Result result;
   FILE* pipe = ::popen(command.c_str(), "r");
@@ -56,7 +56,7 @@ fs::path GenerateTinyDataset(const fs::path& dir, const std::string& name, int s
   text.replace(text.find("seed: 21"), 8, core::StrCat("seed: ", seed));
   core::WriteFileAtomically(config, text);
   const Result r =
-      Run(core::StrCat("generate ", config.string(), " --out ", (dir / name).string()));
+      RunCli(core::StrCat("generate ", config.string(), " --out ", (dir / name).string()));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return dir / name;
 }
@@ -65,8 +65,8 @@ TEST(EvalCommand, ExportedGroundTruthScoresPerfectlyAndBadFilesExitTwoNamingTheL
   core::ScopedTempDir temp("posebench-eval-test");
   const fs::path data = GenerateTinyDataset(temp.path(), "d", 21);
   const fs::path gt = temp.path() / "gt.jsonl";
-  ASSERT_EQ(Run(core::StrCat("export-gt --task human_joints --dataset ", data.string(), " --out ",
-                             gt.string()))
+  ASSERT_EQ(RunCli(core::StrCat("export-gt --task human_joints --dataset ", data.string(),
+                                " --out ", gt.string()))
                 .exit_code,
             0);
   // The contract's format: one line per frame, "frame" and 20 rows of 3 numbers.
@@ -82,8 +82,8 @@ TEST(EvalCommand, ExportedGroundTruthScoresPerfectlyAndBadFilesExitTwoNamingTheL
 
   const fs::path out = temp.path() / "eval.json";
   const Result r =
-      Run(core::StrCat("eval --task human_joints --dataset ", data.string(), " --predictions ",
-                       gt.string(), " --json ", out.string(), " --bootstrap-resamples 50"));
+      RunCli(core::StrCat("eval --task human_joints --dataset ", data.string(), " --predictions ",
+                          gt.string(), " --json ", out.string(), " --bootstrap-resamples 50"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const core::Json eval = core::ReadJsonFile(out);
   for (const char* name : {"worst_joint_acc@0.10", "joint_acc@0.10", "mAP@0.10"}) {
@@ -103,8 +103,8 @@ TEST(EvalCommand, ExportedGroundTruthScoresPerfectlyAndBadFilesExitTwoNamingTheL
   }
   const fs::path shifted_file = temp.path() / "shifted.jsonl";
   core::WriteFileAtomically(shifted_file, shifted);
-  ASSERT_EQ(Run(core::StrCat("eval --task human_joints --dataset ", data.string(),
-                             " --predictions ", shifted_file.string(), " --json ", out.string()))
+  ASSERT_EQ(RunCli(core::StrCat("eval --task human_joints --dataset ", data.string(),
+                                " --predictions ", shifted_file.string(), " --json ", out.string()))
                 .exit_code,
             0);
   const core::Json worse = core::ReadJsonFile(out);
@@ -116,21 +116,21 @@ TEST(EvalCommand, ExportedGroundTruthScoresPerfectlyAndBadFilesExitTwoNamingTheL
   const std::string before = core::ReadFileToString(out);
   const fs::path bad = temp.path() / "bad.jsonl";
   core::WriteFileAtomically(bad, "{\"frame\": 0, \"joints\": []}\n");
-  Result b = Run(core::StrCat("eval --task human_joints --dataset ", data.string(),
-                              " --predictions ", bad.string(), " --json ", out.string()));
+  Result b = RunCli(core::StrCat("eval --task human_joints --dataset ", data.string(),
+                                 " --predictions ", bad.string(), " --json ", out.string()));
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_THAT(b.output, HasSubstr(bad.string() + ":1"));
   core::WriteFileAtomically(
       bad, core::StrCat(shifted.substr(0, shifted.find('\n') + 1), "{\"frame\": 99, \"joints\": ",
                         core::Json::parse(shifted.substr(0, shifted.find('\n')))["joints"].dump(),
                         "}\n"));
-  b = Run(core::StrCat("eval --task human_joints --dataset ", data.string(), " --predictions ",
-                       bad.string(), " --json ", out.string()));
+  b = RunCli(core::StrCat("eval --task human_joints --dataset ", data.string(), " --predictions ",
+                          bad.string(), " --json ", out.string()));
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_THAT(b.output, HasSubstr(bad.string() + ":2"));
   EXPECT_EQ(core::ReadFileToString(out), before);
-  EXPECT_EQ(Run(core::StrCat("eval --task no_such_task --dataset ", data.string(),
-                             " --predictions ", gt.string()))
+  EXPECT_EQ(RunCli(core::StrCat("eval --task no_such_task --dataset ", data.string(),
+                                " --predictions ", gt.string()))
                 .exit_code,
             2);
 }
@@ -151,38 +151,38 @@ TEST(MethodsCommand, TrainAndPredictWriteScorableFilesDeterministically) {
     for (int threads : {1, 2}) {
       const fs::path model = temp.path() / core::StrCat(method, threads, ".model");
       const fs::path out = temp.path() / core::StrCat(method, threads, ".jsonl");
-      const Result t = Run(core::StrCat(
+      const Result t = RunCli(core::StrCat(
           "--threads ", threads, " train --method ", method, " --dataset ", train.string(),
           " --out ", model.string(),
           std::string(method) == "shotton_parts" ? " --params " + params.string() : std::string()));
       ASSERT_EQ(t.exit_code, 0) << t.output;
-      const Result p =
-          Run(core::StrCat("--threads ", threads, " predict --method ", method, " --model ",
-                           model.string(), " --dataset ", test.string(), " --out ", out.string()));
+      const Result p = RunCli(core::StrCat("--threads ", threads, " predict --method ", method,
+                                           " --model ", model.string(), " --dataset ",
+                                           test.string(), " --out ", out.string()));
       ASSERT_EQ(p.exit_code, 0) << p.output;
       predictions[threads - 1] = core::ReadFileToString(out);
     }
     EXPECT_EQ(predictions[0], predictions[1]);
     const fs::path out = temp.path() / core::StrCat(method, "1.jsonl");
-    const Result e = Run(core::StrCat("eval --task human_joints --dataset ", test.string(),
-                                      " --predictions ", out.string()));
+    const Result e = RunCli(core::StrCat("eval --task human_joints --dataset ", test.string(),
+                                         " --predictions ", out.string()));
     EXPECT_EQ(e.exit_code, 0) << e.output;
     EXPECT_THAT(e.output, HasSubstr("mAP@0.10"));
   }
   // Wrong model type, unknown method, unknown parameter: exit 2.
-  EXPECT_EQ(Run(core::StrCat("predict --method shotton_parts --model ",
-                             (temp.path() / "mean_pose1.model").string(), " --dataset ",
-                             test.string(), " --out ", (temp.path() / "x.jsonl").string()))
+  EXPECT_EQ(RunCli(core::StrCat("predict --method shotton_parts --model ",
+                                (temp.path() / "mean_pose1.model").string(), " --dataset ",
+                                test.string(), " --out ", (temp.path() / "x.jsonl").string()))
                 .exit_code,
             2);
-  EXPECT_EQ(Run(core::StrCat("train --method nope --dataset ", train.string(), " --out ",
-                             (temp.path() / "x.model").string()))
+  EXPECT_EQ(RunCli(core::StrCat("train --method nope --dataset ", train.string(), " --out ",
+                                (temp.path() / "x.model").string()))
                 .exit_code,
             2);
   core::WriteFileAtomically(params, "num_tress: 1\n");
   const Result bad =
-      Run(core::StrCat("train --method shotton_parts --dataset ", train.string(), " --out ",
-                       (temp.path() / "x.model").string(), " --params ", params.string()));
+      RunCli(core::StrCat("train --method shotton_parts --dataset ", train.string(), " --out ",
+                          (temp.path() / "x.model").string(), " --params ", params.string()));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.output, HasSubstr("num_tress"));
 }

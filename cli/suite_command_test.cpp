@@ -40,7 +40,7 @@ Result Shell(const std::string& command) {
   return result;
 }
 
-Result Run(const std::string& arguments) {
+Result RunCli(const std::string& arguments) {
   return Shell(std::string(POSEBENCH_CLI_PATH) + " --quiet " + arguments);
 }
 
@@ -79,7 +79,7 @@ TEST(SuiteCommand, RunsASuiteReusesItsCacheAndWritesTheContractFiles) {
   const std::string common = core::StrCat("bench --suite ", suite.string(), " --cache ",
                                           (temp.path() / "cache").string(), " --out ");
   const fs::path a = temp.path() / "a", b = temp.path() / "b";
-  Result r = Run(common + a.string());
+  Result r = RunCli(common + a.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = Shell(core::StrCat(POSEBENCH_CLI_PATH, " --threads 1 bench --suite ", suite.string(),
                          " --cache ", (temp.path() / "cache").string(), " --out ", b.string()));
@@ -106,16 +106,16 @@ TEST(SuiteCommand, RunsASuiteReusesItsCacheAndWritesTheContractFiles) {
   const core::Json again = core::ReadJsonFile(b / "results.json");
   for (size_t i = 0; i < 2; ++i)
     EXPECT_EQ(results["entries"][i]["metrics"], again["entries"][i]["metrics"]);
-  r = Run(
+  r = RunCli(
       core::StrCat("compare ", (a / "results.json").string(), " ", (b / "results.json").string()));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(a / "leaderboard.md"));
   EXPECT_THAT(core::ReadFileToString(a / "leaderboard.html"), HasSubstr("<svg"));
 
-  EXPECT_EQ(Run("bench").exit_code, 2);
-  EXPECT_EQ(Run("bench --suite no_such_suite").exit_code, 2);
+  EXPECT_EQ(RunCli("bench").exit_code, 2);
+  EXPECT_EQ(RunCli("bench --suite no_such_suite").exit_code, 2);
   core::WriteFileAtomically(suite, std::string(kTinySuite) + "typo: 1\n");
-  r = Run(common + a.string());
+  r = RunCli(common + a.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("typo"));
 }
@@ -128,8 +128,8 @@ TEST(SuiteCommand, LeaderboardHtmlRendersInHeadlessChromiumWithoutConsoleErrors)
   const fs::path suite = temp.path() / "tiny_suite.yaml";
   core::WriteFileAtomically(suite, kTinySuite);
   const fs::path out = temp.path() / "out";
-  Result r = Run(core::StrCat("bench --suite ", suite.string(), " --cache ",
-                              (temp.path() / "cache").string(), " --out ", out.string()));
+  Result r = RunCli(core::StrCat("bench --suite ", suite.string(), " --cache ",
+                                 (temp.path() / "cache").string(), " --out ", out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const fs::path png = temp.path() / "shot.png";
   r = Shell(core::StrCat("chromium --headless --disable-gpu --no-sandbox --screenshot=",
