@@ -39,6 +39,10 @@ Imf::Compression ToImf(ExrCompression compression) {
       return Imf::ZIP_COMPRESSION;
     case ExrCompression::kPiz:
       return Imf::PIZ_COMPRESSION;
+    case ExrCompression::kZipFast:
+      return Imf::ZIP_COMPRESSION;
+    case ExrCompression::kRle:
+      return Imf::RLE_COMPRESSION;
   }
   return Imf::ZIP_COMPRESSION;
 }
@@ -98,6 +102,7 @@ std::string EncodeExr(int width, int height, std::span<const ExrChannelView> cha
   try {
     Imf::Header header(width, height);
     header.compression() = ToImf(compression);
+    if (compression == ExrCompression::kZipFast) header.zipCompressionLevel() = 1;
     Imf::FrameBuffer frame_buffer;
     std::list<std::vector<Imath::half>> half_buffers;  // OpenEXR writes half only from half memory.
     for (const auto& channel : channels) {

@@ -18,7 +18,9 @@ namespace posebench::core {
 
 enum class ExrPixelType { kHalf, kFloat, kUint };
 
-enum class ExrCompression { kNone, kZip, kPiz };
+// kZip is OpenEXR's ZIP (16 scanlines, zlib at OpenEXR's default level); kZipFast the same at zlib
+// level 1 (readers see plain ZIP); kRle run-length, fastest, good on flat regions.
+enum class ExrCompression { kNone, kZip, kPiz, kZipFast, kRle };
 
 // One channel to write: float data (for kHalf and kFloat) or uint32 data (for kUint).
 struct ExrChannelView {

@@ -195,15 +195,23 @@ HumanSceneOptions ReadHumanSceneOptions(GeneratorConfig& config,
       config.GetInRange("joints.occlusion_tolerance_m", o.occlusion_tolerance_m, 0.0, 1.0);
 
   o.correspondences = config.Get("output.correspondences", o.correspondences);
+  static const std::vector<std::pair<std::string, core::ExrCompression>> kCompressions = {
+      {"none", core::ExrCompression::kNone},
+      {"rle", core::ExrCompression::kRle},
+      {"zip_fast", core::ExrCompression::kZipFast},
+      {"zip", core::ExrCompression::kZip},
+      {"piz", core::ExrCompression::kPiz}};
+  std::string compression_default;
+  std::vector<std::string> compression_names;
+  for (const auto& [name, value] : kCompressions) {
+    compression_names.push_back(name);
+    if (value == o.exr_compression) compression_default = name;
+  }
   const std::string compression =
-      config.GetChoice("output.exr_compression",
-                       o.exr_compression == core::ExrCompression::kNone  ? "none"
-                       : o.exr_compression == core::ExrCompression::kPiz ? "piz"
-                                                                         : "zip",
-                       {"none", "zip", "piz"});
-  o.exr_compression = compression == "none"  ? core::ExrCompression::kNone
-                      : compression == "piz" ? core::ExrCompression::kPiz
-                                             : core::ExrCompression::kZip;
+      config.GetChoice("output.exr_compression", compression_default, compression_names);
+  for (const auto& [name, value] : kCompressions) {
+    if (name == compression) o.exr_compression = value;
+  }
   o.png_compression_level =
       config.GetInRange("output.png_compression_level", o.png_compression_level, 0, 9);
   o.backend = config.GetChoice("render.backend", o.backend, render::KnownBackends());

@@ -73,7 +73,7 @@ struct HumanSceneOptions {
   double occlusion_tolerance_m = 0.12;
   // output.*
   bool correspondences = true;
-  core::ExrCompression exr_compression = core::ExrCompression::kZip;
+  core::ExrCompression exr_compression = core::ExrCompression::kRle;
   int png_compression_level = 1;
   std::string backend = "embree";  // render.backend
 };

@@ -1,8 +1,8 @@
 # human_depth at paper scale (MSIG trains each tree on 5,000 synthetic images; Shotton et al. use
-# hundreds of thousands): 640x480 Kinect-v1-like frames. Every key is documented in docs/datasets.md.
+# 300,000): 20,000 640x480 Kinect-v1-like frames. Every key is documented in docs/datasets.md.
 kind: human_depth
 seed: 1
-frames: 100000
+frames: 20000
 body:
   model: makehuman          # makehuman | capsule
   shapes: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
@@ -43,7 +43,7 @@ sensor:
   model: kinect_v1          # ideal | kinect_v1 | tof
 output:
   correspondences: true
-  exr_compression: zip      # none | zip | piz
+  exr_compression: zip      # none | rle | zip_fast | zip | piz
   png_compression_level: 1
 render:
   backend: embree

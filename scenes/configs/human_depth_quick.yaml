@@ -42,7 +42,7 @@ sensor:
   model: ideal              # ideal | kinect_v1 | tof
 output:
   correspondences: true
-  exr_compression: zip      # none | zip | piz
+  exr_compression: rle      # none | rle | zip_fast | zip | piz
   png_compression_level: 1
 render:
   backend: embree

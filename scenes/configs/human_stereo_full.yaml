@@ -2,7 +2,7 @@
 # 640x480, bodies from 2 m to 12 m. Every key is documented in docs/datasets.md.
 kind: human_stereo
 seed: 1
-frames: 50000
+frames: 20000
 body:
   model: makehuman          # makehuman | capsule
   shapes: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
@@ -67,7 +67,7 @@ mask:
   floor_margin_m: 0.05
 output:
   correspondences: false
-  exr_compression: zip      # none | zip | piz
+  exr_compression: zip      # none | rle | zip_fast | zip | piz
   png_compression_level: 1
 render:
   backend: embree

@@ -66,7 +66,7 @@ mask:
   floor_margin_m: 0.05
 output:
   correspondences: false
-  exr_compression: zip      # none | zip | piz
+  exr_compression: rle      # none | rle | zip_fast | zip | piz
   png_compression_level: 1
 render:
   backend: embree
