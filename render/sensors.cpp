@@ -68,12 +68,15 @@ class KinectV1Sensor final : public Sensor {
       throw core::Error::BadInput("sensor kinect_v1",
                                   "needs baseline_m > 0, disparity_step_px "
                                   ">= 0 and min_depth_m < max_depth_m");
-    if (o.dot_window_px < 0 || o.dot_window_px > 63 || !(o.dot_density > 0 && o.dot_density <= 1) ||
+    if (o.dot_window_px < 0 || o.dot_window_px > 63 || o.dot_window_reference_width_px < 16 ||
+        !(o.dot_density > 0 && o.dot_density <= 1) ||
         !(o.dot_min_valid_fraction >= 0 && o.dot_min_valid_fraction <= 1) ||
         !(o.dot_max_spread_px >= 0))
-      throw core::Error::BadInput("sensor kinect_v1",
-                                  "needs 0 <= dot_window_px <= 63, 0 < dot_density <= 1, "
-                                  "0 <= dot_min_valid_fraction <= 1 and dot_max_spread_px >= 0");
+      throw core::Error::BadInput(
+          "sensor kinect_v1",
+          "needs 0 <= dot_window_px <= 63, dot_window_reference_width_px >= 16, "
+          "0 < dot_density <= 1, "
+          "0 <= dot_min_valid_fraction <= 1 and dot_max_spread_px >= 0");
   }
   std::string name() const override { return "kinect_v1"; }
   core::Json Parameters() const override {
@@ -87,6 +90,7 @@ class KinectV1Sensor final : public Sensor {
             {"max_depth_m", o_.max_depth_m},
             {"shadow_tolerance_m", o_.shadow_tolerance_m},
             {"dot_window_px", o_.dot_window_px},
+            {"dot_window_reference_width_px", o_.dot_window_reference_width_px},
             {"dot_density", o_.dot_density},
             {"dot_min_valid_fraction", o_.dot_min_valid_fraction},
             {"dot_max_spread_px", o_.dot_max_spread_px}};
@@ -194,14 +198,23 @@ class KinectV1Sensor final : public Sensor {
   // density dot_density (the same for every frame, as the projector's is). O(1) per pixel with
   // summed-area tables.
   void ApplyDotWindow(double fb, core::Image<float>& depth) const {
-    const int w = depth.width(), h = depth.height(), r = o_.dot_window_px / 2;
+    const int w = depth.width(), h = depth.height();
+    // The window is dot_window_px wide on an image dot_window_reference_width_px wide (Kinect's
+    // 640 x 480 IR image); at other resolutions it covers the same angle: r = half width, >= 1.
+    const double scaled_px =
+        o_.dot_window_px * static_cast<double>(w) / o_.dot_window_reference_width_px;
+    const int r = std::max(1, static_cast<int>(std::lround((scaled_px - 1.0) / 2.0)));
     const size_t stride = static_cast<size_t>(w) + 1;
     // Summed-area tables over the dots: count, valid count, disparity sum and sum of squares.
     std::vector<double> dots(stride * (h + 1), 0.0), valid(dots.size(), 0.0), sum(dots.size(), 0.0),
         sum2(dots.size(), 0.0);
-    const uint64_t threshold = o_.dot_density >= 1.0
-                                   ? std::numeric_limits<uint64_t>::max()
-                                   : static_cast<uint64_t>(o_.dot_density * 0x1p64);
+    // Dots per window stay as on the reference image: a pixel of a smaller image covers
+    // (reference / width)^2 reference pixels.
+    const double density = o_.dot_density *
+                           (o_.dot_window_reference_width_px / static_cast<double>(w)) *
+                           (o_.dot_window_reference_width_px / static_cast<double>(w));
+    const uint64_t threshold = density >= 1.0 ? std::numeric_limits<uint64_t>::max()
+                                              : static_cast<uint64_t>(density * 0x1p64);
     for (int y = 0; y < h; ++y) {
       double row_dots = 0, row_valid = 0, row_sum = 0, row_sum2 = 0;
       for (int x = 0; x < w; ++x) {
@@ -443,6 +456,8 @@ std::unique_ptr<Sensor> CreateSensor(std::string_view name, const core::ConfigNo
     o.max_depth_m = c.Get("max_depth_m", o.max_depth_m);
     o.shadow_tolerance_m = c.Get("shadow_tolerance_m", o.shadow_tolerance_m);
     o.dot_window_px = c.Get("dot_window_px", o.dot_window_px);
+    o.dot_window_reference_width_px =
+        c.Get("dot_window_reference_width_px", o.dot_window_reference_width_px);
     o.dot_density = c.Get("dot_density", o.dot_density);
     o.dot_min_valid_fraction = c.Get("dot_min_valid_fraction", o.dot_min_valid_fraction);
     o.dot_max_spread_px = c.Get("dot_max_spread_px", o.dot_max_spread_px);

@@ -60,7 +60,8 @@ struct KinectV1Options {
   double shadow_tolerance_m = 0.01;
   // The matcher's window over the dot pattern (0 or 1 disables it): depth survives where enough
   // of the window's dots are measured and agree; see ApplyDotWindow in sensors.cpp.
-  int dot_window_px = 9;
+  int dot_window_px = 9;                    // On an image this wide; scaled with the width.
+  int dot_window_reference_width_px = 640;  // Kinect v1's IR image.
   double dot_density = 0.25;
   double dot_min_valid_fraction = 1.0 / 1.2;  // simkinect's threshold
   double dot_max_spread_px = 0.35;            // Disparity standard deviation within the window.

@@ -147,6 +147,7 @@ TEST(KinectV1Sensor, DotWindowClearsDepthEdgesAndThinStructures) {
   KinectV1Options options;
   options.lateral_noise = false;
   options.projector_shadow = false;
+  options.dot_window_reference_width_px = 160;  // A 9 x 9 window on this 160-pixel image.
   const SensorFrame windowed = MakeKinectV1Sensor(options)->Capture(*renderer, camera, 3, 0);
   options.dot_window_px = 0;
   const SensorFrame plain = MakeKinectV1Sensor(options)->Capture(*renderer, camera, 3, 0);
