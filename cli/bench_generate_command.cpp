@@ -35,7 +35,7 @@ struct BenchGenerateArgs {
   bool quick = false;
 };
 
-// Frames/s targets of issue #5 on 2 cores (0: report only).
+// Images/s targets of issue #5 on 2 cores (0: report only).
 double TargetFramesPerS(const std::string& kind) {
   if (kind == "human_depth") return 150.0;
   if (kind == "object_rgbd") return 30.0;
@@ -61,7 +61,11 @@ core::Json BenchKind(const std::string& kind, const fs::path& config, int64_t fr
 
   const scenes::Dataset dataset = scenes::Dataset::Open(out);
   uintmax_t bytes = 0;
-  for (const auto& [path, sha] : dataset.manifest().files) bytes += fs::file_size(out / path);
+  int64_t bop_images = 0;  // BOP layout: one frame is a scene of several images (rgb/*.png).
+  for (const auto& [path, sha] : dataset.manifest().files) {
+    bytes += fs::file_size(out / path);
+    if (path.find("/rgb/") != std::string::npos) ++bop_images;
+  }
   std::error_code ec;
   fs::remove_all(out, ec);
 
@@ -72,10 +76,15 @@ core::Json BenchKind(const std::string& kind, const fs::path& config, int64_t fr
       {"generate_s", summary.elapsed_s},
       {"frames_per_s", summary.frames_per_s},
       {"bytes_per_frame", static_cast<double>(bytes) / static_cast<double>(frames)}};
+  // What the targets count: images (a BOP scene frame holds several).
+  const double images_per_s = bop_images > 0 && summary.elapsed_s > 0
+                                  ? static_cast<double>(bop_images) / summary.elapsed_s
+                                  : summary.frames_per_s;
+  result["images_per_s"] = images_per_s;
   const double target = TargetFramesPerS(kind);
   if (target > 0.0) {
-    result["target_frames_per_s"] = target;
-    result["meets_target"] = summary.frames_per_s >= target;
+    result["target_images_per_s"] = target;
+    result["meets_target"] = images_per_s >= target;
   }
   core::LogInfo(kind, ": ", summary.frames_generated, " frames in ", summary.elapsed_s,
                 " s = ", summary.frames_per_s, " frames/s (load ", load_s, " s, ",

@@ -176,5 +176,23 @@ TEST(Generate, ResumesAfterSigkillWithoutPartialFiles) {
   EXPECT_EQ(RunPosebenchCommand("verify " + Quote(out)).exit_code, 0);
 }
 
+TEST(BenchGenerate, WritesFramesPerSecondPerKindWithTheMachine) {
+  const core::ScopedTempDir temp;
+  const fs::path json = temp.path() / "bench.json";
+  const auto result = RunPosebenchCommand(
+      core::StrCat("--quiet bench generate --quick --kinds skeleton_pairs --json ", Quote(json)));
+  ASSERT_EQ(result.exit_code, 0) << result.error;
+  const core::Json bench = core::ReadJsonFile(json);
+  ASSERT_TRUE(bench.contains("machine"));
+  const core::Json& kind = bench.at("kinds").at("skeleton_pairs");
+  EXPECT_EQ(kind.at("frames"), 8);
+  EXPECT_GT(kind.at("frames_per_s").get<double>(), 0.0);
+  EXPECT_GT(kind.at("bytes_per_frame").get<double>(), 0.0);
+  EXPECT_EQ(RunPosebenchCommand(
+                core::StrCat("--quiet bench generate --kinds no_such_kind --json ", Quote(json)))
+                .exit_code,
+            2);
+}
+
 }  // namespace
 }  // namespace posebench::cli
