@@ -23,6 +23,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
   # Tests and benchmarks.
   libgtest-dev libgmock-dev libbenchmark-dev
+  # Leaderboard test: renders results/<suite>/leaderboard.html headless.
+  chromium
   # Data: MakeHuman base mesh, CMU mocap and object models; bunny, cat and horse.
   assimp-testmodels glmark2-data
 )

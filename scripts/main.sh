@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The main job: installs missing Debian packages, builds the release preset, then runs
-# `posebench info` (until the benchmark suite exists, when this becomes `posebench bench`).
-# Extra arguments are passed to posebench info, e.g. scripts/main.sh --json.
+# The main job: installs missing Debian packages, builds the release preset, then runs the quick
+# benchmark suite (`posebench bench --suite quick`: generates or reuses its datasets, trains or
+# reuses its models, predicts, scores) and prints where the leaderboard is. Extra arguments are
+# passed to posebench bench, e.g. scripts/main.sh --out /tmp/quick.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake --preset release >&2
 cmake --build --preset release >&2
-exec build/release/bin/posebench info "$@"
+exec build/release/bin/posebench bench --suite quick "$@"

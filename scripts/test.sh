@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The test suite, exactly as CI runs it (.ci/run): installs missing Debian packages, builds the ci
-# preset (warnings as errors, AddressSanitizer + UndefinedBehaviorSanitizer), checks formatting and
-# runs every test through CTest.
+# preset (warnings as errors, AddressSanitizer + UndefinedBehaviorSanitizer), checks formatting,
+# runs every test through CTest, then runs the smoke benchmark suite with the ci build's posebench
+# and compares it with the committed results/smoke/results.json (exit 1 if a metric changed for
+# the worse; see docs/benchmarks.md). The suite's datasets and models go to a fresh cache folder,
+# so CI always measures what this commit produces.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -9,3 +12,7 @@ cmake --preset ci >/dev/null
 cmake --build --preset ci
 cmake --build --preset ci --target format-check
 ctest --preset ci
+smoke_dir=$(mktemp -d)
+trap 'rm -rf "$smoke_dir"' EXIT
+build/ci/bin/posebench --quiet bench --suite smoke --out "$smoke_dir/results" --cache "$smoke_dir/cache"
+build/ci/bin/posebench compare results/smoke/results.json "$smoke_dir/results/results.json"
