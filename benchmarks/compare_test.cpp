@@ -17,7 +17,7 @@ SuiteResults Base() {
   SuiteResults r;
   r.suite = "smoke";
   r.commit = "abc";
-  ResultEntry e{"human_joints", "shotton_parts", "human_depth_quick", {}, {{"train_s", 3.0}}};
+  ResultEntry e{"human_joints", "shotton_parts", "human_depth_quick", {}, {{"train_s", 3.0}}, {}};
   e.metrics["mAP@0.10"] = {0.60, 0.55, 0.65};
   e.metrics["msJE"] = {1.50, 1.40, 1.60};
   e.metrics["custom_score"] = {2.0, 2.0, 2.0};

@@ -1,0 +1,56 @@
+#include "benchmarks/suite.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "benchmarks/leaderboard.h"
+#include "core/config.h"
+#include "core/error.h"
+
+namespace posebench::benchmarks {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(ApplyConfigOverrides, SetsNestedKeysKeepingTheRestAndTypedValues) {
+  const std::string text = ApplyConfigOverrides(
+      "kind: human_depth\nseed: 1\ncamera: {width: 320, height: 240}\n",
+      {"seed=7", "camera.width=160", "output.correspondences=false"}, "suite: datasets.x");
+  const core::ConfigNode node = core::ParseYamlConfig(text, "overridden");
+  EXPECT_EQ(node.Get<std::string>("kind", ""), "human_depth");
+  EXPECT_EQ(node.Get<int>("seed", 0), 7);
+  EXPECT_EQ(node.Get<int>("camera.width", 0), 160);
+  EXPECT_EQ(node.Get<int>("camera.height", 0), 240);
+  EXPECT_FALSE(node.Get<bool>("output.correspondences", true));
+}
+
+TEST(ApplyConfigOverrides, RefusesEntriesWithoutAValueOrThroughAScalar) {
+  try {
+    ApplyConfigOverrides("seed: 1\n", {"seed"}, "suite.yaml: datasets.x");
+    FAIL();
+  } catch (const core::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("suite.yaml: datasets.x.set"));
+  }
+  EXPECT_THROW(ApplyConfigOverrides("seed: 1\n", {"seed.x=2"}, "s"), core::Error);
+}
+
+TEST(Leaderboard, ListsEveryEntryWithItsIntervalAndPlotsCurves) {
+  SuiteResults results;
+  results.suite = "t";
+  results.commit = "abc";
+  ResultEntry a{"human_joints",     "m1", "d", {{"mAP@0.10", {0.5, 0.25, 0.75}}},
+                {{"train_s", 2.0}}, {}};
+  a.curves["worst_joint"] = {"D (m)", "fraction", {0.0, 0.1}, {0.0, 1.0}, {}};
+  ResultEntry b{"human_joints", "m2", "d", {{"mAP@0.10", {0.125, 0.0, 0.25}}}, {}, {}};
+  results.entries = {a, b};
+  const std::string md = LeaderboardMarkdown(results);
+  EXPECT_THAT(md, HasSubstr("| m1 | d | 0.500 [0.250, 0.750] |"));
+  EXPECT_THAT(md, HasSubstr("| m2 | d | 0.125 [0.000, 0.250] |"));
+  const std::string svg = CurveSvg(results, "worst_joint", "title");
+  EXPECT_THAT(svg, HasSubstr("<polyline"));
+  EXPECT_TRUE(CurveSvg(results, "no_such_curve", "x").empty());
+  EXPECT_THAT(LeaderboardHtml(results), HasSubstr("<svg"));
+}
+
+}  // namespace
+}  // namespace posebench::benchmarks
