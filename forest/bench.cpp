@@ -516,6 +516,7 @@ core::Json DepthBenchmark(const BenchOptions& o) {
     result["msig_train_cpu_s"] = msig_cpu_s;
     if (o.run_shannon) {
       result["msig_over_shannon_cpu"] = msig_cpu_s / shannon_cpu_s;
+      result["msig_over_shannon"] = msig.elapsed_s / shannon.elapsed_s;
     }
     result["msig_depth_reached"] = msig.max_depth_reached;
     core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: msig ", msig.elapsed_s, " s"));
