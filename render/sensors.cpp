@@ -1,6 +1,7 @@
 #include "render/sensors.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -205,9 +206,6 @@ class KinectV1Sensor final : public Sensor {
         o_.dot_window_px * static_cast<double>(w) / o_.dot_window_reference_width_px;
     const int r = std::max(1, static_cast<int>(std::lround((scaled_px - 1.0) / 2.0)));
     const size_t stride = static_cast<size_t>(w) + 1;
-    // Summed-area tables over the dots: count, valid count, disparity sum and sum of squares.
-    std::vector<double> dots(stride * (h + 1), 0.0), valid(dots.size(), 0.0), sum(dots.size(), 0.0),
-        sum2(dots.size(), 0.0);
     // Dots per window stay as on the reference image: a pixel of a smaller image covers
     // (reference / width)^2 reference pixels.
     const double density = o_.dot_density *
@@ -215,45 +213,66 @@ class KinectV1Sensor final : public Sensor {
                            (o_.dot_window_reference_width_px / static_cast<double>(w));
     const uint64_t threshold = density >= 1.0 ? std::numeric_limits<uint64_t>::max()
                                               : static_cast<uint64_t>(density * 0x1p64);
+    // Summed-area tables over the dots: the dot count, and over the measured dots the moments
+    // of (1, u, v, d) needed to fit a plane d = a + b u + c v by least squares, with u, v the
+    // pixel offsets from the image centre.
+    enum { kDots, kN, kU, kV, kUU, kUV, kVV, kD, kUD, kVD, kDD, kTables };
+    std::vector<std::array<double, kTables>> table(stride * (h + 1), std::array<double, kTables>{});
+    const double cu = 0.5 * w, cv = 0.5 * h;
     for (int y = 0; y < h; ++y) {
-      double row_dots = 0, row_valid = 0, row_sum = 0, row_sum2 = 0;
+      std::array<double, kTables> row{};
       for (int x = 0; x < w; ++x) {
         const uint64_t hash = core::HashCombine(
             0x6b696e656374ull,  // "kinect": the pattern's seed.
             (uint64_t{static_cast<uint32_t>(y)} << 32) | static_cast<uint32_t>(x));
         if (hash < threshold) {
-          row_dots += 1;
+          row[kDots] += 1;
           if (depth(x, y) > 0.0f) {
-            const double d = fb / depth(x, y);
-            row_valid += 1;
-            row_sum += d;
-            row_sum2 += d * d;
+            const double d = fb / depth(x, y), u = x - cu, v = y - cv;
+            row[kN] += 1;
+            row[kU] += u;
+            row[kV] += v;
+            row[kUU] += u * u;
+            row[kUV] += u * v;
+            row[kVV] += v * v;
+            row[kD] += d;
+            row[kUD] += u * d;
+            row[kVD] += v * d;
+            row[kDD] += d * d;
           }
         }
-        const size_t i = (y + 1) * stride + (x + 1), up = y * stride + (x + 1);
-        dots[i] = dots[up] + row_dots;
-        valid[i] = valid[up] + row_valid;
-        sum[i] = sum[up] + row_sum;
-        sum2[i] = sum2[up] + row_sum2;
+        auto& cell = table[(y + 1) * stride + (x + 1)];
+        const auto& up = table[y * stride + (x + 1)];
+        for (int t = 0; t < kTables; ++t) cell[t] = up[t] + row[t];
       }
     }
-    auto box = [&](const std::vector<double>& t, int x0, int y0, int x1, int y1) {
-      return t[y1 * stride + x1] - t[y0 * stride + x1] - t[y1 * stride + x0] + t[y0 * stride + x0];
-    };
-    const double max_var = o_.dot_max_spread_px * o_.dot_max_spread_px;
+    const double max_sse_per_dot = o_.dot_max_spread_px * o_.dot_max_spread_px;
     core::Image<float> out(w, h, 1, 0.0f);
     core::ParallelFor(0, h, 8, [&](int64_t begin, int64_t end) {
+      std::array<double, kTables> m{};
       for (auto y = static_cast<int>(begin); y < end; ++y) {
         const int y0 = std::max(0, y - r), y1 = std::min(h, y + r + 1);
         for (int x = 0; x < w; ++x) {
           if (depth(x, y) <= 0.0f) continue;
           const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1);
-          const double n_dots = box(dots, x0, y0, x1, y1);
-          const double n_valid = box(valid, x0, y0, x1, y1);
-          if (n_dots < 1 || n_valid < o_.dot_min_valid_fraction * n_dots) continue;
-          const double mean = box(sum, x0, y0, x1, y1) / n_valid;
-          const double var = box(sum2, x0, y0, x1, y1) / n_valid - mean * mean;
-          if (var > max_var) continue;
+          const auto& a = table[y1 * stride + x1];
+          const auto& b = table[y0 * stride + x1];
+          const auto& c = table[y1 * stride + x0];
+          const auto& d = table[y0 * stride + x0];
+          for (int t = 0; t < kTables; ++t) m[t] = a[t] - b[t] - c[t] + d[t];
+          const double n = m[kN];
+          if (m[kDots] < 1 || n < o_.dot_min_valid_fraction * m[kDots]) continue;
+          // Centred moments; the residual sum of squares of the plane fit is
+          // Sdd - s^T M^-1 s with M = [[Suu, Suv], [Suv, Svv]] and s = (Sud, Svd).
+          const double suu = m[kUU] - m[kU] * m[kU] / n, suv = m[kUV] - m[kU] * m[kV] / n,
+                       svv = m[kVV] - m[kV] * m[kV] / n, sud = m[kUD] - m[kU] * m[kD] / n,
+                       svd = m[kVD] - m[kV] * m[kD] / n, sdd = m[kDD] - m[kD] * m[kD] / n;
+          const double det = suu * svv - suv * suv;
+          double sse = sdd;
+          if (det > 1e-9 * (suu * svv + 1e-300)) {
+            sse -= (svv * sud * sud - 2.0 * suv * sud * svd + suu * svd * svd) / det;
+          }
+          if (sse > max_sse_per_dot * n) continue;
           out(x, y) = depth(x, y);
         }
       }

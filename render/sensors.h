@@ -64,7 +64,7 @@ struct KinectV1Options {
   int dot_window_reference_width_px = 640;  // Kinect v1's IR image.
   double dot_density = 0.25;
   double dot_min_valid_fraction = 1.0 / 1.2;  // simkinect's threshold
-  double dot_max_spread_px = 0.35;            // Disparity standard deviation within the window.
+  double dot_max_spread_px = 0.35;  // RMS disparity residual from a plane fitted to the window.
 };
 
 struct TofOptions {
