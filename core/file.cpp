@@ -73,9 +73,23 @@ AtomicOutputFile::~AtomicOutputFile() {
   }
 }
 
-void AtomicOutputFile::Commit() {
+void FlushFilesystem(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0)
+    throw Error::Internal(StrCat(path.string(), ": cannot open to flush: ", ErrnoMessage()));
+  const int rc = ::syncfs(fd);
+  const int saved_errno = errno;
+  ::close(fd);
+  if (rc != 0) {
+    errno = saved_errno;
+    throw Error::Internal(StrCat(path.string(), ": cannot flush to disk: ", ErrnoMessage()));
+  }
+}
+
+void AtomicOutputFile::Commit(Durability durability) {
   if (committed_) throw Error::Internal(StrCat(final_path_.string(), ": committed twice"));
-  FsyncPath(temp_path_, /*directory=*/false);
+  const bool flush = durability == Durability::kFlushToDisk;
+  if (flush) FsyncPath(temp_path_, /*directory=*/false);
   // mkstemp creates files readable by the owner only; give the result the usual permissions.
   const mode_t mask = ::umask(0);
   ::umask(mask);
@@ -85,17 +99,23 @@ void AtomicOutputFile::Commit() {
                                  ": cannot rename temporary file into place: ", ErrnoMessage()));
   }
   committed_ = true;
-  FsyncPath(final_path_.has_parent_path() ? final_path_.parent_path() : ".", /*directory=*/true);
+  if (flush) {
+    FsyncPath(final_path_.has_parent_path() ? final_path_.parent_path() : ".", /*directory=*/true);
+  }
 }
 
-void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents) {
-  WriteFileAtomically(path, [&](std::ostream& out) {
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-  });
+void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents,
+                         Durability durability) {
+  WriteFileAtomically(
+      path,
+      [&](std::ostream& out) {
+        out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+      },
+      durability);
 }
 
 void WriteFileAtomically(const std::filesystem::path& path,
-                         const std::function<void(std::ostream&)>& writer) {
+                         const std::function<void(std::ostream&)>& writer, Durability durability) {
   AtomicOutputFile file(path);
   {
     std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
@@ -105,7 +125,7 @@ void WriteFileAtomically(const std::filesystem::path& path,
     out.flush();
     if (!out) throw Error::Internal(StrCat(path.string(), ": write failed (disk full?)"));
   }
-  file.Commit();
+  file.Commit(durability);
 }
 
 bool IsTemporaryFileName(std::string_view file_name) {

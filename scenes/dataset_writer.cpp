@@ -51,10 +51,14 @@ void CheckRelativePath(const std::string& relative, std::string_view generator) 
     throw core::Error::Internal(core::StrCat(generator, ": invalid output path '", relative, "'"));
 }
 
-std::string WriteOutput(const fs::path& dir, const OutputFile& file) {
+// Frame files are renamed into place without an fsync each (that dominated the wall time of
+// generation): a killed process loses nothing that was renamed, resume re-hashes what it finds,
+// and the filesystem is flushed once before the manifest says complete.
+std::string WriteOutput(const fs::path& dir, const OutputFile& file,
+                        core::Durability durability = core::Durability::kRename) {
   const fs::path path = dir / file.relative_path;
   fs::create_directories(path.parent_path());
-  core::WriteFileAtomically(path, file.bytes);
+  core::WriteFileAtomically(path, file.bytes, durability);
   return core::Sha256Hex(file.bytes);
 }
 
@@ -73,7 +77,11 @@ std::optional<std::map<std::string, std::string>> CompletedFrame(const fs::path&
     if (record.at("frame").get<int64_t>() != frame) return std::nullopt;
     std::map<std::string, std::string> files;
     for (const auto& [path, sha] : record.at("files").items()) {
-      if (!fs::is_regular_file(dir / path)) return std::nullopt;
+      // Written without an fsync: after a power loss a renamed file may hold other bytes.
+      if (!fs::is_regular_file(dir / path) ||
+          core::Sha256Hex(core::ReadFileToString(dir / path)) != sha.get<std::string>()) {
+        return std::nullopt;
+      }
       files[path] = sha.get<std::string>();
     }
     return files;
@@ -177,10 +185,13 @@ GenerateSummary GenerateDataset(const FrameGenerator& generator, const fs::path&
       static_cast<size_t>(end - begin));
   GenerateSummary summary;
   summary.frames_in_shard = end - begin;
-  for (int64_t frame = begin; frame < end; ++frame) {
-    if (options.resume) done[static_cast<size_t>(frame - begin)] = CompletedFrame(out_dir, frame);
-    if (done[static_cast<size_t>(frame - begin)]) ++summary.frames_skipped;
+  if (options.resume) {
+    core::ParallelFor(begin, end, 16, [&](int64_t b, int64_t e) {
+      for (int64_t frame = b; frame < e; ++frame)
+        done[static_cast<size_t>(frame - begin)] = CompletedFrame(out_dir, frame);
+    });
   }
+  for (const auto& slot : done) summary.frames_skipped += slot.has_value() ? 1 : 0;
   if (summary.frames_skipped > 0)
     core::LogInfo(where, ": ", summary.frames_skipped, " frame(s) already complete");
 
@@ -201,8 +212,9 @@ GenerateSummary GenerateDataset(const FrameGenerator& generator, const fs::path&
         files[file.relative_path] = WriteOutput(out_dir, file);
       }
       // The record is written last: its presence means every file of the frame is in place.
-      core::Json record = {{"frame", frame}, {"files", files}};
-      core::WriteJsonFile(FrameRecordPath(out_dir, frame), record);
+      const core::Json record = {{"frame", frame}, {"files", files}};
+      core::WriteFileAtomically(FrameRecordPath(out_dir, frame), record.dump(2) + "\n",
+                                core::Durability::kRename);
       slot = std::move(files);
       progress.Advance();
     }
@@ -219,6 +231,7 @@ GenerateSummary GenerateDataset(const FrameGenerator& generator, const fs::path&
   }
   manifest.frames_done = summary.frames_in_shard;
   manifest.complete = true;
+  core::FlushFilesystem(out_dir);  // Every frame's files are on disk before "complete" is.
   WriteManifest(out_dir, manifest);
 
   summary.frames_generated = summary.frames_in_shard - summary.frames_skipped;

@@ -157,6 +157,21 @@ TEST(GenerateDataset, ResumeAfterAnInterruptedRunRedoesOnlyMissingFrames) {
             0);
 }
 
+TEST(GenerateDataset, ResumeRedoesFramesWhoseFilesDoNotMatchTheirRecord) {
+  // Frame files are renamed into place without an fsync each; after a power loss a recorded
+  // file may hold other bytes. Resume re-hashes and regenerates such frames.
+  core::ScopedTempDir dir;
+  GenerateDataset(NoiseGenerator(6), dir / "clean", Options(8));
+  core::SetDefaultThreadCount(1);  // Frames 0-6 are recorded before frame 7 fails.
+  EXPECT_THROW(GenerateDataset(NoiseGenerator(6, 7), dir / "d", Options(8)), std::runtime_error);
+  core::SetDefaultThreadCount(2);
+  core::WriteFileAtomically(dir / "d" / "frames" / "000003" / "noise.bin", "zeros after a crash");
+  const GenerateSummary summary =
+      GenerateDataset(NoiseGenerator(6), dir / "d", Options(8, {}, /*resume=*/true));
+  EXPECT_EQ(summary.frames_generated, 2);  // Frame 7 and the damaged frame 3.
+  EXPECT_EQ(Contents(dir / "clean"), Contents(dir / "d"));
+}
+
 TEST(GenerateDataset, ExistingOutputIsNeverDamaged) {
   core::ScopedTempDir dir;
   GenerateDataset(NoiseGenerator(9), dir / "d", Options(5));

@@ -2,7 +2,7 @@
 // from datasets generated with the quick configs. Disabled by default (it loads the MakeHuman body
 // and writes into the source tree); regenerate with
 //
-//   build/human-rel/bin/posebench_scenes_tests --gtest_also_run_disabled_tests \
+//   build/release/bin/posebench_scenes_tests --gtest_also_run_disabled_tests
 //       --gtest_filter='HumanSheets.*'
 #include <algorithm>
 #include <cmath>

@@ -79,8 +79,9 @@ TEST(HumanStereo, DisparityDepthAndMasksAgreeWithTheGroundTruth) {
           EXPECT_EQ(f.gt_disparity_px(x, y), 0.0f);
         }
         // SGBM depth is fx b / SGBM disparity where valid.
-        if (f.disparity_px(x, y) > 0.0f)
+        if (f.disparity_px(x, y) > 0.0f) {
           EXPECT_NEAR(f.depth_m(x, y), fb / f.disparity_px(x, y), 1e-4 * f.depth_m(x, y));
+        }
         mask_and += f.mask(x, y) && f.gt_mask(x, y);
         mask_or += f.mask(x, y) || f.gt_mask(x, y);
         if (!f.gt_mask(x, y)) continue;
