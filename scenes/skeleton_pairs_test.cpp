@@ -61,8 +61,8 @@ TEST(SimulateSkeletonEstimate, VisibleJointsMoveTowardTheCameraByTheBias) {
   const Skeleton gt = StandingSkeleton();
   core::Image<float> depth(64, 48, 1, 2.95f);  // Surface 5 cm in front: within the margin.
   core::Rng rng(1);
-  const auto est = SimulateSkeletonEstimate(options, gt, Intrinsics(), depth,
-                                            Eigen::Vector3d(0, 0, -1), rng);
+  const auto est =
+      SimulateSkeletonEstimate(options, gt, Intrinsics(), depth, Eigen::Vector3d(0, 0, -1), rng);
   for (int j = 0; j < bodymodels::kNumJoints; ++j) {
     const Eigen::Vector3d& x = gt[static_cast<size_t>(j)];
     EXPECT_NEAR((est.estimate_camera_m[static_cast<size_t>(j)] - x).norm(), 0.03, 1e-12);
@@ -76,8 +76,8 @@ TEST(SimulateSkeletonEstimate, OccludedJointsLandOnTheOccludingSurface) {
   const Skeleton gt = StandingSkeleton();
   core::Image<float> depth(64, 48, 1, 2.0f);  // An occluder 1 m in front of every joint.
   core::Rng rng(1);
-  const auto est = SimulateSkeletonEstimate(options, gt, Intrinsics(), depth,
-                                            Eigen::Vector3d(0, 0, -1), rng);
+  const auto est =
+      SimulateSkeletonEstimate(options, gt, Intrinsics(), depth, Eigen::Vector3d(0, 0, -1), rng);
   const core::PinholeIntrinsics k = Intrinsics();
   for (int j = 0; j < bodymodels::kNumJoints; ++j) {
     const Eigen::Vector3d& x = gt[static_cast<size_t>(j)];
@@ -94,14 +94,15 @@ TEST(SimulateSkeletonEstimate, SwapsLeftAndRightOnlyWhenSeenFromBehind) {
   core::Image<float> depth(64, 48, 1, 0.0f);
   core::Rng rng(1);
   // Facing the camera (facing = -z in the camera frame): never swapped.
-  EXPECT_FALSE(SimulateSkeletonEstimate(options, gt, Intrinsics(), depth, Eigen::Vector3d(0, 0, -1),
-                                        rng)
-                   .left_right_swapped);
+  EXPECT_FALSE(
+      SimulateSkeletonEstimate(options, gt, Intrinsics(), depth, Eigen::Vector3d(0, 0, -1), rng)
+          .left_right_swapped);
   // Back to the camera: always swapped, hands exchanged.
   const auto est =
       SimulateSkeletonEstimate(options, gt, Intrinsics(), depth, Eigen::Vector3d(0, 0, 1), rng);
   EXPECT_TRUE(est.left_right_swapped);
-  EXPECT_TRUE(est.estimate_camera_m[Index(Joint::kHandLeft)].isApprox(gt[Index(Joint::kHandRight)]));
+  EXPECT_TRUE(
+      est.estimate_camera_m[Index(Joint::kHandLeft)].isApprox(gt[Index(Joint::kHandRight)]));
 }
 
 constexpr const char* kConfig = R"(kind: skeleton_pairs
