@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include "cli/cli_testing.h"
 #include "core/file.h"
 #include "core/json.h"
 #include "core/strings.h"
@@ -27,17 +28,8 @@ struct Result {
 };
 
 Result RunCli(const std::string& arguments) {
-  const std::string command = std::string(POSEBENCH_CLI_PATH) + " --quiet " + arguments + " 2>&1";
-  Result result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  const testing::CliResult r = testing::RunPosebenchCommand("--quiet " + arguments);
+  return {r.exit_code, r.output + r.error};
 }
 
 // The capsule body at 64x48: seconds even under the sanitizers.
