@@ -25,6 +25,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # Leaderboard test: renders results/<suite>/leaderboard.html headless.
   chromium
+  # Fuzzing (the fuzz preset): clang with libFuzzer and its sanitizer runtimes.
+  clang-14 libclang-rt-14-dev
+  # Python module (python/): pybind11 against Debian's own python3, numpy arrays, pytest.
+  pybind11-dev python3-dev python3-numpy python3-pytest
   # Data: MakeHuman base mesh, CMU mocap and object models; bunny, cat and horse.
   assimp-testmodels glmark2-data
 )
