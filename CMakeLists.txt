@@ -51,5 +51,7 @@ foreach(module IN ITEMS core bodymodels render scenes forest fitting methods met
 endforeach()
 # The posebench command links every module above.
 add_subdirectory(cli)
+# Fuzz targets and their regression replay in the module test binaries (docs/fuzzing.md).
+include(PosebenchFuzz)
 
 include(PosebenchFormat)

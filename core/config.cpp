@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/file.h"
+#include "core/internal/one_line.h"
 
 namespace posebench::core {
 namespace internal {
@@ -26,6 +27,11 @@ struct ConfigState {
 namespace {
 
 using internal::ReadMode;
+
+// Keys, values and yaml-cpp's messages quote the file; keep the error on one line.
+Error BadInput(std::string_view where, std::string_view what) {
+  return Error::BadInput(internal::OneLine(where), internal::OneLine(what));
+}
 
 std::string LineOf(const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
@@ -57,12 +63,12 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& source_name,
       const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "?";
       const std::string full = path.empty() ? key : StrCat(path, ".", key);
       if (!entry.first.IsScalar()) {
-        throw Error::BadInput(StrCat(source_name, ": ", path.empty() ? "<top level>" : path),
-                              StrCat("keys must be plain scalars", LineOf(entry.first)));
+        throw BadInput(StrCat(source_name, ": ", path.empty() ? "<top level>" : path),
+                       StrCat("keys must be plain scalars", LineOf(entry.first)));
       }
       if (!seen.insert(key).second) {
-        throw Error::BadInput(StrCat(source_name, ": ", full),
-                              StrCat("duplicate key", LineOf(entry.first)));
+        throw BadInput(StrCat(source_name, ": ", full),
+                       StrCat("duplicate key", LineOf(entry.first)));
       }
       RejectDuplicateKeys(entry.second, source_name, full);
     }
@@ -96,7 +102,7 @@ template <typename T>
 T Convert(const YAML::Node& node, const std::string& where) {
   if constexpr (IsVector<T>::value) {
     if (!node.IsSequence()) {
-      throw Error::BadInput(where, StrCat("expected a list, got ", KindName(node), LineOf(node)));
+      throw BadInput(where, StrCat("expected a list, got ", KindName(node), LineOf(node)));
     }
     T values;
     values.reserve(node.size());
@@ -106,13 +112,13 @@ T Convert(const YAML::Node& node, const std::string& where) {
     return values;
   } else {
     if (!node.IsScalar()) {
-      throw Error::BadInput(
-          where, StrCat("expected ", TypeName<T>(), ", got ", KindName(node), LineOf(node)));
+      throw BadInput(where,
+                     StrCat("expected ", TypeName<T>(), ", got ", KindName(node), LineOf(node)));
     }
     const std::string& text = node.Scalar();
     auto fail = [&]() -> Error {
-      return Error::BadInput(
-          where, StrCat("expected ", TypeName<T>(), ", got '", text, "'", LineOf(node)));
+      return BadInput(where,
+                      StrCat("expected ", TypeName<T>(), ", got '", text, "'", LineOf(node)));
     };
     if constexpr (std::is_same_v<T, std::string>) {
       return text;
@@ -161,8 +167,8 @@ std::shared_ptr<YAML::Node> ConfigNode::Lookup(std::string_view key, bool mark_r
     if (parts[i].empty()) throw Error::Internal(StrCat("config key '", key, "' has an empty part"));
     if (!current.IsDefined() || current.IsNull()) return nullptr;
     if (!current.IsMap()) {
-      throw Error::BadInput(StrCat(state_->source_name, ": ", full.empty() ? "<top level>" : full),
-                            StrCat("expected a mapping, got ", KindName(current), LineOf(current)));
+      throw BadInput(StrCat(state_->source_name, ": ", full.empty() ? "<top level>" : full),
+                     StrCat("expected a mapping, got ", KindName(current), LineOf(current)));
     }
     full = full.empty() ? parts[i] : StrCat(full, ".", parts[i]);
     const bool last = i + 1 == parts.size();
@@ -181,15 +187,15 @@ template <typename T>
 T ConfigNode::Get(std::string_view key, const T& default_value) const {
   const auto node = Lookup(key, /*mark_read=*/true, /*recurse=*/false);
   if (!node) return default_value;
-  if (node->IsNull()) throw Error::BadInput(Where(key), StrCat("has no value", LineOf(*node)));
+  if (node->IsNull()) throw BadInput(Where(key), StrCat("has no value", LineOf(*node)));
   return Convert<T>(*node, Where(key));
 }
 
 template <typename T>
 T ConfigNode::Required(std::string_view key) const {
   const auto node = Lookup(key, /*mark_read=*/true, /*recurse=*/false);
-  if (!node) throw Error::BadInput(Where(key), "required key is missing");
-  if (node->IsNull()) throw Error::BadInput(Where(key), StrCat("has no value", LineOf(*node)));
+  if (!node) throw BadInput(Where(key), "required key is missing");
+  if (node->IsNull()) throw BadInput(Where(key), StrCat("has no value", LineOf(*node)));
   return Convert<T>(*node, Where(key));
 }
 
@@ -198,8 +204,8 @@ T ConfigNode::GetInRange(std::string_view key, const T& default_value, const T& 
                          const T& max_value) const {
   const T value = Get<T>(key, default_value);
   if (!(value >= min_value && value <= max_value)) {
-    throw Error::BadInput(Where(key),
-                          StrCat("must be in [", min_value, ", ", max_value, "], got ", value));
+    throw BadInput(Where(key),
+                   StrCat("must be in [", min_value, ", ", max_value, "], got ", value));
   }
   return value;
 }
@@ -210,8 +216,8 @@ std::string ConfigNode::GetChoice(std::string_view key, const std::string& defau
   for (const auto& choice : choices) {
     if (value == choice) return value;
   }
-  throw Error::BadInput(Where(key),
-                        StrCat("must be one of ", StrJoin(choices, ", "), "; got '", value, "'"));
+  throw BadInput(Where(key),
+                 StrCat("must be one of ", StrJoin(choices, ", "), "; got '", value, "'"));
 }
 
 bool ConfigNode::Has(std::string_view key) const {
@@ -223,8 +229,7 @@ ConfigNode ConfigNode::Child(std::string_view key) const {
   if (!node || node->IsNull())
     return ConfigNode(state_, std::make_shared<YAML::Node>(YAML::NodeType::Map), FullKey(key));
   if (!node->IsMap()) {
-    throw Error::BadInput(Where(key),
-                          StrCat("expected a mapping, got ", KindName(*node), LineOf(*node)));
+    throw BadInput(Where(key), StrCat("expected a mapping, got ", KindName(*node), LineOf(*node)));
   }
   return ConfigNode(state_, node, FullKey(key));
 }
@@ -234,8 +239,7 @@ std::vector<ConfigNode> ConfigNode::Sequence(std::string_view key) const {
   std::vector<ConfigNode> elements;
   if (!node || node->IsNull()) return elements;
   if (!node->IsSequence()) {
-    throw Error::BadInput(Where(key),
-                          StrCat("expected a list, got ", KindName(*node), LineOf(*node)));
+    throw BadInput(Where(key), StrCat("expected a list, got ", KindName(*node), LineOf(*node)));
   }
   for (size_t i = 0; i < node->size(); ++i) {
     elements.emplace_back(ConfigNode(state_, std::make_shared<YAML::Node>((*node)[i]),
@@ -259,7 +263,7 @@ void ConfigNode::RejectUnknownKeys() const {
     const std::string full = FullKey(key);
     const auto it = state_->read_keys.find(full);
     if (it == state_->read_keys.end()) {
-      throw Error::BadInput(Where(key), StrCat("unknown key", LineOf(entry.first)));
+      throw BadInput(Where(key), StrCat("unknown key", LineOf(entry.first)));
     }
     if (it->second != ReadMode::kRecurse) continue;
     if (entry.second.IsMap()) {
@@ -280,14 +284,14 @@ ConfigNode ParseYamlConfig(std::string_view text, std::string_view source_name) 
   try {
     root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
-    throw Error::BadInput(source_name, StrCat("YAML syntax error at line ", e.mark.line + 1,
-                                              ", column ", e.mark.column + 1, ": ", e.msg));
+    throw BadInput(source_name, StrCat("YAML syntax error at line ", e.mark.line + 1, ", column ",
+                                       e.mark.column + 1, ": ", e.msg));
   }
   if (root.IsNull() || !root.IsDefined()) {
     root = YAML::Node(YAML::NodeType::Map);
   } else if (!root.IsMap()) {
-    throw Error::BadInput(
-        source_name, StrCat("expected a mapping of keys at the top level, got ", KindName(root)));
+    throw BadInput(source_name,
+                   StrCat("expected a mapping of keys at the top level, got ", KindName(root)));
   }
   RejectDuplicateKeys(root, state->source_name, "");
   return ConfigNode(state, std::make_shared<YAML::Node>(root), "");

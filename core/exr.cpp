@@ -1,7 +1,9 @@
 #include "core/exr.h"
 
 #include <algorithm>
+#include <cstring>
 #include <exception>
+#include <fstream>
 #include <list>
 #include <set>
 
@@ -15,6 +17,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/internal/one_line.h"
 
 namespace posebench::core {
 namespace {
@@ -155,8 +158,54 @@ void WriteExr(const std::filesystem::path& path, const std::string& channel_name
   WriteExr(path, image.width(), image.height(), std::span(&channel, 1), compression);
 }
 
+namespace {
+
+// OpenEXR 3.1 allocates every header attribute at the size the file states before checking that
+// the file holds that many bytes (fuzzing: a 300-byte file asked for 1.9 GB). Walks the header(s)
+// first and refuses an attribute larger than the rest of the file (OpenEXR file layout: magic,
+// version, then per header "name\0type\0" int32 size, value, ended by an empty name).
+void CheckExrHeaderSizes(const std::filesystem::path& path) {
+  const auto file_size = static_cast<int64_t>(std::filesystem::file_size(path));
+  std::ifstream in(path, std::ios::binary);
+  unsigned char start[8];
+  if (!in.read(reinterpret_cast<char*>(start), 8)) return;  // OpenEXR reports it.
+  if (start[0] != 0x76 || start[1] != 0x2f || start[2] != 0x31 || start[3] != 0x01) return;
+  const bool multipart = (start[5] & 0x10) != 0;
+  auto read_string = [&](std::string& out) {
+    out.clear();
+    for (char c; in.get(c);) {
+      if (c == '\0') return true;
+      if (out.size() >= 256) return false;
+      out += c;
+    }
+    return false;
+  };
+  std::string name, type;
+  for (int header = 0;; ++header) {
+    bool first = true;
+    while (true) {
+      if (!read_string(name)) return;  // Truncated: OpenEXR reports it.
+      if (name.empty()) break;
+      first = false;
+      int32_t size = 0;
+      if (!read_string(type) || !in.read(reinterpret_cast<char*>(&size), sizeof(size))) return;
+      const int64_t left = file_size - static_cast<int64_t>(in.tellg());
+      if (size < 0 || size > left)
+        throw Error::BadInput(path.string(),
+                              StrCat("EXR header attribute '", internal::OneLine(name), "' claims ",
+                                     size, " bytes, the file has ", left, " left"));
+      in.seekg(size, std::ios::cur);
+    }
+    // A multi-part file lists headers until an empty one; a single-part file has one.
+    if (!multipart || first || header > 1024) return;
+  }
+}
+
+}  // namespace
+
 ExrImage ReadExr(const std::filesystem::path& path, int64_t max_pixels) {
   if (!std::filesystem::is_regular_file(path)) throw Error::BadInput(path.string(), "no such file");
+  CheckExrHeaderSizes(path);
   try {
     Imf::InputFile in(path.c_str());
     const Imath::Box2i window = in.header().dataWindow();
@@ -176,8 +225,9 @@ ExrImage ReadExr(const std::filesystem::path& path, int64_t max_pixels) {
       ExrChannel channel;
       channel.name = it.name();
       if (it.channel().xSampling != 1 || it.channel().ySampling != 1) {
-        throw Error::BadInput(path.string(),
-                              StrCat("EXR channel '", channel.name, "' is subsampled"));
+        throw Error::BadInput(
+            path.string(),
+            StrCat("EXR channel '", internal::OneLine(channel.name), "' is subsampled"));
       }
       switch (it.channel().type) {
         case Imf::HALF:
@@ -190,10 +240,17 @@ ExrImage ReadExr(const std::filesystem::path& path, int64_t max_pixels) {
           channel.type = ExrPixelType::kUint;
           break;
         default:
-          throw Error::BadInput(path.string(),
-                                StrCat("EXR channel '", channel.name, "' has an unknown type"));
+          throw Error::BadInput(
+              path.string(),
+              StrCat("EXR channel '", internal::OneLine(channel.name), "' has an unknown type"));
       }
       image.channels.push_back(std::move(channel));
+    }
+    // max_pixels bounds all channels together, so that a small file cannot make us allocate
+    // max_pixels samples per channel.
+    if (static_cast<int64_t>(image.channels.size()) * width * height > max_pixels) {
+      throw Error::BadInput(path.string(), StrCat("EXR size ", width, "x", height, " with ",
+                                                  image.channels.size(), " channels is too large"));
     }
     // Allocate after collecting, so that the pointers given to OpenEXR stay valid.
     for (auto& channel : image.channels) {
@@ -215,7 +272,7 @@ ExrImage ReadExr(const std::filesystem::path& path, int64_t max_pixels) {
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
-    throw Error::BadInput(path.string(), StrCat("cannot read EXR: ", e.what()));
+    throw Error::BadInput(path.string(), StrCat("cannot read EXR: ", internal::OneLine(e.what())));
   }
 }
 

@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/internal/one_line.h"
 #include "core/log.h"
 #include "core/png.h"
 
@@ -247,7 +248,8 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
       where, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                  aiProcess_PreTransformVertices | aiProcess_GenSmoothNormals);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
-    throw Error::BadInput(where, StrCat("cannot load mesh: ", importer.GetErrorString()));
+    throw Error::BadInput(
+        where, StrCat("cannot load mesh: ", internal::OneLine(importer.GetErrorString())));
   }
 
   TriangleMesh mesh;

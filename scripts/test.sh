@@ -16,3 +16,14 @@ smoke_dir=$(mktemp -d)
 trap 'rm -rf "$smoke_dir"' EXIT
 build/ci/bin/posebench --quiet bench --suite smoke --out "$smoke_dir/results" --cache "$smoke_dir/cache"
 build/ci/bin/posebench compare results/smoke/results.json "$smoke_dir/results/results.json"
+
+# ---- Fuzzing (docs/fuzzing.md) ---------------------------------------------------------------
+# Builds the fuzz preset (clang-14, libFuzzer + ASan + UBSan: only posebench::core and the parser
+# sources the targets need) and runs every fuzz target for POSEBENCH_FUZZ_SECONDS (default 20),
+# two at a time, from seed corpora made of the Debian data packages and posebench's own writers.
+# A crash, leak, UB, hang, huge allocation or non-one-line error fails the suite. 0 skips it.
+fuzz_seconds=${POSEBENCH_FUZZ_SECONDS:-20}
+if ((fuzz_seconds > 0)); then
+  scripts/fuzz.sh --all "$fuzz_seconds"
+fi
+# ---- end of fuzzing ----------------------------------------------------------------------------
