@@ -3,14 +3,12 @@
 // `posebench merge`.
 #include <iostream>
 #include <memory>
-#include <optional>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.h"
-#include "core/log.h"
 #include "core/strings.h"
-#include "core/thread_pool.h"
+#include "scenes/generate.h"
 #include "scenes/generators.h"
 
 namespace posebench::cli {
@@ -44,22 +42,13 @@ void AddGenerateCommand(CLI::App& app, CommandRegistry& registry,
   command->add_flag("--resume", args->resume,
                     "Continue an interrupted run in --out (same config), redoing nothing done");
   registry.Add(command, [args] {
-    const scenes::Shard shard = scenes::ParseShard(args->shard);
-    const scenes::LoadedGenerator loaded = scenes::LoadGenerator(
-        args->config, args->frames > 0 ? std::optional<int64_t>(args->frames) : std::nullopt);
-    scenes::GenerateOptions options;
-    options.frames = loaded.frames;
-    options.shard = shard;
+    scenes::GenerateRunOptions options;
+    if (args->frames > 0) options.frames = args->frames;
+    options.shard = scenes::ParseShard(args->shard);
     options.resume = args->resume;
-    const scenes::GenerateSummary summary =
-        scenes::GenerateDataset(*loaded.generator, args->out, options);
-    std::cout << loaded.generator->kind() << ": " << summary.frames_generated
-              << " frame(s) generated";
-    if (summary.frames_skipped > 0) std::cout << ", " << summary.frames_skipped << " already done";
-    std::cout << " (shard " << shard.index << "/" << shard.count << ", " << summary.frames_in_shard
-              << " frames) in " << summary.elapsed_s << " s, " << summary.frames_per_s
-              << " frames/s on " << core::DefaultThreadCount() << " thread(s) -> " << args->out
-              << '\n';
+    const scenes::GenerateRunSummary summary =
+        scenes::GenerateFromConfig(args->config, args->out, options);
+    std::cout << scenes::GenerateRunLine(summary, args->out) << '\n';
     return 0;
   });
 }
