@@ -55,8 +55,21 @@ const char* KindName(const YAML::Node& node) {
   return "unknown";
 }
 
+// YAML aliases share nodes, so a small file can expand into a huge tree ("billion laughs": fuzzing
+// found a 300-byte config that kept this walk busy for minutes, docs/fuzzing.md). Every reader
+// walks the expanded tree, so the file is refused once the walk visits more nodes than any real
+// config has, or nests deeper.
+constexpr int64_t kMaxConfigNodes = 1'000'000;
+constexpr int kMaxConfigDepth = 200;
+
 void RejectDuplicateKeys(const YAML::Node& node, const std::string& source_name,
-                         const std::string& path) {
+                         const std::string& path, int64_t& visited, int depth) {
+  if (++visited > kMaxConfigNodes || depth > kMaxConfigDepth) {
+    throw BadInput(
+        StrCat(source_name, ": ", path.empty() ? "<top level>" : path),
+        StrCat("the config expands to more than ", kMaxConfigNodes, " values or nests deeper than ",
+               kMaxConfigDepth, " levels (YAML aliases?)"));
+  }
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& entry : node) {
@@ -70,11 +83,11 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& source_name,
         throw BadInput(StrCat(source_name, ": ", full),
                        StrCat("duplicate key", LineOf(entry.first)));
       }
-      RejectDuplicateKeys(entry.second, source_name, full);
+      RejectDuplicateKeys(entry.second, source_name, full, visited, depth + 1);
     }
   } else if (node.IsSequence()) {
     for (size_t i = 0; i < node.size(); ++i) {
-      RejectDuplicateKeys(node[i], source_name, StrCat(path, "[", i, "]"));
+      RejectDuplicateKeys(node[i], source_name, StrCat(path, "[", i, "]"), visited, depth + 1);
     }
   }
 }
@@ -293,7 +306,8 @@ ConfigNode ParseYamlConfig(std::string_view text, std::string_view source_name) 
     throw BadInput(source_name,
                    StrCat("expected a mapping of keys at the top level, got ", KindName(root)));
   }
-  RejectDuplicateKeys(root, state->source_name, "");
+  int64_t visited = 0;
+  RejectDuplicateKeys(root, state->source_name, "", visited, 0);
   return ConfigNode(state, std::make_shared<YAML::Node>(root), "");
 }
 

@@ -1,9 +1,7 @@
 #include "core/exr.h"
 
 #include <algorithm>
-#include <cstring>
 #include <exception>
-#include <fstream>
 #include <list>
 #include <set>
 
@@ -14,6 +12,7 @@
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <openexr.h>
 
 #include "core/error.h"
 #include "core/file.h"
@@ -160,44 +159,27 @@ void WriteExr(const std::filesystem::path& path, const std::string& channel_name
 
 namespace {
 
-// OpenEXR 3.1 allocates every header attribute at the size the file states before checking that
-// the file holds that many bytes (fuzzing: a 300-byte file asked for 1.9 GB). Walks the header(s)
-// first and refuses an attribute larger than the rest of the file (OpenEXR file layout: magic,
-// version, then per header "name\0type\0" int32 size, value, ended by an empty name).
-void CheckExrHeaderSizes(const std::filesystem::path& path) {
-  const auto file_size = static_cast<int64_t>(std::filesystem::file_size(path));
-  std::ifstream in(path, std::ios::binary);
-  unsigned char start[8];
-  if (!in.read(reinterpret_cast<char*>(start), 8)) return;  // OpenEXR reports it.
-  if (start[0] != 0x76 || start[1] != 0x2f || start[2] != 0x31 || start[3] != 0x01) return;
-  const bool multipart = (start[5] & 0x10) != 0;
-  auto read_string = [&](std::string& out) {
-    out.clear();
-    for (char c; in.get(c);) {
-      if (c == '\0') return true;
-      if (out.size() >= 256) return false;
-      out += c;
-    }
-    return false;
+// OpenEXR 3.1's C++ reader allocates header attributes at the sizes the file states before it
+// checks them (fuzzing: a 300-byte file made it allocate 1.9 GB, docs/fuzzing.md). Its C core
+// library parses headers defensively, so the header is validated with it first (a cheap header
+// read; no pixel is decoded).
+thread_local std::string exr_core_message;
+
+void CheckExrHeader(const std::filesystem::path& path) {
+  exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+  init.flags |= EXR_CONTEXT_FLAG_STRICT_HEADER | EXR_CONTEXT_FLAG_SILENT_HEADER_PARSE;
+  init.error_handler_fn = [](exr_const_context_t, exr_result_t, const char* message) {
+    exr_core_message = message != nullptr ? message : "";
   };
-  std::string name, type;
-  for (int header = 0;; ++header) {
-    bool first = true;
-    while (true) {
-      if (!read_string(name)) return;  // Truncated: OpenEXR reports it.
-      if (name.empty()) break;
-      first = false;
-      int32_t size = 0;
-      if (!read_string(type) || !in.read(reinterpret_cast<char*>(&size), sizeof(size))) return;
-      const int64_t left = file_size - static_cast<int64_t>(in.tellg());
-      if (size < 0 || size > left)
-        throw Error::BadInput(path.string(),
-                              StrCat("EXR header attribute '", internal::OneLine(name), "' claims ",
-                                     size, " bytes, the file has ", left, " left"));
-      in.seekg(size, std::ios::cur);
-    }
-    // A multi-part file lists headers until an empty one; a single-part file has one.
-    if (!multipart || first || header > 1024) return;
+  exr_core_message.clear();
+  exr_context_t context = nullptr;
+  const exr_result_t result = exr_start_read(&context, path.c_str(), &init);
+  if (context != nullptr) exr_finish(&context);
+  if (result != EXR_ERR_SUCCESS) {
+    const std::string message =
+        exr_core_message.empty() ? exr_get_default_error_message(result) : exr_core_message;
+    throw Error::BadInput(path.string(),
+                          StrCat("not a valid EXR file: ", internal::OneLine(message)));
   }
 }
 
@@ -205,7 +187,7 @@ void CheckExrHeaderSizes(const std::filesystem::path& path) {
 
 ExrImage ReadExr(const std::filesystem::path& path, int64_t max_pixels) {
   if (!std::filesystem::is_regular_file(path)) throw Error::BadInput(path.string(), "no such file");
-  CheckExrHeaderSizes(path);
+  CheckExrHeader(path);
   try {
     Imf::InputFile in(path.c_str());
     const Imath::Box2i window = in.header().dataWindow();

@@ -232,6 +232,25 @@ __attribute__((format(printf, 2, 3))) void AppendFormatted(std::string& out, con
   out.append(buffer, static_cast<size_t>(std::clamp(n, 0, static_cast<int>(sizeof(buffer)) - 1)));
 }
 
+// Debian's assimp 5.2.5 loops forever on an ASCII PLY file whose header never ends (found by
+// fuzzing, docs/fuzzing.md). assimp picks the PLY importer by extension or by a leading "ply"
+// line, so such files are checked here first: the header must end ("end_header") within 1 MiB.
+void CheckPlyHeader(const std::filesystem::path& path, const std::string& where) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return;  // assimp reports it.
+  std::string head(size_t{1} << 20, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), file));
+  std::fclose(file);
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool ply_content =
+      head.size() >= 4 && head.compare(0, 3, "ply") == 0 && (head[3] == '\n' || head[3] == '\r');
+  if (extension != ".ply" && !ply_content) return;
+  if (head.find("end_header") == std::string::npos)
+    throw Error::BadInput(where, "PLY header has no end_header line in its first MiB");
+}
+
 }  // namespace
 
 TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
@@ -241,6 +260,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   if (!(options.scale > 0.0 && std::isfinite(options.scale)))
     throw Error::BadInput(where, StrCat("mesh scale must be positive, got ", options.scale));
 
+  CheckPlyHeader(path, where);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);

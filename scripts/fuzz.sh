@@ -112,7 +112,7 @@ run_target() {  # target seconds [flags...]
   [[ -f $d ]] && dict=(-dict="$d")
   make_seeds "$t"
   mkdir -p "$build/corpus/$t" "$build/artifacts/$t" "$build/logs"
-  local log=$build/logs/$t.log status=0 supp=$root/${module_of[$t]}/testdata/fuzz/$t.lsan.supp
+  local log=$build/logs/$t.log status=0 start=$SECONDS supp=$root/${module_of[$t]}/testdata/fuzz/$t.lsan.supp
   [[ -f $supp ]] && export LSAN_OPTIONS=suppressions=$supp
   # The parsers write scratch files under /dev/shm/posebench-fuzz-<pid> (removed at exit).
   "$bin/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
@@ -125,7 +125,7 @@ run_target() {  # target seconds [flags...]
     grep -m 1 -E 'ERROR|fuzz finding|SUMMARY' "$log" || tail -n 20 "$log"
     return 1
   fi
-  echo "$t: ok, ${runs:-?} executions in ${seconds} s, corpus $(find "$build/corpus/$t" -type f | wc -l) files"
+  echo "$t: ok, ${runs:-?} executions in $((SECONDS - start)) s, corpus $(find "$build/corpus/$t" -type f | wc -l) files"
 }
 
 case ${1:-} in
