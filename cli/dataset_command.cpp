@@ -6,6 +6,7 @@
 #include "cli/cli.h"
 #include "scenes/dataset.h"
 #include "scenes/dataset_writer.h"
+#include "scenes/manifest.h"
 
 namespace posebench::cli {
 namespace {
@@ -32,10 +33,22 @@ void AddDatasetCommands(CLI::App& app, CommandRegistry& registry,
                                     "exit 1 if any is missing, corrupt or extra");
   verify->add_option("DIR", *dir, "Dataset folder")->required();
   registry.Add(verify, [dir] {
+    // Exit 0 when intact, 1 otherwise (one line per problem, naming the file, on stdout); a DIR
+    // that is not a folder is a bad argument (exit 2, from the thrown Error).
     const scenes::VerifySummary summary = scenes::VerifyDataset(*dir);
-    for (const auto& path : summary.missing) std::cout << "missing: " << path << '\n';
-    for (const auto& path : summary.corrupt) std::cout << "corrupt: " << path << '\n';
+    auto note = [&](const std::string& path) {
+      return path == scenes::kManifestFile && !summary.manifest_problem.empty()
+                 ? " (" + summary.manifest_problem + ")"
+                 : std::string();
+    };
+    for (const auto& path : summary.missing) std::cout << "missing: " << path << note(path) << '\n';
+    for (const auto& path : summary.corrupt) std::cout << "corrupt: " << path << note(path) << '\n';
     for (const auto& path : summary.extra) std::cout << "extra: " << path << '\n';
+    if (summary.incomplete) {
+      std::cout << "incomplete: " << *dir
+                << " is not complete (its writer was interrupted; finish it with generate "
+                   "--resume)\n";
+    }
     std::cout << *dir << ": " << summary.files_checked << " files checked, "
               << (summary.ok() ? "intact" : "NOT intact") << '\n';
     return summary.ok() ? 0 : 1;

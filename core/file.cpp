@@ -106,12 +106,29 @@ void AtomicOutputFile::Commit(Durability durability) {
 
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents,
                          Durability durability) {
-  WriteFileAtomically(
-      path,
-      [&](std::ostream& out) {
-        out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-      },
-      durability);
+  AtomicOutputFile file(path);
+  // POSIX calls rather than a stream, so that a full disk (ENOSPC) or a file-size limit (EFBIG)
+  // is reported with its reason; every return code is checked, close() included (NFS and some
+  // filesystems report a failed write only there).
+  const int fd = ::open(file.temp_path().c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0)
+    throw Error::Internal(StrCat(path.string(), ": cannot open for writing: ", ErrnoMessage()));
+  const char* data = contents.data();
+  size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string reason = n < 0 ? ErrnoMessage() : std::string("wrote nothing");
+      ::close(fd);
+      throw Error::Internal(StrCat(path.string(), ": write failed: ", reason));
+    }
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0)
+    throw Error::Internal(StrCat(path.string(), ": write failed: ", ErrnoMessage()));
+  file.Commit(durability);
 }
 
 void WriteFileAtomically(const std::filesystem::path& path,
@@ -120,10 +137,16 @@ void WriteFileAtomically(const std::filesystem::path& path,
   {
     std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
     if (!out)
-      throw Error::Internal(StrCat(path.string(), ": cannot open temporary file for writing"));
+      throw Error::Internal(StrCat(path.string(), ": cannot open for writing: ", ErrnoMessage()));
     writer(out);
+    errno = 0;
     out.flush();
-    if (!out) throw Error::Internal(StrCat(path.string(), ": write failed (disk full?)"));
+    if (out) out.close();
+    if (!out) {
+      // The stream keeps no error code; errno of the failed write(2) or close(2) is the reason.
+      throw Error::Internal(StrCat(path.string(), ": write failed: ",
+                                   errno != 0 ? ErrnoMessage() : std::string("stream error")));
+    }
   }
   file.Commit(durability);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "core/file.h"
 #include "core/json.h"
 #include "core/sha256.h"
 #include "core/thread_pool.h"
@@ -44,8 +45,31 @@ fs::path Dataset::Path(std::string_view relative_path) const {
 }
 
 VerifySummary VerifyDataset(const fs::path& dir) {
-  const Dataset dataset = Dataset::Open(dir);
-  const auto& files = dataset.manifest().files;
+  if (!fs::is_directory(dir)) throw core::Error::BadInput(dir.string(), "no such dataset folder");
+  VerifySummary summary;
+  const fs::path manifest_path = dir / kManifestFile;
+  if (!fs::is_regular_file(manifest_path)) {
+    summary.missing.push_back(std::string(kManifestFile));
+    summary.manifest_problem =
+        "no manifest.json: not a posebench dataset, or its writer was "
+        "killed before starting";
+    return summary;
+  }
+  Manifest manifest;
+  try {
+    const std::string text = core::ReadFileToString(manifest_path);
+    summary.manifest_problem = ManifestIntegrityProblem(text);
+    manifest =
+        ManifestFromJson(core::ParseJson(text, manifest_path.string()), manifest_path.string());
+  } catch (const std::exception& e) {
+    // Unreadable: nothing else can be checked.
+    summary.corrupt.push_back(std::string(kManifestFile));
+    if (summary.manifest_problem.empty()) summary.manifest_problem = e.what();
+    return summary;
+  }
+  if (!summary.manifest_problem.empty()) summary.corrupt.push_back(std::string(kManifestFile));
+  summary.incomplete = !manifest.complete;
+  const auto& files = manifest.files;
   std::vector<std::pair<std::string, std::string>> listed(files.begin(), files.end());
   std::vector<int> state(listed.size(), 0);  // 0 ok, 1 missing, 2 corrupt.
   core::ParallelFor(0, static_cast<int64_t>(listed.size()), 8, [&](int64_t b, int64_t e) {
@@ -53,12 +77,16 @@ VerifySummary VerifyDataset(const fs::path& dir) {
       const fs::path path = dir / listed[static_cast<size_t>(i)].first;
       if (!fs::is_regular_file(path)) {
         state[static_cast<size_t>(i)] = 1;
-      } else if (core::Sha256HexOfFile(path) != listed[static_cast<size_t>(i)].second) {
-        state[static_cast<size_t>(i)] = 2;
+        continue;
+      }
+      try {
+        if (core::Sha256HexOfFile(path) != listed[static_cast<size_t>(i)].second)
+          state[static_cast<size_t>(i)] = 2;
+      } catch (const core::Error&) {
+        state[static_cast<size_t>(i)] = 2;  // Present but unreadable.
       }
     }
   });
-  VerifySummary summary;
   summary.files_checked = static_cast<int64_t>(listed.size());
   for (size_t i = 0; i < listed.size(); ++i) {
     if (state[i] == 1) summary.missing.push_back(listed[i].first);

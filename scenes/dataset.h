@@ -35,14 +35,21 @@ class Dataset {
 };
 
 struct VerifySummary {
-  std::vector<std::string> missing;  // Listed in the manifest, absent on disk.
-  std::vector<std::string> corrupt;  // Present, but the SHA-256 differs.
+  std::vector<std::string> missing;  // Listed in the manifest (or manifest.json), absent on disk.
+  // Present, but the SHA-256 differs or the file cannot be read; manifest.json when its own
+  // manifest_sha256 does not match (see ManifestIntegrityProblem), with the reason in
+  // manifest_problem.
+  std::vector<std::string> corrupt;
   std::vector<std::string> extra;  // On disk, not listed (bookkeeping and manifest.json excepted).
+  std::string manifest_problem;  // Why manifest.json is missing or corrupt; empty when it is fine.
+  bool incomplete = false;       // The manifest says the dataset is not complete (resume it).
   int64_t files_checked = 0;
-  bool ok() const { return missing.empty() && corrupt.empty() && extra.empty(); }
+  bool ok() const { return missing.empty() && corrupt.empty() && extra.empty() && !incomplete; }
 };
 
-// Recomputes every listed file's SHA-256 (in parallel) and compares with the manifest.
+// Checks manifest.json against its own digest, then recomputes every listed file's SHA-256 (in
+// parallel) and compares with the manifest. Throws a bad-input Error only when `dir` is not a
+// folder; a missing or damaged manifest.json is reported in the summary.
 VerifySummary VerifyDataset(const std::filesystem::path& dir);
 
 }  // namespace posebench::scenes

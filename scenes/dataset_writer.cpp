@@ -62,6 +62,19 @@ std::string WriteOutput(const fs::path& dir, const OutputFile& file,
   return core::Sha256Hex(file.bytes);
 }
 
+// Writes a dataset-level file unless it is already there with these bytes (a resume): a resume
+// that cannot write (a full disk) then leaves a complete dataset as it was.
+void WriteOutputUnlessPresent(const fs::path& dir, const OutputFile& file,
+                              core::Durability durability = core::Durability::kRename) {
+  const fs::path path = dir / file.relative_path;
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == file.bytes.size() && !ec &&
+      core::Sha256HexOfFile(path) == core::Sha256Hex(file.bytes)) {
+    return;
+  }
+  WriteOutput(dir, file, durability);
+}
+
 core::Json ReadRecord(const fs::path& path) {
   return core::ReadJsonFile(path);
 }
@@ -175,10 +188,14 @@ GenerateSummary GenerateDataset(const FrameGenerator& generator, const fs::path&
   }
   manifest.files = dataset_files;
   fs::create_directories(out_dir);
-  WriteManifest(out_dir, manifest);  // complete = false until every frame is recorded.
+  // A resumed dataset keeps its manifest (complete or not) until the final one replaces it, so
+  // that a resume that fails (a full disk, a kill) never makes a complete dataset incomplete.
+  if (!fs::exists(out_dir / kManifestFile))
+    WriteManifest(out_dir, manifest);  // complete = false until every frame is recorded.
   fs::create_directories(out_dir / kBookkeepingFolder / "frames");
-  core::WriteFileAtomically(out_dir / kConfigFile, config_yaml);
-  for (const auto& file : dataset_outputs) WriteOutput(out_dir, file);
+  WriteOutputUnlessPresent(out_dir, OutputFile{std::string(kConfigFile), config_yaml},
+                           core::Durability::kFlushToDisk);
+  for (const auto& file : dataset_outputs) WriteOutputUnlessPresent(out_dir, file);
 
   const auto [begin, end] = ShardFrames(options.frames, options.shard);
   std::vector<std::optional<std::map<std::string, std::string>>> done(

@@ -100,6 +100,14 @@ HumanFrame HumanDataset::Read(int64_t frame, const HumanFrameBuffers& buffers) c
   for (const auto& p : Field<std::vector<std::array<double, 2>>>(j, "joints_px", where))
     f.joints_px.emplace_back(p[0], p[1]);
   f.joint_visible = Field<std::vector<uint8_t>>(j, "joint_visible", where);
+  // Readers index the three per joint lists together (methods read joint_visible[j]).
+  if (f.joints_px.size() != f.joints_camera_m.size() ||
+      f.joint_visible.size() != f.joints_camera_m.size()) {
+    throw core::Error::BadInput(
+        where, core::StrCat("joints_camera_m, joints_px and joint_visible have ",
+                            f.joints_camera_m.size(), ", ", f.joints_px.size(), " and ",
+                            f.joint_visible.size(), " entries; they must be equal"));
+  }
   f.shape_id = Field<int>(j, "shape_id", where);
   f.theta = Field<std::vector<double>>(j, "theta", where);
   f.mocap_source = Field<std::string>(j, "mocap_source", where);

@@ -3,6 +3,8 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/file.h"
+#include "core/sha256.h"
 
 namespace posebench::scenes {
 
@@ -77,8 +79,44 @@ Manifest ReadManifest(const std::filesystem::path& dataset_dir) {
   }
 }
 
+namespace {
+
+constexpr const char* kSelfHashKey = "manifest_sha256";
+
+std::string JsonText(const core::Json& json) {
+  return json.dump(2) + "\n";
+}
+
+}  // namespace
+
+std::string ManifestText(const Manifest& manifest) {
+  core::Json json = ManifestToJson(manifest);
+  const std::string digest = core::Sha256Hex(JsonText(json));
+  json[kSelfHashKey] = digest;
+  return JsonText(json);
+}
+
+std::string ManifestIntegrityProblem(std::string_view text) {
+  core::Json json;
+  try {
+    json = core::Json::parse(text);
+  } catch (const core::Json::exception&) {
+    return "is not valid JSON";
+  }
+  if (!json.is_object() || !json.contains(kSelfHashKey) || !json[kSelfHashKey].is_string())
+    return core::StrCat("has no ", kSelfHashKey);
+  // Re-serialising gives the same bytes only if no whitespace or formatting changed ...
+  if (JsonText(json) != text) return "is not in the form posebench writes (bytes changed)";
+  // ... and the digest covers every key and value.
+  const std::string digest = json[kSelfHashKey].get<std::string>();
+  json.erase(kSelfHashKey);
+  if (core::Sha256Hex(JsonText(json)) != digest)
+    return core::StrCat(kSelfHashKey, " does not match its contents");
+  return "";
+}
+
 void WriteManifest(const std::filesystem::path& dataset_dir, const Manifest& manifest) {
-  core::WriteJsonFile(dataset_dir / kManifestFile, ManifestToJson(manifest));
+  core::WriteFileAtomically(dataset_dir / kManifestFile, ManifestText(manifest));
 }
 
 std::filesystem::path FrameRecordPath(const std::filesystem::path& dataset_dir, int64_t frame) {

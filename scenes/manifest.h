@@ -32,7 +32,15 @@ core::Json ManifestToJson(const Manifest& manifest);
 // Errors name `where` and the key.
 Manifest ManifestFromJson(const core::Json& json, std::string_view where);
 Manifest ReadManifest(const std::filesystem::path& dataset_dir);
+// Writes DIR/manifest.json atomically (ManifestText).
 void WriteManifest(const std::filesystem::path& dataset_dir, const Manifest& manifest);
+
+// The bytes of manifest.json: ManifestToJson plus "manifest_sha256", the SHA-256 of the same JSON
+// text without that key, so that `posebench verify` notices a change to the manifest itself.
+std::string ManifestText(const Manifest& manifest);
+// Empty when `text` is exactly what ManifestText writes for the manifest it holds (no byte
+// changed); otherwise why not, e.g. "manifest_sha256 does not match its contents".
+std::string ManifestIntegrityProblem(std::string_view text);
 
 // Path of the completion record of `frame` inside a dataset folder.
 std::filesystem::path FrameRecordPath(const std::filesystem::path& dataset_dir, int64_t frame);
