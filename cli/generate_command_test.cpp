@@ -1,15 +1,12 @@
 // `posebench generate` and `merge` through the real binary: exit codes, the manifest contract,
-// determinism across threads and shards, resume after SIGKILL, bad configs.
-#include <chrono>
-#include <thread>
-
+// determinism across threads and shards, bad configs. Kill-and-resume and full-disk tests are in
+// cli/chaos_test.cpp.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "cli/cli_testing.h"
 #include "core/file.h"
 #include "core/json.h"
-#include "core/rng.h"
 #include "core/strings.h"
 #include "core/temp_dir.h"
 
@@ -25,16 +22,6 @@ const std::string kQuickConfig =
 
 std::string Quote(const fs::path& path) {
   return "'" + path.string() + "'";
-}
-
-// Files under `dir` whose names mark a partial write (core/file.h's temporary names).
-std::vector<std::string> TemporaryFiles(const fs::path& dir) {
-  std::vector<std::string> found;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.path().filename().string().find("posebench-tmp") != std::string::npos)
-      found.push_back(entry.path().string());
-  }
-  return found;
 }
 
 TEST(Generate, WritesAManifestWithTheContractKeys) {
@@ -119,61 +106,6 @@ TEST(Generate, BadConfigsExitTwoNamingTheKeyAndLeaveOutputAlone) {
                 .exit_code,
             2);
   EXPECT_EQ(core::ReadFileToString(done / "manifest.json"), manifest);
-}
-
-// Completion records in a dataset folder: frames done so far.
-int64_t FramesRecorded(const fs::path& dir) {
-  std::error_code ec;
-  int64_t n = 0;
-  for (fs::directory_iterator it(dir / ".posebench" / "frames", ec), end; !ec && it != end;
-       it.increment(ec)) {
-    ++n;
-  }
-  return n;
-}
-
-TEST(Generate, ResumesAfterSigkillWithoutPartialFiles) {
-  const core::ScopedTempDir temp;
-  const int64_t frames = 96;
-  const std::string base =
-      core::StrCat("--quiet generate ", Quote(kQuickConfig), " --frames ", frames, " ");
-  const fs::path reference = temp.path() / "reference";
-  ASSERT_EQ(RunPosebenchCommand(base + "--out " + Quote(reference)).exit_code, 0);
-
-  // The first run is killed at a random moment of its start-up; the others after a random number
-  // of further frames, i.e. in the middle of writing.
-  const fs::path out = temp.path() / "killed";
-  core::Rng rng(2026);
-  int killed_runs = 0;
-  for (int attempt = 0; attempt < 6; ++attempt) {
-    const int64_t kill_after = FramesRecorded(out) + 1 + rng.UniformInt(12u);
-    const pid_t pid =
-        testing::SpawnPosebench(base + "--out " + Quote(out) + (attempt > 0 ? " --resume" : ""));
-    ASSERT_GT(pid, 0);
-    if (attempt == 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50 + rng.UniformInt(400u)));
-    } else {
-      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-      while (FramesRecorded(out) < kill_after && FramesRecorded(out) < frames &&
-             std::chrono::steady_clock::now() < deadline) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      }
-    }
-    ::kill(pid, SIGKILL);
-    const int status = testing::WaitFor(pid);
-    if (status == -SIGKILL) {
-      ++killed_runs;
-    } else {
-      ASSERT_EQ(status, 0) << "attempt " << attempt;  // It finished before the kill.
-    }
-  }
-  const auto resumed = RunPosebenchCommand(base + "--out " + Quote(out) + " --resume");
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.error;
-  EXPECT_GE(killed_runs, 3);
-  EXPECT_EQ(core::ReadFileToString(out / "manifest.json"),
-            core::ReadFileToString(reference / "manifest.json"));
-  EXPECT_THAT(TemporaryFiles(out), ::testing::IsEmpty());
-  EXPECT_EQ(RunPosebenchCommand("verify " + Quote(out)).exit_code, 0);
 }
 
 TEST(BenchGenerate, WritesFramesPerSecondPerKindWithTheMachine) {
