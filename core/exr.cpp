@@ -164,8 +164,9 @@ namespace {
 // library parses headers defensively, so the header is validated with it first (a cheap header
 // read; no pixel is decoded).
 thread_local std::string exr_core_message;
+constexpr int64_t kMaxExrSide = int64_t{1} << 16;
 
-void CheckExrHeader(const std::filesystem::path& path) {
+void CheckExrHeader(const std::filesystem::path& path, int64_t max_pixels) {
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.flags |= EXR_CONTEXT_FLAG_STRICT_HEADER | EXR_CONTEXT_FLAG_SILENT_HEADER_PARSE;
   init.error_handler_fn = [](exr_const_context_t, exr_result_t, const char* message) {
@@ -174,7 +175,24 @@ void CheckExrHeader(const std::filesystem::path& path) {
   exr_core_message.clear();
   exr_context_t context = nullptr;
   const exr_result_t result = exr_start_read(&context, path.c_str(), &init);
+  // The C++ reader also sizes its line buffers by the data window before any check of ours:
+  // a 337-byte file with an 8-million-pixel-wide window hung it for seconds (fuzzing).
+  exr_attr_box2i_t window{};
+  const exr_attr_chlist_t* channels = nullptr;
+  const bool have_window = result == EXR_ERR_SUCCESS &&
+                           exr_get_data_window(context, 0, &window) == EXR_ERR_SUCCESS &&
+                           exr_get_channels(context, 0, &channels) == EXR_ERR_SUCCESS;
+  const int64_t count = channels != nullptr ? std::max(channels->num_channels, 1) : 1;
   if (context != nullptr) exr_finish(&context);
+  if (have_window) {
+    const int64_t width = int64_t{window.max.x} - window.min.x + 1;
+    const int64_t height = int64_t{window.max.y} - window.min.y + 1;
+    if (width <= 0 || height <= 0 || width > kMaxExrSide || height > kMaxExrSide ||
+        width * height * count > max_pixels) {
+      throw Error::BadInput(path.string(), StrCat("EXR size ", width, "x", height, " with ", count,
+                                                  " channels is out of range"));
+    }
+  }
   if (result != EXR_ERR_SUCCESS) {
     const std::string message =
         exr_core_message.empty() ? exr_get_default_error_message(result) : exr_core_message;
@@ -187,13 +205,13 @@ void CheckExrHeader(const std::filesystem::path& path) {
 
 ExrImage ReadExr(const std::filesystem::path& path, int64_t max_pixels) {
   if (!std::filesystem::is_regular_file(path)) throw Error::BadInput(path.string(), "no such file");
-  CheckExrHeader(path);
+  CheckExrHeader(path, max_pixels);
   try {
     Imf::InputFile in(path.c_str());
     const Imath::Box2i window = in.header().dataWindow();
     const int64_t width = int64_t{window.max.x} - window.min.x + 1;
     const int64_t height = int64_t{window.max.y} - window.min.y + 1;
-    if (width <= 0 || height <= 0 || width > (1 << 20) || height > (1 << 20) ||
+    if (width <= 0 || height <= 0 || width > kMaxExrSide || height > kMaxExrSide ||
         width * height > max_pixels) {
       throw Error::BadInput(path.string(),
                             StrCat("EXR size ", width, "x", height, " is out of range"));

@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <set>
+#include <string>
+#include <vector>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -232,9 +235,11 @@ __attribute__((format(printf, 2, 3))) void AppendFormatted(std::string& out, con
   out.append(buffer, static_cast<size_t>(std::clamp(n, 0, static_cast<int>(sizeof(buffer)) - 1)));
 }
 
-// Debian's assimp 5.2.5 loops forever on an ASCII PLY file whose header never ends (found by
-// fuzzing, docs/fuzzing.md). assimp picks the PLY importer by extension or by a leading "ply"
-// line, so such files are checked here first: the header must end ("end_header") within 1 MiB.
+// Debian's assimp 5.2.5 loops forever on PLY files with a malformed header (one that never ends,
+// or an unreadable element or property line: found by fuzzing, docs/fuzzing.md). assimp picks the
+// PLY importer by extension or by a leading "ply" line, so such files get their header checked
+// first: printable ASCII, format / element / property lines as the PLY grammar has them, and an
+// end_header within 1 MiB.
 void CheckPlyHeader(const std::filesystem::path& path, const std::string& where) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) return;  // assimp reports it.
@@ -247,8 +252,52 @@ void CheckPlyHeader(const std::filesystem::path& path, const std::string& where)
   const bool ply_content =
       head.size() >= 4 && head.compare(0, 3, "ply") == 0 && (head[3] == '\n' || head[3] == '\r');
   if (extension != ".ply" && !ply_content) return;
-  if (head.find("end_header") == std::string::npos)
-    throw Error::BadInput(where, "PLY header has no end_header line in its first MiB");
+  static const std::set<std::string, std::less<>> kTypes = {
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  auto bad = [&](size_t line, std::string_view what) {
+    return Error::BadInput(StrCat(where, ":", line), StrCat("bad PLY header: ", what));
+  };
+  size_t pos = 0;
+  for (size_t line = 1;; ++line) {
+    const size_t end = head.find('\n', pos);
+    if (end == std::string::npos) throw bad(line, "no end_header line in the first MiB");
+    std::string text = head.substr(pos, end - pos);
+    pos = end + 1;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    for (const char c : text) {
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') throw bad(line, "control character");
+      if (static_cast<unsigned char>(c) >= 0x7f) throw bad(line, "non-ASCII character");
+    }
+    std::vector<std::string> t;
+    for (size_t i = 0; i < text.size();) {
+      const size_t j = text.find_first_of(" \t", i);
+      if (j != i) t.push_back(text.substr(i, j == std::string::npos ? std::string::npos : j - i));
+      if (j == std::string::npos) break;
+      i = j + 1;
+    }
+    if (line == 1) {
+      if (t.size() != 1 || t[0] != "ply") throw bad(line, "first line must be 'ply'");
+      continue;
+    }
+    if (t.empty()) continue;
+    const std::string& word = t[0];
+    const bool digits =
+        t.size() == 3 && !t[2].empty() &&
+        std::all_of(t[2].begin(), t[2].end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+    if (word == "end_header") return;
+    // Other lines (comments, and free text some exporters write) are left to assimp.
+    if (word != "format" && word != "element" && word != "property") continue;
+    if (word == "format" && t.size() == 3 &&
+        (t[1] == "ascii" || t[1] == "binary_little_endian" || t[1] == "binary_big_endian"))
+      continue;
+    if (word == "element" && digits && t[2].size() <= 10) continue;
+    if (word == "property" && t.size() == 3 && kTypes.contains(t[1])) continue;
+    if (word == "property" && t.size() == 5 && t[1] == "list" && kTypes.contains(t[2]) &&
+        kTypes.contains(t[3]))
+      continue;
+    throw bad(line, StrCat("unexpected line '", internal::OneLine(text.substr(0, 60)), "'"));
+  }
 }
 
 }  // namespace
