@@ -1,9 +1,11 @@
 #include "metrics/classification_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/error.h"
+#include "core/strings.h"
 
 namespace posebench::metrics {
 
@@ -51,6 +53,53 @@ double ConfusionMatrix::MeanClassAccuracy() const {
     ++n;
   }
   return n > 0 ? sum / n : 0.0;
+}
+
+LabelScores ScoreLabels(std::span<const ConfusionMatrix> per_frame,
+                        const BootstrapOptions& bootstrap) {
+  if (per_frame.empty()) throw core::Error::BadInput("metrics", "no frames to score");
+  const int classes = per_frame[0].num_classes();
+  LabelScores scores;
+  scores.pooled = ConfusionMatrix(classes);
+  for (const ConfusionMatrix& m : per_frame) scores.pooled.Merge(m);
+  const auto pooled = [&](std::span<const int64_t> frames) {
+    ConfusionMatrix sum(classes);
+    for (int64_t f : frames) sum.Merge(per_frame[static_cast<size_t>(f)]);
+    return sum;
+  };
+  const auto n = static_cast<int64_t>(per_frame.size());
+  scores.accuracy = Bootstrap(
+      n, [&](std::span<const int64_t> frames) { return pooled(frames).Accuracy(); }, bootstrap);
+  scores.mean_class_accuracy = Bootstrap(
+      n, [&](std::span<const int64_t> frames) { return pooled(frames).MeanClassAccuracy(); },
+      bootstrap);
+  return scores;
+}
+
+Estimate OrientationAccuracy(std::span<const int> truth_clusters,
+                             std::span<const int> predicted_clusters,
+                             const BootstrapOptions& bootstrap) {
+  if (truth_clusters.size() != predicted_clusters.size())
+    throw core::Error::BadInput("predictions",
+                                core::StrCat(predicted_clusters.size(), " frames predicted, ",
+                                             truth_clusters.size(), " in the ground truth"));
+  std::vector<double> correct(truth_clusters.size());
+  for (size_t f = 0; f < truth_clusters.size(); ++f) {
+    if (truth_clusters[f] < 0)
+      throw core::Error::BadInput("ground truth",
+                                  core::StrCat("frame ", f, " has no orientation cluster"));
+    correct[f] = predicted_clusters[f] >= 0 && predicted_clusters[f] == truth_clusters[f];
+  }
+  return BootstrapMean(correct, bootstrap);
+}
+
+int YawDirection(double torso_yaw_deg, int num_directions) {
+  if (num_directions <= 0 || !std::isfinite(torso_yaw_deg))
+    throw core::Error::Internal("YawDirection: need a finite yaw and num_directions > 0");
+  const double sector = 360.0 / num_directions;
+  double yaw = std::fmod(torso_yaw_deg + 0.5 * sector, 360.0);
+  if (yaw < 0.0) yaw += 360.0;
+  return std::min(static_cast<int>(std::floor(yaw / sector)), num_directions - 1);
 }
 
 }  // namespace posebench::metrics

@@ -3,9 +3,12 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "metrics/statistics.h"
 
 namespace posebench::metrics {
 
@@ -32,5 +35,30 @@ class ConfusionMatrix {
  private:
   Eigen::Matrix<int64_t, Eigen::Dynamic, Eigen::Dynamic> counts_;
 };
+
+// Per-pixel part scores of a set of frames: confusion[f] holds frame f's counts (truth x
+// predicted). A method that leaves a foreground pixel unlabelled counts it in an extra class that
+// never occurs in the truth, so it lowers both accuracies.
+struct LabelScores {
+  Estimate accuracy;             // Pooled fraction of correct pixels, bootstrapped over frames.
+  Estimate mean_class_accuracy;  // Mean per-class recall of the pooled matrix, bootstrapped.
+  ConfusionMatrix pooled{1};     // Sum of the frames' matrices.
+};
+LabelScores ScoreLabels(std::span<const ConfusionMatrix> per_frame,
+                        const BootstrapOptions& bootstrap = {});
+
+// Orientation-cluster accuracy (stereo paper §4.2, Fig. 2b; 89.9% with 30 clusters there): the
+// fraction of frames whose predicted orientation cluster equals the true one, bootstrapped over
+// frames. A negative prediction means "no prediction" and is wrong. Throws a bad-input Error when
+// the lengths differ or a true cluster is negative.
+Estimate OrientationAccuracy(std::span<const int> truth_clusters,
+                             std::span<const int> predicted_clusters,
+                             const BootstrapOptions& bootstrap = {});
+
+// The stereo paper's 8 directions with respect to the camera (§4.2, the Daimler evaluation:
+// front, front-left, left, back-left, back, back-right, right, front-right) from a torso yaw in
+// degrees (0 = facing the camera, scenes' torso_yaw_deg): direction k covers yaw in
+// [k * 360/n - 180/n, k * 360/n + 180/n), k = 0 being front, counted counter-clockwise.
+int YawDirection(double torso_yaw_deg, int num_directions = 8);
 
 }  // namespace posebench::metrics

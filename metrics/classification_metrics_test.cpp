@@ -31,3 +31,48 @@ TEST(ConfusionMatrix, AccuraciesMatchHandCounts) {
 
 }  // namespace
 }  // namespace posebench::metrics
+
+namespace posebench::metrics {
+namespace {
+
+TEST(ScoreLabels, PoolsFramesAndCountsUnlabelledPixelsAsWrong) {
+  // Classes 0, 1 and the "unlabelled" class 2.
+  ConfusionMatrix f0(3), f1(3);
+  f0.Add(0, 0, 3);
+  f0.Add(1, 2, 1);  // A class-1 pixel left unlabelled.
+  f1.Add(1, 1, 2);
+  f1.Add(0, 1, 2);
+  const std::vector<ConfusionMatrix> frames = {f0, f1};
+  const LabelScores s = ScoreLabels(frames);
+  EXPECT_DOUBLE_EQ(s.accuracy.value, 5.0 / 8.0);
+  // Recall: class 0 3/5, class 1 2/3; class 2 never true.
+  EXPECT_DOUBLE_EQ(s.mean_class_accuracy.value, (3.0 / 5.0 + 2.0 / 3.0) / 2.0);
+  EXPECT_EQ(s.pooled.counts()(0, 1), 2);
+  EXPECT_LE(s.accuracy.ci_low, s.accuracy.value);
+  EXPECT_GE(s.accuracy.ci_high, s.accuracy.value);
+}
+
+TEST(OrientationAccuracy, IsTheFractionOfFramesInTheRightCluster) {
+  const std::vector<int> truth = {0, 3, 3, 7};
+  const std::vector<int> predicted = {0, 3, 2, -1};
+  EXPECT_DOUBLE_EQ(OrientationAccuracy(truth, predicted).value, 0.5);
+  EXPECT_THROW(OrientationAccuracy(truth, std::vector<int>{0}), core::Error);
+  EXPECT_THROW(OrientationAccuracy(std::vector<int>{-1}, std::vector<int>{0}), core::Error);
+}
+
+TEST(YawDirection, BinsTheTorsoYawIntoEightSectorsCentredOnFront) {
+  EXPECT_EQ(YawDirection(0.0), 0);
+  EXPECT_EQ(YawDirection(22.4), 0);
+  EXPECT_EQ(YawDirection(-22.4), 0);
+  EXPECT_EQ(YawDirection(22.5), 1);
+  EXPECT_EQ(YawDirection(90.0), 2);
+  EXPECT_EQ(YawDirection(180.0), 4);
+  EXPECT_EQ(YawDirection(-180.0), 4);
+  EXPECT_EQ(YawDirection(-90.0), 6);
+  EXPECT_EQ(YawDirection(-30.0), 7);
+  EXPECT_EQ(YawDirection(405.0), 1);
+  EXPECT_EQ(YawDirection(100.0, 2), 1);
+}
+
+}  // namespace
+}  // namespace posebench::metrics
