@@ -1,5 +1,6 @@
 // `posebench train --method M --dataset D --out MODEL [--params FILE.yaml]`,
-// `posebench predict --method M --model MODEL --dataset D --out P` and `posebench methods`: the
+// `posebench predict --method M --model MODEL --dataset D --out P [--task T]` and
+// `posebench methods`: the
 // methods of methods/method.h, trained and run one at a time.
 #include <iostream>
 
@@ -41,7 +42,7 @@ void AddMethodsCommands(CLI::App& app, CommandRegistry& registry,
   });
 
   struct PredictArgs {
-    std::string method, model, dataset, out;
+    std::string method, model, dataset, out, task;
   };
   auto predict = std::make_shared<PredictArgs>();
   auto* predict_command = app.add_subcommand(
@@ -50,11 +51,16 @@ void AddMethodsCommands(CLI::App& app, CommandRegistry& registry,
   predict_command->add_option("--model", predict->model, "Model file from `posebench train`")
       ->required();
   predict_command->add_option("--dataset", predict->dataset, "Dataset folder")->required();
-  predict_command->add_option("--out", predict->out, "Prediction file to write")->required();
+  predict_command->add_option("--out", predict->out, "Prediction file (or folder) to write")
+      ->required();
+  predict_command->add_option(
+      "--task", predict->task,
+      "Task to predict for (default the method's first; `posebench methods` lists them)");
   registry.Add(predict_command, [predict] {
     const methods::Method& method = methods::FindMethod(predict->method);
+    const std::string task = predict->task.empty() ? method.task() : predict->task;
     const methods::PredictSummary summary =
-        method.Predict(predict->model, predict->dataset, predict->out);
+        method.Predict(predict->model, predict->dataset, predict->out, task);
     std::cout << method.name() << ": " << summary.frames << " frame(s) in " << summary.elapsed_s
               << " s -> " << predict->out << '\n';
     return 0;
@@ -63,7 +69,8 @@ void AddMethodsCommands(CLI::App& app, CommandRegistry& registry,
   auto* list_command = app.add_subcommand("methods", "List the methods and their tasks");
   registry.Add(list_command, [] {
     for (const auto& m : methods::Methods())
-      std::cout << m->name() << "\t" << m->task() << "\t" << m->summary() << '\n';
+      std::cout << m->name() << "\t" << core::StrJoin(m->tasks(), ",") << "\t" << m->summary()
+                << '\n';
     return 0;
   });
 }

@@ -1,2 +1,3 @@
+find_package(nanoflann REQUIRED CONFIG)
 posebench_add_module(NAME methods DEPS posebench::core posebench::forest posebench::scenes posebench::metrics
-                     posebench::bodymodels)
+                     posebench::bodymodels PRIVATE_DEPS nanoflann::nanoflann)

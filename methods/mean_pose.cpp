@@ -34,7 +34,7 @@ bool Centroid(const scenes::HumanFrame& frame, Eigen::Vector3d* centroid) {
 class MeanPoseMethod final : public Method {
  public:
   std::string_view name() const override { return "mean_pose"; }
-  std::string_view task() const override { return "human_joints"; }
+  std::vector<std::string> tasks() const override { return {"human_joints"}; }
   std::string_view summary() const override {
     return "Baseline: the training set's mean joint offsets from the foreground centroid";
   }
@@ -90,7 +90,9 @@ class MeanPoseMethod final : public Method {
 
   PredictSummary Predict(const std::filesystem::path& model_path,
                          const std::filesystem::path& dataset_dir,
-                         const std::filesystem::path& predictions_path) const override {
+                         const std::filesystem::path& predictions_path,
+                         std::string_view task) const override {
+    RequireTask(*this, task);
     const auto start = std::chrono::steady_clock::now();
     const std::array<Eigen::Vector3d, kJoints> offsets = LoadMeanPoseModel(model_path);
     const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);

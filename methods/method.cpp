@@ -17,6 +17,19 @@ const std::vector<std::unique_ptr<Method>>& Methods() {
   return methods;
 }
 
+bool Method::HasTask(std::string_view task) const {
+  for (const std::string& t : tasks())
+    if (t == task) return true;
+  return false;
+}
+
+void RequireTask(const Method& method, std::string_view task) {
+  if (!method.HasTask(task))
+    throw core::Error::BadInput(
+        "--task", core::StrCat(method.name(), " does not predict task '", task, "' (it predicts ",
+                               core::StrJoin(method.tasks(), ", "), ")"));
+}
+
 const Method& FindMethod(std::string_view name) {
   std::vector<std::string> names;
   for (const auto& method : Methods()) {

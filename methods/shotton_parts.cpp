@@ -1,5 +1,6 @@
 #include "methods/shotton_parts.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -14,6 +15,7 @@
 #include "forest/objectives.h"
 #include "forest/train.h"
 #include "methods/internal/human_frames.h"
+#include "metrics/image_predictions.h"
 #include "metrics/joint_metrics.h"
 #include "metrics/prediction_files.h"
 #include "scenes/human_dataset.h"
@@ -24,6 +26,7 @@ namespace {
 using Params = forest::DepthComparisonFeature::Params;
 constexpr std::string_view kFormatName = "posebench.shotton_parts";
 constexpr double kBackgroundDepthM = 1000.0;
+constexpr double kDisconnectedDistanceM = 10.0;
 
 double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -67,7 +70,9 @@ struct ValidationFrame {
 class ShottonPartsMethod final : public Method {
  public:
   std::string_view name() const override { return "shotton_parts"; }
-  std::string_view task() const override { return "human_joints"; }
+  std::vector<std::string> tasks() const override {
+    return {"human_joints", "human_parts", "human_correspondences"};
+  }
   std::string_view summary() const override {
     return "Shotton et al. 2011: body-part forest (depth comparisons, Shannon, 31 parts) + "
            "weighted mean-shift joint proposals";
@@ -79,8 +84,18 @@ class ShottonPartsMethod final : public Method {
                      const std::filesystem::path& model_path) const override;
   PredictSummary Predict(const std::filesystem::path& model_path,
                          const std::filesystem::path& dataset_dir,
-                         const std::filesystem::path& predictions_path) const override;
+                         const std::filesystem::path& predictions_path,
+                         std::string_view task) const override;
 };
+
+// Foreground centroid (metres); false without foreground.
+bool Centroid(const internal::Foreground& fg, Eigen::Vector3d* centroid) {
+  if (fg.points_m.empty()) return false;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : fg.points_m) sum += p;
+  *centroid = sum / static_cast<double>(fg.points_m.size());
+  return true;
+}
 
 TrainSummary ShottonPartsMethod::Train(const std::filesystem::path& dataset_dir,
                                        const core::Json& params,
@@ -120,6 +135,37 @@ TrainSummary ShottonPartsMethod::Train(const std::filesystem::path& dataset_dir,
       images[i] = std::move(depth);
     }
   });
+  // Mean joint offsets from the foreground centroid over the training frames, for the
+  // missing-joint fallback (summed in frame order: identical for any thread count).
+  std::vector<Eigen::Vector3d> frame_offsets(static_cast<size_t>(num_train * kNumJoints));
+  std::vector<uint8_t> has_offsets(static_cast<size_t>(num_train), 0);
+  core::ParallelFor(0, num_train, 1, [&](int64_t b, int64_t e) {
+    for (int64_t f = b; f < e; ++f) {
+      const scenes::HumanFrame frame = data.Read(f, {.depth = true, .parts = false, .mask = true});
+      Eigen::Vector3d c;
+      if (!Centroid(internal::ExtractForeground(frame), &c)) continue;
+      for (int j = 0; j < kNumJoints; ++j)
+        frame_offsets[static_cast<size_t>(f * kNumJoints + j)] =
+            frame.joints_camera_m[static_cast<size_t>(j)] - c;
+      has_offsets[static_cast<size_t>(f)] = 1;
+    }
+  });
+  std::array<Eigen::Vector3d, kNumJoints> mean_offsets;
+  mean_offsets.fill(Eigen::Vector3d::Zero());
+  int64_t offset_frames = 0;
+  for (int64_t f = 0; f < num_train; ++f) {
+    if (!has_offsets[static_cast<size_t>(f)]) continue;
+    ++offset_frames;
+    for (int j = 0; j < kNumJoints; ++j)
+      mean_offsets[static_cast<size_t>(j)] +=
+          frame_offsets[static_cast<size_t>(f * kNumJoints + j)];
+  }
+  core::Json offsets_json = core::Json::array();
+  for (Eigen::Vector3d& o : mean_offsets) {
+    if (offset_frames > 0) o /= static_cast<double>(offset_frames);
+    offsets_json.push_back({o.x(), o.y(), o.z()});
+  }
+
   forest::DepthImageSamples samples;
   std::vector<int32_t> labels;
   for (int64_t f = 0; f < num_train; ++f) {
@@ -235,6 +281,7 @@ TrainSummary ShottonPartsMethod::Train(const std::filesystem::path& dataset_dir,
       {"options", ShottonPartsOptionsToJson(options)},
       {"max_offset_px_m", max_offset_px_m},
       {"proposals", proposal_json},
+      {"mean_offsets_m", offsets_json},
       {"train_frames", num_train},
       {"validation_frames", num_validation},
       {"train_pixels", labels.size()},
@@ -257,18 +304,71 @@ TrainSummary ShottonPartsMethod::Train(const std::filesystem::path& dataset_dir,
 
 PredictSummary ShottonPartsMethod::Predict(const std::filesystem::path& model_path,
                                            const std::filesystem::path& dataset_dir,
-                                           const std::filesystem::path& predictions_path) const {
+                                           const std::filesystem::path& predictions_path,
+                                           std::string_view task) const {
+  RequireTask(*this, task);
   const auto start = std::chrono::steady_clock::now();
   const ShottonPartsModel model = LoadShottonPartsModel(model_path);
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
   const int64_t frames = data.frames();
+  const int width = data.width(), height = data.height();
+  const auto frame_probabilities = [&](int64_t f, internal::Foreground* fg) {
+    const scenes::HumanFrame frame = data.Read(f, {.depth = true, .parts = false, .mask = true});
+    *fg = internal::ExtractForeground(frame);
+    return PartProbabilities(model.forest, model.max_offset_px_m, *fg);
+  };
+
+  if (task == "human_parts" || task == "human_correspondences") {
+    const bool parts = task == "human_parts";
+    std::shared_ptr<const CanonicalBody> body;
+    PartMedoids medoids;
+    if (!parts) {
+      body = CanonicalBody::ForDataset(dataset_dir);
+      medoids = ComputePartMedoids(*body);
+    }
+    metrics::PredictionFolderWriter writer(
+        predictions_path, parts ? metrics::kPartsFormat : metrics::kCorrespondencesFormat,
+        parts ? metrics::kPartsFormatVersion : metrics::kCorrespondencesFormatVersion);
+    core::ParallelFor(0, frames, 1, [&](int64_t b, int64_t e) {
+      for (int64_t f = b; f < e; ++f) {
+        internal::Foreground fg;
+        const std::vector<float> probabilities = frame_probabilities(f, &fg);
+        if (parts) {
+          // The most probable part of every foreground pixel (ties: the lower part index).
+          core::Image<uint8_t> labels(width, height, 1, metrics::kNoPartPredicted);
+          for (size_t i = 0; i < fg.pixels.size(); ++i) {
+            const float* p = probabilities.data() + i * kNumParts;
+            labels(fg.pixels[i].x, fg.pixels[i].y) =
+                static_cast<uint8_t>(std::max_element(p, p + kNumParts) - p);
+          }
+          writer.WriteParts(f, labels);
+          continue;
+        }
+        metrics::CorrespondenceImage image;
+        image.canonical_m =
+            core::Image<float>(width, height, 3, std::numeric_limits<float>::quiet_NaN());
+        image.vertex_index = core::Image<uint32_t>(width, height, 1, metrics::kNoVertexPredicted);
+        for (size_t i = 0; i < fg.pixels.size(); ++i) {
+          const uint32_t point = BestCorrespondencePoint(
+              medoids, std::span<const float>(probabilities.data() + i * kNumParts, kNumParts));
+          if (point == metrics::kNoCorrespondencePoint) continue;
+          const int x = fg.pixels[i].x, y = fg.pixels[i].y;
+          for (int c = 0; c < 3; ++c)
+            image.canonical_m(x, y, c) = body->kernel().embedding_m[point][c];
+          image.vertex_index(x, y) = body->kernel().point_vertices[point];
+        }
+        writer.WriteCorrespondences(f, image);
+      }
+    });
+    writer.Commit();
+    return {Seconds(start), frames};
+  }
+
   std::vector<metrics::JointPredictionFrame> predicted(static_cast<size_t>(frames));
   core::ParallelFor(0, frames, 1, [&](int64_t b, int64_t e) {
     for (int64_t f = b; f < e; ++f) {
-      const scenes::HumanFrame frame = data.Read(f, {.depth = true, .parts = false, .mask = true});
-      const internal::Foreground fg = internal::ExtractForeground(frame);
-      const std::vector<float> probabilities =
-          PartProbabilities(model.forest, model.max_offset_px_m, fg);
+      internal::Foreground fg;
+      const std::vector<float> probabilities = frame_probabilities(f, &fg);
       const auto modes =
           ProposeJoints(fg.points_m, probabilities, model.proposals, model.options.mean_shift);
       metrics::JointPredictionFrame& out = predicted[static_cast<size_t>(f)];
@@ -276,10 +376,16 @@ PredictSummary ShottonPartsMethod::Predict(const std::filesystem::path& model_pa
           metrics::JointSet::Constant(kNumJoints, 3, std::numeric_limits<double>::quiet_NaN());
       for (int j = 0; j < kNumJoints; ++j) {
         const std::vector<Mode>& m = modes[static_cast<size_t>(j)];
-        if (m.empty()) continue;  // No pixel passed the threshold: the joint is not predicted.
+        if (m.empty()) continue;  // No pixel passed the threshold: no proposal for the joint.
         out.joints.row(j) = m.front().position_m.transpose();
         for (const Mode& mode : m)
           out.proposals.push_back({f, j, mode.position_m, mode.confidence});
+      }
+      Eigen::Vector3d centroid;
+      if (model.options.fill_missing_joints && Centroid(fg, &centroid)) {
+        Eigen::MatrixXd joints = out.joints;
+        FillMissingJoints(model.mean_offsets_m, centroid, joints);
+        out.joints = joints;
       }
     }
   });
@@ -327,6 +433,7 @@ ShottonPartsOptions ShottonPartsOptionsFromConfig(const core::ConfigNode& node) 
   m.max_iterations = node.GetInRange<int>("mean_shift.max_iterations", m.max_iterations, 1, 1000);
   m.tolerance = node.GetInRange<double>("mean_shift.tolerance", m.tolerance, 1e-9, 1.0);
   m.max_modes = node.GetInRange<int>("mean_shift.max_modes", m.max_modes, 1, 100);
+  o.fill_missing_joints = node.Get<bool>("fill_missing_joints", o.fill_missing_joints);
   return o;
 }
 
@@ -349,7 +456,8 @@ core::Json ShottonPartsOptionsToJson(const ShottonPartsOptions& o) {
             {"max_points", o.mean_shift.max_points},
             {"max_iterations", o.mean_shift.max_iterations},
             {"tolerance", o.mean_shift.tolerance},
-            {"max_modes", o.mean_shift.max_modes}}}};
+            {"max_modes", o.mean_shift.max_modes}}},
+          {"fill_missing_joints", o.fill_missing_joints}};
 }
 
 ShottonPartsModel LoadShottonPartsModel(const std::filesystem::path& path) {
@@ -385,10 +493,108 @@ ShottonPartsModel LoadShottonPartsModel(const std::filesystem::path& path) {
           !std::isfinite(q.probability_threshold))
         throw core::Error::BadInput(where, "metadata: proposal parameters out of range");
     }
+    const core::Json& offsets = meta.at("mean_offsets_m");
+    if (!offsets.is_array() || offsets.size() != kNumJoints)
+      throw core::Error::BadInput(where, "metadata: mean_offsets_m must list 20 joints");
+    for (int j = 0; j < kNumJoints; ++j) {
+      const core::Json& row = offsets[static_cast<size_t>(j)];
+      Eigen::Vector3d& o = model.mean_offsets_m[static_cast<size_t>(j)];
+      o = {row.at(0).get<double>(), row.at(1).get<double>(), row.at(2).get<double>()};
+      if (row.size() != 3 || !o.allFinite())
+        throw core::Error::BadInput(where, "metadata: mean_offsets_m rows must be 3 numbers");
+    }
   } catch (const core::Json::exception& e) {
     throw core::Error::BadInput(where, core::StrCat("metadata: ", e.what()));
   }
   return model;
+}
+
+void FillMissingJoints(const std::array<Eigen::Vector3d, kNumJoints>& mean_offsets_m,
+                       const Eigen::Vector3d& centroid_m, Eigen::Ref<Eigen::MatrixXd> joints) {
+  // The translation t minimising sum over found joints j of ||o_j + t - p_j||^2 is the mean of
+  // p_j - o_j; without found joints the skeleton sits on the foreground centroid (as mean_pose).
+  Eigen::Vector3d residual = Eigen::Vector3d::Zero();
+  int found = 0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const Eigen::Vector3d p = joints.row(j).transpose();
+    if (!p.allFinite()) continue;
+    residual += p - mean_offsets_m[static_cast<size_t>(j)];
+    ++found;
+  }
+  const Eigen::Vector3d t = found > 0 ? Eigen::Vector3d(residual / found) : centroid_m;
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (joints.row(j).allFinite()) continue;
+    joints.row(j) = (mean_offsets_m[static_cast<size_t>(j)] + t).transpose();
+  }
+}
+
+PartMedoids ComputePartMedoids(const CanonicalBody& body) {
+  const metrics::GeodesicTable& table = body.table();
+  const auto n = static_cast<size_t>(table.num_points);
+  // w[c][i]: vertices of part c whose discretisation point is i (an area weight).
+  std::vector<std::vector<double>> w(kNumParts, std::vector<double>(n, 0.0));
+  const std::vector<int32_t>& parts = body.vertex_parts();
+  for (size_t v = 0; v < body.num_vertices(); ++v) {
+    if (parts[v] < 0 || parts[v] >= kNumParts) continue;
+    w[static_cast<size_t>(parts[v])][body.PointOfVertex(static_cast<uint32_t>(v))] += 1.0;
+  }
+  std::array<double, kNumParts> total{};
+  for (int c = 0; c < kNumParts; ++c)
+    for (double x : w[static_cast<size_t>(c)]) total[static_cast<size_t>(c)] += x;
+  // Mean geodesic distance from point k to the surface of part c.
+  const auto mean_distance = [&](size_t k, int c) {
+    double sum = 0.0;
+    const std::vector<double>& wc = w[static_cast<size_t>(c)];
+    for (size_t i = 0; i < n; ++i)
+      if (wc[i] > 0.0) {
+        const double d = table.Distance_m(static_cast<uint32_t>(k), static_cast<uint32_t>(i));
+        // Between disconnected components of the mesh (the capsule body's capsules) the geodesic
+        // distance is infinite; count it as a large finite one so that means stay comparable.
+        sum += wc[i] * (std::isfinite(d) ? d : kDisconnectedDistanceM);
+      }
+    return sum / total[static_cast<size_t>(c)];
+  };
+  PartMedoids medoids;
+  for (int c = 0; c < kNumParts; ++c) {
+    medoids.point[static_cast<size_t>(c)] = metrics::kNoCorrespondencePoint;
+    if (total[static_cast<size_t>(c)] <= 0.0) continue;
+    double best = std::numeric_limits<double>::max();
+    for (size_t k = 0; k < n; ++k) {
+      if (w[static_cast<size_t>(c)][k] <= 0.0) continue;
+      const double d = mean_distance(k, c);
+      if (d < best) {
+        best = d;
+        medoids.point[static_cast<size_t>(c)] = static_cast<uint32_t>(k);
+      }
+    }
+  }
+  for (int k = 0; k < kNumParts; ++k)
+    for (int c = 0; c < kNumParts; ++c)
+      medoids.mean_distance_m[static_cast<size_t>(k)][static_cast<size_t>(c)] =
+          medoids.point[static_cast<size_t>(k)] == metrics::kNoCorrespondencePoint ||
+                  total[static_cast<size_t>(c)] <= 0.0
+              ? std::numeric_limits<double>::infinity()
+              : mean_distance(medoids.point[static_cast<size_t>(k)], c);
+  return medoids;
+}
+
+uint32_t BestCorrespondencePoint(const PartMedoids& medoids, std::span<const float> probabilities) {
+  uint32_t best_point = metrics::kNoCorrespondencePoint;
+  double best = std::numeric_limits<double>::max();
+  for (int k = 0; k < kNumParts; ++k) {
+    if (medoids.point[static_cast<size_t>(k)] == metrics::kNoCorrespondencePoint) continue;
+    double expected = 0.0;
+    for (int c = 0; c < kNumParts; ++c) {
+      const double p = probabilities[static_cast<size_t>(c)];
+      if (p > 0.0)
+        expected += p * medoids.mean_distance_m[static_cast<size_t>(k)][static_cast<size_t>(c)];
+    }
+    if (expected < best) {
+      best = expected;
+      best_point = medoids.point[static_cast<size_t>(k)];
+    }
+  }
+  return best_point;
 }
 
 std::unique_ptr<Method> MakeShottonPartsMethod() {
