@@ -21,7 +21,12 @@ constexpr PaperFigure kPaperFigures[] = {
     {"shotton_parts",
      "Shotton et al. 2011 report mAP of about 0.73 at 0.1 m on their synthetic test set "
      "(3 trees of depth 20 trained on hundreds of thousands of images; figure recalled, not in "
-     "../shared/papers). Our training scale is tiny in comparison."},
+     "../shared/papers). Our training scale is tiny in comparison. Correspondences: the MSIG paper "
+     "(Fig. 8) plots the correspondence accuracy of PARTS and MSIG forests of depth 17-20 trained "
+     "on "
+     "5,000 images per tree; its text gives no values, only that errors below 0.15 m are useful "
+     "and MSIG is consistently more accurate. Ours come from part probabilities through part "
+     "medoids (docs/methods.md), a weaker route than the paper's leaf modes."},
     {"mean_pose",
      "Baseline without appearance: a lower bound. The pose-correction paper's weakest baseline "
      "(nearest neighbour) has msJE 2.07 m on its own data."},
@@ -105,7 +110,8 @@ std::string LeaderboardMarkdown(const SuiteResults& results) {
   if (results.machine.contains("cpu")) md << ", " << results.machine["cpu"].get<std::string>();
   if (results.machine.contains("threads")) md << ", " << results.machine["threads"] << " thread(s)";
   md << ". Every metric: value [95% bootstrap interval over frames]. Higher is better except "
-        "msJE (metres, lower is better). Timings in seconds (not compared).\n\n";
+        "msJE and corr_mean_error_m (metres, lower is better). Timings in seconds (not "
+        "compared).\n\n";
   for (const std::string& task : Tasks(results)) {
     md << "## " << task << "\n\n";
     const auto metrics = MetricNames(results, task);
@@ -138,8 +144,8 @@ std::string LeaderboardMarkdown(const SuiteResults& results) {
     md << "- `" << figure.method << "`: " << figure.text << "\n";
   }
   if (header) md << "\n";
-  md << "The plots (worst-joint accuracy curve, accuracy and AP per joint) are in "
-        "`leaderboard.html`.\n";
+  md << "The plots (worst-joint accuracy curve, accuracy and AP per joint, the correspondence "
+        "error curve, accuracy per part) are in `leaderboard.html`.\n";
   return md.str();
 }
 
@@ -246,7 +252,7 @@ std::string LeaderboardHtml(const SuiteResults& results) {
   if (results.machine.contains("cpu"))
     html << ", " << EscapeHtml(results.machine["cpu"].get<std::string>());
   html << ". Value [95% bootstrap interval over frames]; higher is better except msJE (sum of "
-          "the 20 joint errors, metres). Timings in seconds.</p>\n";
+          "the 20 joint errors, metres) and corr_mean_error_m (metres). Timings in seconds.</p>\n";
   for (const std::string& task : Tasks(results)) {
     html << "<h2>" << EscapeHtml(task) << "</h2>\n<table>\n<tr><th>method</th><th>dataset</th>";
     const auto metrics = MetricNames(results, task);
@@ -283,6 +289,9 @@ std::string LeaderboardHtml(const SuiteResults& results) {
   html << CurveSvg(results, "joint_acc@0.10", "Accuracy per joint within 0.10 m");
   html << CurveSvg(results, "AP@0.10", "Average precision per joint at 0.10 m");
   html << CurveSvg(results, "median_error_m", "Median error per joint (m)");
+  html << CurveSvg(results, "correspondence",
+                   "Correspondences: fraction of pixels with geodesic error <= d");
+  html << CurveSvg(results, "part_class_acc", "Per-pixel accuracy per body part");
   html << "</div>\n</body>\n</html>\n";
   return html.str();
 }

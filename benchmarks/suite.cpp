@@ -34,13 +34,6 @@ double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// The metric names each task reports (what EvaluateJoints computes).
-const std::vector<std::string>& TaskMetrics() {
-  static const std::vector<std::string> names = {"worst_joint_acc@0.10", "worst_joint_acc@0.20",
-                                                 "joint_acc@0.10", "mAP@0.10", "msJE"};
-  return names;
-}
-
 std::string CacheKeyPrefix() {
   const core::BuildInfo& build = core::GetBuildInfo();
   return core::StrCat("posebench ", build.version, " ", build.commit, "\n");
@@ -183,6 +176,12 @@ Suite LoadSuite(const fs::path& path) {
       throw core::Error::BadInput(r.Where("method"),
                                   core::StrCat("unknown method '", run.method, "'"));
     run.params = method->ResolveParams(r.Child("params"));
+    run.task = r.Get<std::string>("task", method->task());
+    if (!method->HasTask(run.task))
+      throw core::Error::BadInput(
+          r.Where("task"),
+          core::StrCat(run.method, " does not predict task '", run.task, "' (it predicts ",
+                       core::StrJoin(method->tasks(), ", "), ")"));
     run.train = r.Required<std::string>("train");
     run.test = r.Required<std::string>("test");
     for (const std::string* n : {&run.train, &run.test})
@@ -190,11 +189,12 @@ Suite LoadSuite(const fs::path& path) {
         throw core::Error::BadInput(r.Where(n == &run.train ? "train" : "test"),
                                     core::StrCat("no dataset '", *n, "' in datasets"));
     run.metrics = r.Get<std::vector<std::string>>("metrics", {});
+    const std::vector<std::string>& known = TaskMetricNames(run.task);
     for (const std::string& m : run.metrics) {
-      if (std::find(TaskMetrics().begin(), TaskMetrics().end(), m) == TaskMetrics().end())
+      if (std::find(known.begin(), known.end(), m) == known.end())
         throw core::Error::BadInput(r.Where("metrics"),
-                                    core::StrCat("unknown metric '", m, "' (known: ",
-                                                 core::StrJoin(TaskMetrics(), ", "), ")"));
+                                    core::StrCat("unknown metric '", m, "' for ", run.task,
+                                                 " (known: ", core::StrJoin(known, ", "), ")"));
     }
     suite.runs.push_back(std::move(run));
   }
@@ -226,7 +226,7 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
     const fs::path model =
         cache / "models" / core::StrCat(method.name(), "-", model_hash.substr(0, 16), ".model");
     ResultEntry entry;
-    entry.task = std::string(method.task());
+    entry.task = run.task;
     entry.method = run.method;
     entry.dataset = run.test;
     std::error_code ec;
@@ -241,11 +241,14 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
       core::LogInfo("bench ", suite.name, ": ", run.method, " trained on ", run.train, " in ",
                     trained.elapsed_s, " s");
     }
-    const fs::path predictions = cache / "predictions" /
-                                 core::StrCat(method.name(), "-", model_hash.substr(0, 16), "-",
-                                              test.hash.substr(0, 16), ".jsonl");
+    // Joints are a JSON-lines file; the per-pixel tasks write a folder of images.
+    const fs::path predictions =
+        cache / "predictions" /
+        core::StrCat(method.name(), "-", run.task, "-", model_hash.substr(0, 16), "-",
+                     test.hash.substr(0, 16), run.task == "human_joints" ? ".jsonl" : "");
     fs::create_directories(predictions.parent_path());
-    const methods::PredictSummary predicted = method.Predict(model, test.dir, predictions);
+    const methods::PredictSummary predicted =
+        method.Predict(model, test.dir, predictions, run.task);
     entry.timings_s["predict_s"] = predicted.elapsed_s;
     entry.timings_s["predict_frames_per_s"] =
         predicted.elapsed_s > 0.0 ? static_cast<double>(predicted.frames) / predicted.elapsed_s
@@ -254,7 +257,7 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
     EvalOptions eval;
     eval.bootstrap.num_resamples = suite.bootstrap_resamples;
     eval.bootstrap.seed = suite.bootstrap_seed;
-    TaskEvaluation evaluation = EvaluateTask(method.task(), test.dir, predictions, eval);
+    TaskEvaluation evaluation = EvaluateTask(run.task, test.dir, predictions, eval);
     entry.timings_s["eval_s"] = Seconds(eval_start);
     if (train.generate_s > 0.0) entry.timings_s["generate_train_s"] = train.generate_s;
     if (test.generate_s > 0.0) entry.timings_s["generate_test_s"] = test.generate_s;
@@ -264,9 +267,11 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
         entry.metrics[name] = estimate;
     }
     entry.curves = std::move(evaluation.curves);
-    core::LogInfo("bench ", suite.name, ": ", run.method, " on ", run.test, ": mAP@0.10 ",
-                  evaluation.metrics["mAP@0.10"].value, ", worst_joint_acc@0.10 ",
-                  evaluation.metrics["worst_joint_acc@0.10"].value);
+    std::string scores;
+    for (const auto& [name, estimate] : evaluation.metrics)
+      scores += core::StrCat(" ", name, " ", estimate.value);
+    core::LogInfo("bench ", suite.name, ": ", run.method, " ", run.task, " on ", run.test, ":",
+                  scores);
     results.entries.push_back(std::move(entry));
   }
   summary.elapsed_s = Seconds(start);

@@ -11,6 +11,10 @@
 //   runs:
 //     - {method: shotton_parts, train: train, test: test, params: {num_trees: 1},
 //        metrics: [mAP@0.10, msJE]}          # metrics: optional, default every metric of the task
+//     - {method: shotton_parts, task: human_parts, train: train, test: test, params: {num_trees:
+//     1}}
+//                                             # task: optional, default the method's first task;
+//                                             # the same method, params and train set share a model
 //
 // Paths in a suite are relative to the suite file. `set` entries are "dotted.key=value" overrides
 // of the dataset config (the value is parsed as YAML), e.g. "camera.width=160".
@@ -35,6 +39,7 @@ struct SuiteDataset {
 
 struct SuiteRun {
   std::string method;
+  std::string task;  // One of the method's tasks; default its first (human_joints).
   core::Json params = core::Json::object();  // Resolved by the method.
   std::string train;                         // Dataset names.
   std::string test;

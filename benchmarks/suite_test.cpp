@@ -6,6 +6,8 @@
 #include "benchmarks/leaderboard.h"
 #include "core/config.h"
 #include "core/error.h"
+#include "core/file.h"
+#include "core/temp_dir.h"
 
 namespace posebench::benchmarks {
 namespace {
@@ -50,6 +52,34 @@ TEST(Leaderboard, ListsEveryEntryWithItsIntervalAndPlotsCurves) {
   EXPECT_THAT(svg, HasSubstr("<polyline"));
   EXPECT_TRUE(CurveSvg(results, "no_such_curve", "x").empty());
   EXPECT_THAT(LeaderboardHtml(results), HasSubstr("<svg"));
+}
+
+TEST(LoadSuite, RunsNameATaskOfTheirMethodAndItsMetrics) {
+  core::ScopedTempDir temp("posebench-suite-test");
+  core::WriteFileAtomically(temp.path() / "d.yaml", "kind: human_depth\n");
+  const auto suite_with = [&](const std::string& run) {
+    const std::filesystem::path path = temp.path() / "s.yaml";
+    core::WriteFileAtomically(
+        path, "name: s\ndatasets:\n  d: {config: d.yaml}\nruns:\n  - " + run + "\n");
+    return path;
+  };
+  const Suite ok = LoadSuite(
+      suite_with("{method: shotton_parts, task: human_correspondences, train: d, test: d, metrics: "
+                 "[corr_acc@0.15]}"));
+  EXPECT_EQ(ok.runs[0].task, "human_correspondences");
+  EXPECT_EQ(LoadSuite(suite_with("{method: mean_pose, train: d, test: d}")).runs[0].task,
+            "human_joints");
+  try {
+    LoadSuite(suite_with("{method: mean_pose, task: human_parts, train: d, test: d}"));
+    FAIL();
+  } catch (const core::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("task"));
+    EXPECT_THAT(e.what(), HasSubstr("human_parts"));
+  }
+  // A metric of another task is refused.
+  EXPECT_THROW(LoadSuite(suite_with("{method: shotton_parts, task: human_parts, train: d, test: "
+                                    "d, metrics: [mAP@0.10]}")),
+               core::Error);
 }
 
 }  // namespace

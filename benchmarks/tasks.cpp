@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 
+#include "benchmarks/image_tasks.h"
 #include "bodymodels/skeleton.h"
 #include "core/error.h"
 #include "core/json.h"
@@ -140,8 +141,20 @@ core::Json EstimateJson(const metrics::Estimate& e) {
 }  // namespace
 
 const std::vector<std::string>& Tasks() {
-  static const std::vector<std::string> tasks = {"human_joints"};
+  static const std::vector<std::string> tasks = {"human_joints", "human_parts",
+                                                 "human_correspondences"};
   return tasks;
+}
+
+const std::vector<std::string>& TaskMetricNames(std::string_view task) {
+  static const std::map<std::string, std::vector<std::string>, std::less<>> names = {
+      {"human_joints",
+       {"worst_joint_acc@0.10", "worst_joint_acc@0.20", "joint_acc@0.10", "mAP@0.10", "msJE"}},
+      {"human_parts", {"part_acc", "part_mean_class_acc"}},
+      {"human_correspondences",
+       {"corr_acc@0.05", "corr_acc@0.10", "corr_acc@0.15", "corr_acc_mean", "corr_mean_error_m"}}};
+  RequireTask(task);
+  return names.find(task)->second;
 }
 
 TaskEvaluation EvaluateJoints(std::span<const metrics::JointSet> ground_truth,
@@ -180,12 +193,17 @@ TaskEvaluation EvaluateJoints(std::span<const metrics::JointSet> ground_truth,
 TaskEvaluation EvaluateTask(std::string_view task, const std::filesystem::path& dataset_dir,
                             const std::filesystem::path& predictions, const EvalOptions& options) {
   RequireTask(task);
+  if (task == "human_parts") return EvaluateHumanParts(dataset_dir, predictions, options);
+  if (task == "human_correspondences")
+    return EvaluateHumanCorrespondences(dataset_dir, predictions, options);
   return EvaluateHumanJoints(dataset_dir, predictions, options);
 }
 
 void ExportGroundTruth(std::string_view task, const std::filesystem::path& dataset_dir,
                        const std::filesystem::path& out) {
   RequireTask(task);
+  if (task == "human_parts") return ExportHumanParts(dataset_dir, out);
+  if (task == "human_correspondences") return ExportHumanCorrespondences(dataset_dir, out);
   ExportHumanJoints(dataset_dir, out);
 }
 
@@ -198,7 +216,8 @@ core::Json TaskEvaluationToJson(const TaskEvaluation& evaluation) {
           {"frames", evaluation.frames},
           {"missing_frames", evaluation.missing_frames},
           {"metrics", metrics},
-          {"curves", curves}};
+          {"curves", curves},
+          {"details", evaluation.details}};
 }
 
 }  // namespace posebench::benchmarks

@@ -29,10 +29,13 @@ struct TaskEvaluation {
   int64_t missing_frames = 0;  // Dataset frames absent from the prediction file (scored as missed).
   std::map<std::string, metrics::Estimate> metrics;
   std::map<std::string, Curve> curves;
+  core::Json details = core::Json::object();  // Task-specific extras (the confusion matrix).
 };
 
 // The tasks eval and export-gt know, in documentation order.
 const std::vector<std::string>& Tasks();
+// The metric names a task reports (a bad-input Error for an unknown task).
+const std::vector<std::string>& TaskMetricNames(std::string_view task);
 
 // Scores `predictions` against the ground truth of `dataset_dir`. Bad prediction files are refused
 // with a bad-input Error naming the file and line.

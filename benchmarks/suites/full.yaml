@@ -10,18 +10,29 @@ datasets:
   human_depth_full_test:
     config: ../../scenes/configs/human_depth_full.yaml
     frames: 2000
-    set: [seed=302, output.correspondences=false]
+    set: [seed=302, output.correspondences=true]
 runs:
+  # One shotton_parts model (same method, params and training set) scored under its three tasks.
   - method: shotton_parts
     train: human_depth_full_train
     test: human_depth_full_test
-    params:
+    params: &shotton_params
       num_trees: 3
       max_depth: 20
       pixels_per_image: 2000
       candidate_features: 2000
       candidate_thresholds: 50
       validation_fraction: 0.05
+  - method: shotton_parts
+    task: human_parts
+    train: human_depth_full_train
+    test: human_depth_full_test
+    params: *shotton_params
+  - method: shotton_parts
+    task: human_correspondences
+    train: human_depth_full_train
+    test: human_depth_full_test
+    params: *shotton_params
   - method: mean_pose
     train: human_depth_full_train
     test: human_depth_full_test

@@ -10,18 +10,29 @@ datasets:
   human_depth_quick_test:
     config: ../../scenes/configs/human_depth_quick.yaml
     frames: 100
-    set: [seed=202, output.correspondences=false]
+    set: [seed=202, output.correspondences=true]
 runs:
+  # One shotton_parts model (same method, params and training set) scored under its three tasks.
   - method: shotton_parts
     train: human_depth_quick_train
     test: human_depth_quick_test
-    params:
+    params: &shotton_params
       num_trees: 3
       max_depth: 18
       pixels_per_image: 500
       candidate_features: 200
       candidate_thresholds: 24
       validation_fraction: 0.2
+  - method: shotton_parts
+    task: human_parts
+    train: human_depth_quick_train
+    test: human_depth_quick_test
+    params: *shotton_params
+  - method: shotton_parts
+    task: human_correspondences
+    train: human_depth_quick_train
+    test: human_depth_quick_test
+    params: *shotton_params
   - method: mean_pose
     train: human_depth_quick_train
     test: human_depth_quick_test

@@ -11,12 +11,13 @@ datasets:
   human_depth_smoke_test:
     config: ../../scenes/configs/human_depth_quick.yaml
     frames: 16
-    set: [seed=102, camera.width=160, camera.height=120, output.correspondences=false]
+    set: [seed=102, camera.width=160, camera.height=120, output.correspondences=true]
 runs:
+  # One shotton_parts model (same method, params and training set) scored under its three tasks.
   - method: shotton_parts
     train: human_depth_smoke_train
     test: human_depth_smoke_test
-    params:
+    params: &shotton_params
       num_trees: 1
       max_depth: 12
       pixels_per_image: 300
@@ -24,6 +25,16 @@ runs:
       candidate_thresholds: 16
       validation_fraction: 0.25
       grid: {probability_thresholds: [0.05, 0.14], bandwidths_m: [0.065, 0.1], push_backs_m: [0.0, 0.039]}
+  - method: shotton_parts
+    task: human_parts
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test
+    params: *shotton_params
+  - method: shotton_parts
+    task: human_correspondences
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test
+    params: *shotton_params
   - method: mean_pose
     train: human_depth_smoke_train
     test: human_depth_smoke_test
