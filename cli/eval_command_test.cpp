@@ -42,10 +42,13 @@ camera: {width: 64, height: 48, distance_min_m: 2.0, distance_max_m: 3.0}
 output: {correspondences: false}
 )";
 
-fs::path GenerateTinyDataset(const fs::path& dir, const std::string& name, int seed) {
+fs::path GenerateTinyDataset(const fs::path& dir, const std::string& name, int seed,
+                             bool correspondences = false) {
   const fs::path config = dir / (name + ".yaml");
   std::string text(kTinyConfig);
   text.replace(text.find("seed: 21"), 8, core::StrCat("seed: ", seed));
+  if (correspondences)
+    text.replace(text.find("correspondences: false"), 22, "correspondences: true");
   core::WriteFileAtomically(config, text);
   const Result r =
       RunCli(core::StrCat("generate ", config.string(), " --out ", (dir / name).string()));
@@ -125,6 +128,128 @@ TEST(EvalCommand, ExportedGroundTruthScoresPerfectlyAndBadFilesExitTwoNamingTheL
                                 " --predictions ", gt.string()))
                 .exit_code,
             2);
+}
+
+TEST(EvalCommand, PartsAndCorrespondenceFoldersRoundTripAndBadFoldersExitTwo) {
+  core::ScopedTempDir temp("posebench-eval-image-test");
+  const fs::path data = GenerateTinyDataset(temp.path(), "d", 23, /*correspondences=*/true);
+  const fs::path out = temp.path() / "eval.json";
+  for (const char* task : {"human_parts", "human_correspondences"}) {
+    SCOPED_TRACE(task);
+    const fs::path gt = temp.path() / core::StrCat(task, "_gt");
+    ASSERT_EQ(RunCli(core::StrCat("export-gt --task ", task, " --dataset ", data.string(),
+                                  " --out ", gt.string()))
+                  .exit_code,
+              0);
+    EXPECT_TRUE(fs::is_regular_file(gt / "format.json"));
+    EXPECT_TRUE(fs::is_regular_file(
+        gt / (std::string(task) == "human_parts" ? "000005.png" : "000005.exr")));
+    const Result r =
+        RunCli(core::StrCat("eval --task ", task, " --dataset ", data.string(), " --predictions ",
+                            gt.string(), " --json ", out.string(), " --bootstrap-resamples 20"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const core::Json eval = core::ReadJsonFile(out);
+    if (std::string(task) == "human_parts") {
+      EXPECT_DOUBLE_EQ(eval["metrics"]["part_acc"]["value"].get<double>(), 1.0);
+      EXPECT_DOUBLE_EQ(eval["metrics"]["part_mean_class_acc"]["value"].get<double>(), 1.0);
+      EXPECT_EQ(eval["details"]["confusion"]["counts_truth_by_predicted"].size(), 32u);
+    } else {
+      for (const char* name : {"corr_acc@0.05", "corr_acc@0.15", "corr_acc_mean"})
+        EXPECT_DOUBLE_EQ(eval["metrics"][name]["value"].get<double>(), 1.0) << name;
+      EXPECT_DOUBLE_EQ(eval["metrics"]["corr_mean_error_m"]["value"].get<double>(), 0.0);
+      EXPECT_EQ(eval["curves"]["correspondence"]["x"].size(), 51u);
+    }
+    // A missing frame counts as not predicted: accuracy drops by about a sixth.
+    fs::remove(gt / (std::string(task) == "human_parts" ? "000000.png" : "000000.exr"));
+    ASSERT_EQ(
+        RunCli(core::StrCat("eval --task ", task, " --dataset ", data.string(), " --predictions ",
+                            gt.string(), " --json ", out.string(), " --bootstrap-resamples 20"))
+            .exit_code,
+        0);
+    const core::Json missing = core::ReadJsonFile(out);
+    EXPECT_EQ(missing["missing_frames"].get<int>(), 1);
+    const char* metric = std::string(task) == "human_parts" ? "part_acc" : "corr_acc@0.15";
+    EXPECT_LT(missing["metrics"][metric]["value"].get<double>(), 0.95);
+    EXPECT_GT(missing["metrics"][metric]["value"].get<double>(), 0.5);
+    // A stray file, then a wrong format header: exit 2 naming the file; --json untouched.
+    const std::string before = core::ReadFileToString(out);
+    core::WriteFileAtomically(gt / "notes.txt", "x");
+    Result b = RunCli(core::StrCat("eval --task ", task, " --dataset ", data.string(),
+                                   " --predictions ", gt.string(), " --json ", out.string()));
+    EXPECT_EQ(b.exit_code, 2);
+    EXPECT_THAT(b.output, HasSubstr("notes.txt"));
+    fs::remove(gt / "notes.txt");
+    core::WriteFileAtomically(gt / "format.json",
+                              "{\"format\": \"posebench.joints\", \"version\": 1}");
+    b = RunCli(core::StrCat("eval --task ", task, " --dataset ", data.string(), " --predictions ",
+                            gt.string(), " --json ", out.string()));
+    EXPECT_EQ(b.exit_code, 2);
+    EXPECT_THAT(b.output, HasSubstr("format.json"));
+    EXPECT_EQ(core::ReadFileToString(out), before);
+  }
+  // A label image with a label that is no part.
+  const fs::path parts = temp.path() / "human_parts_gt";
+  core::WriteFileAtomically(parts / "format.json",
+                            "{\"format\": \"posebench.parts\", \"version\": 1}");
+  core::WriteFileAtomically(parts / "000001.png", "not a png");
+  const Result b = RunCli(core::StrCat("eval --task human_parts --dataset ", data.string(),
+                                       " --predictions ", parts.string()));
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_THAT(b.output, HasSubstr("000001.png"));
+}
+
+TEST(MethodsCommand, ShottonPartsPredictsPartsAndCorrespondencesDeterministically) {
+  core::ScopedTempDir temp("posebench-methods-image-test");
+  const fs::path train = GenerateTinyDataset(temp.path(), "train", 33);
+  const fs::path test = GenerateTinyDataset(temp.path(), "test", 34, /*correspondences=*/true);
+  const fs::path params = temp.path() / "params.yaml";
+  core::WriteFileAtomically(params,
+                            "num_trees: 1\nmax_depth: 6\npixels_per_image: 100\n"
+                            "candidate_features: 20\ncandidate_thresholds: 8\n"
+                            "grid: {probability_thresholds: [0.1], bandwidths_m: [0.065], "
+                            "push_backs_m: [0.0]}\n");
+  const fs::path model = temp.path() / "parts.model";
+  ASSERT_EQ(RunCli(core::StrCat("train --method shotton_parts --dataset ", train.string(),
+                                " --out ", model.string(), " --params ", params.string()))
+                .exit_code,
+            0);
+  for (const char* task : {"human_parts", "human_correspondences"}) {
+    SCOPED_TRACE(task);
+    std::string first_frame[2];
+    for (int threads : {1, 2}) {
+      const fs::path out = temp.path() / core::StrCat(task, threads);
+      const Result p = RunCli(core::StrCat(
+          "--threads ", threads, " predict --method shotton_parts --task ", task, " --model ",
+          model.string(), " --dataset ", test.string(), " --out ", out.string()));
+      ASSERT_EQ(p.exit_code, 0) << p.output;
+      first_frame[threads - 1] = core::ReadFileToString(
+          out / (std::string(task) == "human_parts" ? "000002.png" : "000002.exr"));
+    }
+    EXPECT_EQ(first_frame[0], first_frame[1]);
+    const fs::path json = temp.path() / "e.json";
+    const Result e =
+        RunCli(core::StrCat("eval --task ", task, " --dataset ", test.string(), " --predictions ",
+                            (temp.path() / core::StrCat(task, 1)).string(), " --json ",
+                            json.string(), " --bootstrap-resamples 20"));
+    ASSERT_EQ(e.exit_code, 0) << e.output;
+    const core::Json eval = core::ReadJsonFile(json);
+    const char* metric = std::string(task) == "human_parts" ? "part_acc" : "corr_acc@0.15";
+    EXPECT_GT(eval["metrics"][metric]["value"].get<double>(), 0.0);
+    EXPECT_LT(eval["metrics"][metric]["value"].get<double>(), 1.0);
+  }
+  // The joints of shotton_parts are all present (the missing-joint fallback): msJE is finite.
+  const fs::path joints = temp.path() / "joints.jsonl";
+  ASSERT_EQ(RunCli(core::StrCat("predict --method shotton_parts --model ", model.string(),
+                                " --dataset ", test.string(), " --out ", joints.string()))
+                .exit_code,
+            0);
+  EXPECT_THAT(core::ReadFileToString(joints), ::testing::Not(HasSubstr("null")));
+  // mean_pose predicts joints only.
+  const Result wrong =
+      RunCli(core::StrCat("predict --method mean_pose --task human_parts --model ", model.string(),
+                          " --dataset ", test.string(), " --out ", (temp.path() / "x").string()));
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_THAT(wrong.output, HasSubstr("human_parts"));
 }
 
 TEST(MethodsCommand, TrainAndPredictWriteScorableFilesDeterministically) {
