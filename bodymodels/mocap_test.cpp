@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include "bodymodels/retarget.h"
 #include "core/data_paths.h"
 #include "core/error.h"
+#include "core/rng.h"
 #include "core/thread_pool.h"
 
 namespace posebench::bodymodels {
@@ -84,39 +86,140 @@ TEST(Bvh, MalformedFilesGiveErrorsNamingFileAndLine) {
   }
 }
 
-TEST(Retarget, LimbBoneDirectionsFollowTheBvhWithin10Degrees) {
-  // Arm and leg bones are aligned exactly (shortest rotation); the torso's bones come from Kabsch
-  // fits of several bones at once and are reported, with a looser bound.
+TEST(Retarget, BvhGlobalRotationsReproduceTheBvhJointPositions) {
+  const BvhMotion motion = ReadBvhFile(core::RequireDataFile("bvh_01_03"));
+  for (int f : {0, 1000, 4510}) {
+    const auto positions = motion.GlobalPositions(f);
+    const auto rotations = BvhGlobalRotations(motion, f);
+    for (size_t j = 1; j < motion.joints.size(); ++j) {
+      const auto p = static_cast<size_t>(motion.joints[j].parent);
+      const Eigen::Vector3d expected = positions[p] + rotations[p] * motion.joints[j].offset;
+      ASSERT_LT((positions[j] - expected).norm(), 1e-9) << motion.joints[j].name << " frame " << f;
+    }
+  }
+}
+
+TEST(Retarget, BoneDirectionsFollowTheBvhWithin10DegreesWhereTheSkeletonAllows) {
+  // Axial bones (all but the four lateral ones) against the BVH's own bone direction; lateral
+  // bones (hips, collarbones), whose rest directions are part of each skeleton's shape, against
+  // our rest bone turned by the world rotation of the BVH frame carrying that bone (retarget.h).
+  // The lateral bones' raw angle to the BVH bone is printed for information only.
   const Rig& rig = TestMakeHumanBody().rig;
   for (const MotionClip& clip : Clips()) {
-    double worst_limb_deg = 0.0, worst_torso_deg = 0.0, worst_lateral_deg = 0.0;
+    const BvhMotion motion = ReadBvhFile(core::RequireDataFile(clip.name));
+    const RetargetMap& map = DetectRetargetMap(motion);
+    ASSERT_EQ(clip.poses.size(), motion.frames.size());
+    std::array<int, kNumJoints> source{}, carrier{};
+    for (int j = 0; j < kNumJoints; ++j)
+      source[static_cast<size_t>(j)] = motion.FindJoint(map.bvh_joint[static_cast<size_t>(j)]);
+    for (int j = 1; j < kNumJoints; ++j)
+      carrier[static_cast<size_t>(j)] = BvhBoneFrameJoint(
+          motion, source[static_cast<size_t>(JointParent(j))], source[static_cast<size_t>(j)]);
+    auto angle_deg = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+    };
+    // Per joint with lateral bones: the smallest rotation from our axial bone (Spine, Head) to
+    // the BVH's in the rest poses.
+    const auto bvh_rest = motion.GlobalPositions(-1);
+    std::array<Eigen::Matrix3d, kNumJoints> axial_alignment;
+    for (const auto& [joint, axial] : {std::pair(Joint::kHipCenter, Joint::kSpine),
+                                       std::pair(Joint::kShoulderCenter, Joint::kHead)}) {
+      const auto sj = static_cast<size_t>(Index(joint)), sa = static_cast<size_t>(Index(axial));
+      axial_alignment[sj] =
+          Eigen::Quaterniond::FromTwoVectors(
+              (rig.joints_m[sa] - rig.joints_m[sj]).cast<double>(),
+              bvh_rest[static_cast<size_t>(source[sa])] - bvh_rest[static_cast<size_t>(source[sj])])
+              .toRotationMatrix();
+    }
+    std::vector<double> all_deg;
+    std::array<double, kNumJoints> worst_deg{};
+    double worst_raw_lateral_deg = 0.0, worst_bound_deg = 0.0, worst_ratio = 0.0;
+    constexpr double kSteps[] = {-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0};
+    int frames_over_10 = 0;
+    const int neck = Index(Joint::kShoulderCenter);
     for (size_t f = 0; f < clip.poses.size(); ++f) {
       const auto joints = PoseJoints(rig, clip.poses[f]);
+      const auto rotations = BvhGlobalRotations(motion, static_cast<int>(f));
+      std::array<Eigen::Vector3d, kNumJoints> targets;
+      std::array<double, kNumJoints> deg{};
       for (int j = 1; j < kNumJoints; ++j) {
-        const int parent = JointParent(j);
-        const auto p = static_cast<size_t>(parent), sj = static_cast<size_t>(j);
-        const Eigen::Vector3d a = joints[sj] - joints[p];
-        const Eigen::Vector3d b = clip.targets_m[f][sj] - clip.targets_m[f][p];
-        const double deg = std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
-        const bool torso = parent == Index(Joint::kHipCenter) || parent == Index(Joint::kSpine) ||
-                           parent == Index(Joint::kShoulderCenter);
-        // The hip and clavicle bones' rest directions differ between skeletons (CMU's hips sit
-        // below and beside the root, ours beside it), so only the vertical torso bones are held.
-        const bool vertical = j == Index(Joint::kSpine) || j == Index(Joint::kShoulderCenter) ||
-                              j == Index(Joint::kHead);
-        if (!torso)
-          worst_limb_deg = std::max(worst_limb_deg, deg);
-        else if (vertical)
-          worst_torso_deg = std::max(worst_torso_deg, deg);
-        else
-          worst_lateral_deg = std::max(worst_lateral_deg, deg);
+        const auto p = static_cast<size_t>(JointParent(j)), sj = static_cast<size_t>(j);
+        const Eigen::Vector3d ours = joints[sj] - joints[p];
+        targets[sj] = clip.targets_m[f][sj] - clip.targets_m[f][p];
+        if (IsLateralBone(j)) {
+          worst_raw_lateral_deg = std::max(worst_raw_lateral_deg, angle_deg(ours, targets[sj]));
+          const Eigen::Vector3d rest = (rig.joints_m[sj] - rig.joints_m[p]).cast<double>();
+          targets[sj] = rotations[static_cast<size_t>(carrier[sj])] * axial_alignment[p] * rest;
+        }
+        deg[sj] = angle_deg(ours, targets[sj]);
+        worst_deg[sj] = std::max(worst_deg[sj], deg[sj]);
+        all_deg.push_back(deg[sj]);
+        // Every bone not attached to ShoulderCenter, on every frame.
+        if (JointParent(j) != neck) {
+          ASSERT_LE(deg[sj], 10.0) << clip.name << " frame " << f << " " << JointName(j);
+        }
+      }
+      // ShoulderCenter's three bones (neck, collarbones) turn together, but the BVH moves its
+      // neck and collar joints separately. A rotation keeps the angle between two bones, so one
+      // of them is off by at least half the change of that angle: a lower bound for any
+      // retargeting onto this skeleton (reported).
+      const std::array<int, 3> trio = {Index(Joint::kHead), Index(Joint::kShoulderLeft),
+                                       Index(Joint::kShoulderRight)};
+      double bound_deg = 0.0, trio_deg = 0.0;
+      for (size_t a = 0; a < trio.size(); ++a) {
+        const auto ca = static_cast<size_t>(trio[a]);
+        trio_deg = std::max(trio_deg, deg[ca]);
+        for (size_t b = 0; b < a; ++b) {
+          const auto cb = static_cast<size_t>(trio[b]), sn = static_cast<size_t>(neck);
+          const double rest_deg = angle_deg((rig.joints_m[ca] - rig.joints_m[sn]).cast<double>(),
+                                            (rig.joints_m[cb] - rig.joints_m[sn]).cast<double>());
+          bound_deg =
+              std::max(bound_deg, 0.5 * std::abs(angle_deg(targets[ca], targets[cb]) - rest_deg));
+        }
+      }
+      worst_bound_deg = std::max(worst_bound_deg, bound_deg);
+      if (trio_deg > 10.0) {
+        // Where the three cannot all be within 10 degrees, the fit must be minimax-optimal: no
+        // nearby rotation of ShoulderCenter's frame (grid of +-2 degrees about each axis) lowers
+        // the worst of the three errors.
+        ++frames_over_10;
+        worst_ratio = std::max(worst_ratio, trio_deg / bound_deg);
+        const auto sn = static_cast<size_t>(neck);
+        double best_deg = trio_deg;
+        for (double x : kSteps)
+          for (double y : kSteps)
+            for (double z : kSteps) {
+              const Eigen::Matrix3d turn =
+                  (Eigen::AngleAxisd(x * M_PI / 180, Eigen::Vector3d::UnitX()) *
+                   Eigen::AngleAxisd(y * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(z * M_PI / 180, Eigen::Vector3d::UnitZ()))
+                      .toRotationMatrix();
+              double worst = 0.0;
+              for (int c : trio) {
+                const auto sc = static_cast<size_t>(c);
+                worst = std::max(worst, angle_deg(turn * (joints[sc] - joints[sn]), targets[sc]));
+              }
+              best_deg = std::min(best_deg, worst);
+            }
+        ASSERT_GT(best_deg, trio_deg - 0.05) << clip.name << " frame " << f;
       }
     }
+    std::sort(all_deg.begin(), all_deg.end());
+    const double p99 = all_deg[all_deg.size() * 99 / 100];
+    std::string per_bone;
+    for (int j = 1; j < kNumJoints; ++j)
+      per_bone += core::StrCat(" ", JointName(j), "=",
+                               std::round(worst_deg[static_cast<size_t>(j)] * 100.0) / 100.0);
     std::printf(
-        "%s: worst limb bone %.3f deg, vertical torso bone %.2f deg, hip/clavicle bone %.2f deg\n",
-        clip.name.c_str(), worst_limb_deg, worst_torso_deg, worst_lateral_deg);
-    EXPECT_LT(worst_limb_deg, 10.0) << clip.name;
-    EXPECT_LT(worst_torso_deg, 30.0) << clip.name;
+        "%s: %zu frames x 19 bones, bone direction error max %.2f deg, 99th percentile %.2f deg; "
+        "frames with a ShoulderCenter bone over 10 deg: %d (%.1f%%), worst error / lower bound "
+        "there %.2f, worst lower bound %.2f deg; lateral bones' raw angle to the BVH bone (shape "
+        "included) max %.1f deg\n  worst per bone (deg):%s\n",
+        clip.name.c_str(), clip.poses.size(), all_deg.back(), p99, frames_over_10,
+        100.0 * frames_over_10 / static_cast<double>(clip.poses.size()), worst_ratio,
+        worst_bound_deg, worst_raw_lateral_deg, per_bone.c_str());
+    RecordProperty(clip.name + "_max_bone_deg", std::to_string(all_deg.back()));
+    RecordProperty(clip.name + "_p99_bone_deg", std::to_string(p99));
   }
 }
 
@@ -246,6 +349,7 @@ TEST(PoseSampler, SameSeedGivesSamePosesForAnyThreadCountAndPerturbationsStayWit
   PoseSamplerOptions options;
   options.seed = 7;
   options.perturbations_per_pose = 2;
+  options.perturbation_deg = 30.0;  // Large, so that clamping happens often.
   const int previous_threads = core::DefaultThreadCount();
   core::SetDefaultThreadCount(1);
   PoseSamplerSummary summary;
@@ -255,16 +359,100 @@ TEST(PoseSampler, SameSeedGivesSamePosesForAnyThreadCountAndPerturbationsStayWit
   core::SetDefaultThreadCount(previous_threads);
   ASSERT_EQ(one.size(), two.size());
   EXPECT_EQ(summary.samples, summary.distinct_frames * 6);  // (1 + 2 perturbed) x mirrored.
+  int64_t perturbed_joints = 0, changed_joints = 0;
   for (size_t i = 0; i < one.size(); ++i) {
     ASSERT_EQ(one[i].theta, two[i].theta);
     EXPECT_EQ(one[i].clip, "bvh_boxing_toes");
-    for (int j = 1; j < kNumJoints; ++j)
-      EXPECT_LE(Eigen::AngleAxisd(JointRotation(one[i].theta, j)).angle(),
-                limits[static_cast<size_t>(j)] + 1e-9);
+    if (one[i].perturbation < 0) continue;
+    for (int j = 1; j < kNumJoints; ++j) {
+      ASSERT_TRUE(WithinJointLimits(limits, j, JointRotation(one[i].theta, j), 1e-6))
+          << "sample " << i << " " << JointName(j);
+      if (one[i].mirrored) continue;
+      ++perturbed_joints;
+      changed_joints += JointRotation(one[i].theta, j)
+                            .angularDistance(JointRotation(
+                                clip.poses[static_cast<size_t>(one[i].frame)], j)) > 1e-9;
+    }
+  }
+  EXPECT_GT(changed_joints, perturbed_joints / 2);  // Perturbations do change the poses.
+  // The limits lie within the anatomical table.
+  for (int j = 1; j < kNumJoints; ++j) {
+    const JointRange& r = limits[static_cast<size_t>(j)];
+    const JointRange& a = AnatomicalJointLimits()[static_cast<size_t>(j)];
+    EXPECT_GE(r.min.flex_deg, a.min.flex_deg);
+    EXPECT_LE(r.max.flex_deg, a.max.flex_deg);
+    EXPECT_GE(r.min.abduct_deg, a.min.abduct_deg);
+    EXPECT_LE(r.max.abduct_deg, a.max.abduct_deg);
+    EXPECT_GE(r.min.twist_deg, a.min.twist_deg);
+    EXPECT_LE(r.max.twist_deg, a.max.twist_deg);
   }
   options.seed = 8;
   const auto other = SamplePoses(rig, clip, limits, options);
   EXPECT_NE(other[1].theta, one[1].theta);
+}
+
+TEST(JointLimits, AnglesRoundTripMirrorAndClampIntoTheAnatomicalRanges) {
+  const JointLimits& limits = AnatomicalJointLimits();
+  // Knee: 30 degrees of hyperextension, 25 of sideways bend and 60 of twist are clamped to
+  // the table's -5 / 15 / 20.
+  const int knee = Index(Joint::kKneeLeft);
+  const Eigen::Quaterniond bad = ComposeJointRotation(knee, {-30.0, 25.0, 60.0});
+  EXPECT_FALSE(WithinJointLimits(limits, knee, bad));
+  const JointAngles clamped = DecomposeJointRotation(knee, ClampJointRotation(limits, knee, bad));
+  EXPECT_NEAR(clamped.flex_deg, -5.0, 1e-9);
+  EXPECT_NEAR(clamped.abduct_deg, 15.0, 1e-9);
+  EXPECT_NEAR(clamped.twist_deg, 20.0, 1e-9);
+  // Knee flexion of 90 degrees swings the shin backwards (-z); a left hip abduction moves the
+  // knee outwards (+x); shoulder flexion lifts the arm forwards (+z).
+  const Eigen::Vector3d shin = ComposeJointRotation(knee, {90.0, 0.0, 0.0}) * LimitedBoneAxis(knee);
+  EXPECT_LT(shin.z(), -0.99);
+  const int hip = Index(Joint::kHipLeft);
+  EXPECT_GT((ComposeJointRotation(hip, {0.0, 30.0, 0.0}) * LimitedBoneAxis(hip)).x(), 0.49);
+  const int shoulder = Index(Joint::kShoulderLeft);
+  EXPECT_GT((ComposeJointRotation(shoulder, {-60.0, 0.0, 0.0}) * LimitedBoneAxis(shoulder)).z(),
+            0.8);
+  // Random rotations: decomposition and composition are inverse, right joints measure their
+  // mirror image, and clamping is idempotent and lands within the limits.
+  core::Rng rng(11);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int j = 1 + static_cast<int>(rng.UniformInt(static_cast<uint32_t>(kNumJoints - 1)));
+    Eigen::Vector3d axis(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    if (axis.norm() < 1e-3) continue;
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(rng.Uniform(0.0, 3.0), axis.normalized()));
+    ASSERT_LT(ComposeJointRotation(j, DecomposeJointRotation(j, q)).angularDistance(q), 1e-9);
+    const JointAngles a = DecomposeJointRotation(j, q);
+    const JointAngles m =
+        DecomposeJointRotation(MirrorJoint(j), Eigen::Quaterniond(q.w(), q.x(), -q.y(), -q.z()));
+    if (MirrorJoint(j) != j) {
+      EXPECT_NEAR(a.flex_deg, m.flex_deg, 1e-9);
+      EXPECT_NEAR(a.abduct_deg, m.abduct_deg, 1e-9);
+      EXPECT_NEAR(a.twist_deg, m.twist_deg, 1e-9);
+    }
+    const Eigen::Quaterniond c = ClampJointRotation(limits, j, q);
+    ASSERT_TRUE(WithinJointLimits(limits, j, c, 1e-6)) << JointName(j);
+    ASSERT_LT(ClampJointRotation(limits, j, c).angularDistance(c), 1e-9);
+  }
+}
+
+TEST(JointLimits, MostRetargetedMocapFramesLieWithinTheAnatomicalRanges) {
+  // A check of the table's signs and of the retargeting: the mocap itself is anatomically valid.
+  const JointLimits& limits = AnatomicalJointLimits();
+  std::array<int64_t, kNumJoints> inside{};
+  int64_t frames = 0;
+  for (const MotionClip& clip : Clips()) {
+    for (const auto& theta : clip.poses)
+      for (int j = 1; j < kNumJoints; ++j)
+        inside[static_cast<size_t>(j)] +=
+            WithinJointLimits(limits, j, JointRotation(theta, j), 0.0);
+    frames += static_cast<int64_t>(clip.poses.size());
+  }
+  std::string line;
+  for (int j = 1; j < kNumJoints; ++j) {
+    const double fraction = static_cast<double>(inside[static_cast<size_t>(j)]) / frames;
+    line += core::StrCat(" ", JointName(j), "=", std::round(fraction * 1000.0) / 10.0, "%");
+    EXPECT_GE(fraction, 0.90) << JointName(j);
+  }
+  std::printf("mocap frames within the anatomical limits per joint:%s\n", line.c_str());
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Training poses from mocap: near-duplicate frames removed by furthest-point selection (no two kept
 // poses within a mean joint distance of 5 cm, as in Shotton et al. 2011), random perturbations
-// bounded by per-joint limits, and left/right mirroring. Samples remember their clip, so motions
-// stay separable (train on one clip, test on another).
+// clamped into per-joint anatomical limits, and left/right mirroring. Samples remember their clip,
+// so motions stay separable (train on one clip, test on another).
 #pragma once
 
 #include <array>
@@ -29,15 +29,54 @@ std::vector<int> SelectDistinctFrames(const Rig& rig, const MotionClip& clip,
 // (w, x, y, z) becomes (w, x, -y, -z), the translation's x flips. Exact for a symmetric rig.
 PoseVector MirrorPose(const PoseVector& theta);
 
-// Per-joint limit: the largest rotation angle from the rest pose seen in the given clips (radians),
-// the same for a joint and its mirror; the root is unlimited.
-using JointLimits = std::array<double, kNumJoints>;
+// Joint limits. A joint's rotation q (relative to its parent, lbs.h) turns one bone: the child
+// bone (Head's bone for ShoulderCenter), or the tip segment of a leaf. Angles are measured about
+// that bone's canonical A-pose direction d (LimitedBoneAxis: up for chest, neck and head; down for
+// thigh and shin; 40 degrees out from down for the arm, forearm, hand and fingers; forward for the
+// foot and toes), so they do not depend on a particular rig: q = swing * twist, twist about d,
+// swing about an axis perpendicular to d with rotation vector flex * e_x + abduct * e_z, where e_x
+// is the body's left-right axis x made perpendicular to d and e_z = d x e_x. A right joint is
+// measured on its mirror image (x -> -x, as MirrorPose), so one range serves both sides.
+//   flex > 0: a bone pointing down (thigh, shin, arm, forearm) swings backwards (hip or shoulder
+//             extension, knee flexion, elbow extension); a bone pointing up (chest, neck, head)
+//             bends forwards; the foot's and toes' tips move down (plantar flexion).
+//   abduct > 0: a left limb moves outwards, away from the midline (for the feet: toes out).
+//   twist > 0: right-handed about d (thigh, shin: toes turn inwards).
+struct JointAngles {
+  double flex_deg = 0.0;
+  double abduct_deg = 0.0;
+  double twist_deg = 0.0;
+};
+struct JointRange {
+  JointAngles min, max;
+};
+using JointLimits = std::array<JointRange, kNumJoints>;
+
+// Unit canonical direction of the bone that `joint`'s rotation turns (left-side joints as listed;
+// right joints the mirror image).
+Eigen::Vector3d LimitedBoneAxis(int joint);
+JointAngles DecomposeJointRotation(int joint, const Eigen::Quaterniond& q);
+Eigen::Quaterniond ComposeJointRotation(int joint, const JointAngles& angles);
+// Each angle clamped into the joint's range. HipCenter (the body's orientation) is never limited.
+Eigen::Quaterniond ClampJointRotation(const JointLimits& limits, int joint,
+                                      const Eigen::Quaterniond& q);
+bool WithinJointLimits(const JointLimits& limits, int joint, const Eigen::Quaterniond& q,
+                       double tolerance_deg = 1e-6);
+
+// Anatomical ranges of motion relative to the A-pose rest (table in pose_sampler.cpp and
+// docs/bodymodels.md): own estimates after standard clinical range-of-motion values (AAOS), with
+// the A-pose's 40 degrees of shoulder abduction taken off. HipCenter: unlimited.
+const JointLimits& AnatomicalJointLimits();
+
+// The limits perturbations are clamped into: per joint and angle, the range the clips' frames
+// cover (a joint and its mirror pooled; midline joints' abduction and twist made symmetric, so
+// that mirrored poses respect them too), intersected with AnatomicalJointLimits().
 JointLimits JointLimitsFromClips(const std::vector<const MotionClip*>& clips);
 
 struct PoseSamplerOptions {
   uint64_t seed = 0;
   double min_mean_joint_distance_m = 0.05;
-  double perturbation_deg = 8.0;   // Largest extra rotation per joint (random axis).
+  double perturbation_deg = 8.0;   // Largest extra rotation per joint (random axis), then clamped.
   int perturbations_per_pose = 0;  // Extra perturbed copies of each kept frame.
   bool mirror = true;              // Also add the mirror image of every pose.
 };

@@ -1,7 +1,9 @@
 #include "bodymodels/retarget.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 
 #include "core/data_paths.h"
 #include "core/error.h"
@@ -9,15 +11,95 @@
 namespace posebench::bodymodels {
 namespace {
 
-// Rotation R minimising sum_i |R u_i - t_i|^2 (Kabsch, with the reflection fixed).
-Eigen::Matrix3d Kabsch(const std::vector<Eigen::Vector3d>& u,
-                       const std::vector<Eigen::Vector3d>& t) {
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < u.size(); ++i) h += t[i] * u[i].transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixU() * d * svd.matrixV().transpose();
+using Eigen::Matrix3d;
+using Eigen::Matrix4d;
+using Eigen::Vector3d;
+using Eigen::Vector4d;
+
+Matrix3d Skew(const Vector3d& v) {
+  Matrix3d k;
+  k << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return k;
+}
+
+// The smallest rotation taking unit vector a onto unit vector b (Rodrigues). Opposite vectors
+// give a half turn about a fixed axis perpendicular to a, so the result is always defined.
+Matrix3d SmallestRotation(const Vector3d& a, const Vector3d& b) {
+  const double c = a.dot(b);
+  if (c < -1.0 + 1e-10) {
+    const Vector3d other = std::abs(a.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
+    const Vector3d n = a.cross(other).normalized();
+    return 2.0 * n * n.transpose() - Matrix3d::Identity();
+  }
+  const Matrix3d k = Skew(a.cross(b));
+  return Matrix3d::Identity() + k + k * k / (1.0 + c);
+}
+
+// Eigenvector of the largest eigenvalue of a symmetric 4x4 matrix, by cyclic Jacobi rotations
+// (a fixed number of sweeps converges far below double precision for 4x4).
+Vector4d LargestEigenvector(Matrix4d a) {
+  Matrix4d v = Matrix4d::Identity();
+  for (int sweep = 0; sweep < 12; ++sweep) {
+    double off = 0.0;
+    for (int p = 0; p < 4; ++p)
+      for (int q = p + 1; q < 4; ++q) off += a(p, q) * a(p, q);
+    if (off < 1e-30) break;
+    for (int p = 0; p < 4; ++p)
+      for (int q = p + 1; q < 4; ++q) {
+        if (std::abs(a(p, q)) < 1e-300) continue;
+        const double theta = (a(q, q) - a(p, p)) / (2.0 * a(p, q));
+        const double t =
+            (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        for (int k = 0; k < 4; ++k) {  // a <- a J (columns p, q).
+          const double akp = a(k, p), akq = a(k, q);
+          a(k, p) = c * akp - s * akq;
+          a(k, q) = s * akp + c * akq;
+        }
+        for (int k = 0; k < 4; ++k) {  // a <- J^T a (rows p, q).
+          const double apk = a(p, k), aqk = a(q, k);
+          a(p, k) = c * apk - s * aqk;
+          a(q, k) = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 4; ++k) {  // v <- v J.
+          const double vkp = v(k, p), vkq = v(k, q);
+          v(k, p) = c * vkp - s * vkq;
+          v(k, q) = s * vkp + c * vkq;
+        }
+      }
+  }
+  int best = 0;
+  for (int k = 1; k < 4; ++k)
+    if (a(k, k) > a(best, best)) best = k;
+  return v.col(best);
+}
+
+// The rotation R minimising sum_i w_i |R u_i - t_i|^2 (Wahba's problem) by Horn's (1987)
+// quaternion method: the unit quaternion is the top eigenvector of the 4x4 matrix built from
+// S = sum_i w_i u_i t_i^T.
+Matrix3d WeightedRotationFit(const std::vector<Vector3d>& u, const std::vector<Vector3d>& t,
+                             const std::vector<double>& w) {
+  Matrix3d s = Matrix3d::Zero();
+  for (size_t i = 0; i < u.size(); ++i) s += w[i] * u[i] * t[i].transpose();
+  Matrix4d n;
+  n << s(0, 0) + s(1, 1) + s(2, 2), s(1, 2) - s(2, 1), s(2, 0) - s(0, 2), s(0, 1) - s(1, 0),
+      s(1, 2) - s(2, 1), s(0, 0) - s(1, 1) - s(2, 2), s(0, 1) + s(1, 0), s(2, 0) + s(0, 2),
+      s(2, 0) - s(0, 2), s(0, 1) + s(1, 0), -s(0, 0) + s(1, 1) - s(2, 2), s(1, 2) + s(2, 1),
+      s(0, 1) - s(1, 0), s(2, 0) + s(0, 2), s(1, 2) + s(2, 1), -s(0, 0) - s(1, 1) + s(2, 2);
+  const Vector4d q = LargestEigenvector(n);
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+}
+
+// Rotation of `degrees` about coordinate axis `axis` (0 = x, 1 = y, 2 = z).
+Matrix3d AxisRotation(int axis, double degrees) {
+  const double r = degrees * M_PI / 180.0, c = std::cos(r), s = std::sin(r);
+  Matrix3d m = Matrix3d::Identity();
+  const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+  m(i, i) = c;
+  m(i, j) = -s;
+  m(j, i) = s;
+  m(j, j) = c;
+  return m;
 }
 
 std::vector<int> Children(int joint) {
@@ -25,6 +107,33 @@ std::vector<int> Children(int joint) {
   for (int j = 0; j < kNumJoints; ++j)
     if (JointParent(j) == joint) children.push_back(j);
   return children;
+}
+
+double AngleBetween(const Vector3d& a, const Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// The rotation minimising the largest angle between R u_i and t_i (unit vectors): Lawson's
+// iteratively reweighted least squares on WeightedRotationFit, a fixed number of rounds, keeping
+// the best rotation seen (deterministic).
+Matrix3d MinimaxRotationFit(const std::vector<Vector3d>& u, const std::vector<Vector3d>& t) {
+  std::vector<double> w(u.size(), 1.0);
+  Matrix3d best = Matrix3d::Identity();
+  double best_error = 1e300;
+  for (int round = 0; round < 40; ++round) {
+    const Matrix3d r = WeightedRotationFit(u, t, w);
+    double worst = 0.0, sum = 0.0;
+    std::vector<double> e(u.size());
+    for (size_t i = 0; i < u.size(); ++i) {
+      e[i] = AngleBetween(r * u[i], t[i]);
+      worst = std::max(worst, e[i]);
+    }
+    if (worst < best_error) best_error = worst, best = r;
+    for (size_t i = 0; i < u.size(); ++i) sum += w[i] * e[i];
+    if (!(sum > 1e-15)) break;
+    for (size_t i = 0; i < u.size(); ++i) w[i] = std::max(w[i] * e[i] / sum, 1e-12);
+  }
+  return best;
 }
 
 }  // namespace
@@ -58,78 +167,147 @@ const RetargetMap& DetectRetargetMap(const BvhMotion& motion) {
                               "joint names)");
 }
 
+bool IsLateralBone(int joint) {
+  return joint == Index(Joint::kHipLeft) || joint == Index(Joint::kHipRight) ||
+         joint == Index(Joint::kShoulderLeft) || joint == Index(Joint::kShoulderRight);
+}
+
+std::vector<Matrix3d> BvhGlobalRotations(const BvhMotion& motion, int frame) {
+  std::vector<Matrix3d> rotations(motion.joints.size(), Matrix3d::Identity());
+  const double* values = frame >= 0 ? motion.frames[static_cast<size_t>(frame)].data() : nullptr;
+  for (size_t j = 0; j < motion.joints.size(); ++j) {
+    const BvhJoint& joint = motion.joints[j];
+    Matrix3d r =
+        joint.parent < 0 ? Matrix3d::Identity() : rotations[static_cast<size_t>(joint.parent)];
+    for (size_t c = 0; c < joint.channels.size(); ++c)
+      if (values != nullptr && joint.channels[c] >= 3)
+        r = r * AxisRotation(joint.channels[c] - 3,
+                             values[static_cast<size_t>(joint.first_channel) + c]);
+    rotations[j] = r;
+  }
+  return rotations;
+}
+
+int BvhBoneFrameJoint(const BvhMotion& motion, int ancestor, int child) {
+  int k = child;
+  while (k != ancestor && motion.joints[static_cast<size_t>(k)].parent >= 0 &&
+         motion.joints[static_cast<size_t>(k)].offset.squaredNorm() == 0.0)
+    k = motion.joints[static_cast<size_t>(k)].parent;
+  const int parent = k == ancestor ? -1 : motion.joints[static_cast<size_t>(k)].parent;
+  if (parent < 0)
+    throw core::Error::BadInput(
+        motion.source, core::StrCat("joint '", motion.joints[static_cast<size_t>(child)].name,
+                                    "' does not descend from '",
+                                    motion.joints[static_cast<size_t>(ancestor)].name, "'"));
+  return parent;
+}
+
 MotionClip Retarget(const BvhMotion& motion, const RetargetMap& map, const Rig& rig,
                     const std::string& name) {
+  auto u = [](int j) { return static_cast<size_t>(j); };
   std::array<int, kNumJoints> source;
   for (int j = 0; j < kNumJoints; ++j) {
-    source[static_cast<size_t>(j)] = motion.FindJoint(map.bvh_joint[static_cast<size_t>(j)]);
-    if (source[static_cast<size_t>(j)] < 0)
+    source[u(j)] = motion.FindJoint(map.bvh_joint[u(j)]);
+    if (source[u(j)] < 0)
       throw core::Error::BadInput(
-          motion.source, core::StrCat("no joint named '", map.bvh_joint[static_cast<size_t>(j)],
-                                      "' for ", map.topology));
+          motion.source,
+          core::StrCat("no joint named '", map.bvh_joint[u(j)], "' for ", map.topology));
   }
-  std::array<Eigen::Vector3d, kNumJoints> rest;
-  for (int j = 0; j < kNumJoints; ++j)
-    rest[static_cast<size_t>(j)] = rig.joints_m[static_cast<size_t>(j)].cast<double>();
-  auto at = [](const auto& a, int j) -> const Eigen::Vector3d& {
-    return a[static_cast<size_t>(j)];
+  std::array<Vector3d, kNumJoints> rest;
+  for (int j = 0; j < kNumJoints; ++j) rest[u(j)] = rig.joints_m[u(j)].cast<double>();
+  const std::vector<Vector3d> bvh_rest = motion.GlobalPositions(-1);
+  auto bvh_at = [&](const std::vector<Vector3d>& p, int j) -> const Vector3d& {
+    return p[static_cast<size_t>(source[u(j)])];
   };
   // Units: the ratio of the left leg's length (hip-knee-ankle) in the rig and in the BVH rest pose.
-  const std::vector<Eigen::Vector3d> bvh_rest = motion.GlobalPositions(-1);
-  auto leg = [&](const auto& p, auto index) {
-    return (p[index(Index(Joint::kHipLeft))] - p[index(Index(Joint::kKneeLeft))]).norm() +
-           (p[index(Index(Joint::kKneeLeft))] - p[index(Index(Joint::kAnkleLeft))]).norm();
+  auto leg = [](const Vector3d& hip, const Vector3d& knee, const Vector3d& ankle) {
+    return (hip - knee).norm() + (knee - ankle).norm();
   };
   const double bvh_leg =
-      leg(bvh_rest, [&](int j) { return static_cast<size_t>(source[static_cast<size_t>(j)]); });
-  const double rig_leg = leg(rest, [](int j) { return static_cast<size_t>(j); });
+      leg(bvh_at(bvh_rest, Index(Joint::kHipLeft)), bvh_at(bvh_rest, Index(Joint::kKneeLeft)),
+          bvh_at(bvh_rest, Index(Joint::kAnkleLeft)));
+  const double rig_leg = leg(rest[u(Index(Joint::kHipLeft))], rest[u(Index(Joint::kKneeLeft))],
+                             rest[u(Index(Joint::kAnkleLeft))]);
   if (!(bvh_leg > 0.0)) throw core::Error::BadInput(motion.source, "legs have zero length");
   const double scale = rig_leg / bvh_leg;
+
+  // Per bone (indexed by its child joint c): our rest direction a, the BVH's rest direction, the
+  // rest-pose alignment Q (smallest rotation from ours to the BVH's) and the BVH frame carrying it.
+  std::array<Vector3d, kNumJoints> rest_direction, bvh_rest_direction;
+  std::array<Matrix3d, kNumJoints> alignment;
+  std::array<int, kNumJoints> frame_joint;
+  for (int c = 1; c < kNumJoints; ++c) {
+    const int p = JointParent(c);
+    const Vector3d a = rest[u(c)] - rest[u(p)];
+    const Vector3d b = bvh_at(bvh_rest, c) - bvh_at(bvh_rest, p);
+    if (a.norm() < 1e-9 || b.norm() < 1e-9)
+      throw core::Error::BadInput(motion.source,
+                                  core::StrCat("zero-length bone ending at ", JointName(c)));
+    rest_direction[u(c)] = a.normalized();
+    bvh_rest_direction[u(c)] = b.normalized();
+    alignment[u(c)] = SmallestRotation(rest_direction[u(c)], bvh_rest_direction[u(c)]);
+    frame_joint[u(c)] = BvhBoneFrameJoint(motion, source[u(p)], source[u(c)]);
+  }
 
   MotionClip clip;
   clip.name = name;
   clip.frame_time_s = motion.frame_time_s;
   clip.poses.reserve(motion.frames.size());
+  clip.targets_m.reserve(motion.frames.size());
   for (size_t f = 0; f < motion.frames.size(); ++f) {
-    const std::vector<Eigen::Vector3d> positions = motion.GlobalPositions(static_cast<int>(f));
-    std::array<Eigen::Vector3d, kNumJoints> target;
-    for (int j = 0; j < kNumJoints; ++j)
-      target[static_cast<size_t>(j)] =
-          scale * positions[static_cast<size_t>(source[static_cast<size_t>(j)])];
+    const std::vector<Vector3d> positions = motion.GlobalPositions(static_cast<int>(f));
+    const std::vector<Matrix3d> frames = BvhGlobalRotations(motion, static_cast<int>(f));
+    std::array<Vector3d, kNumJoints> target;
+    for (int j = 0; j < kNumJoints; ++j) target[u(j)] = scale * bvh_at(positions, j);
+    auto bone_direction = [&](int c) -> Vector3d {
+      const Vector3d d = target[u(c)] - target[u(JointParent(c))];
+      return d.norm() > 1e-12 ? Vector3d(d.normalized()) : bvh_rest_direction[u(c)];
+    };
+    auto carrier = [&](int c) -> const Matrix3d& { return frames[u(frame_joint[u(c)])]; };
+
+    std::array<Matrix3d, kNumJoints> global;  // World rotation of each limb's frame.
+    for (int j = 0; j < kNumJoints; ++j) {
+      const std::vector<int> children = Children(j);
+      if (children.size() == 1) {
+        // Direction matching with the twist of the BVH joint mapped to j (CMU's finger and neck
+        // joints between the two mapped joints only bend the bone; S absorbs that).
+        const int c = children[0];
+        const Matrix3d fq = frames[u(source[u(j)])] * alignment[u(c)];
+        global[u(j)] =
+            SmallestRotation((fq * rest_direction[u(c)]).normalized(), bone_direction(c)) * fq;
+      } else if (children.size() > 1) {
+        // Lateral bones keep our shape relative to the joint's axial bone (Spine, Head): our rest
+        // bone, turned as our axial bone must turn to meet the BVH's at rest, then moved by the
+        // BVH frame that carries the bone.
+        int axial = -1;
+        for (int c : children)
+          if (!IsLateralBone(c)) axial = c;
+        POSEBENCH_CHECK(axial >= 0);
+        std::vector<Vector3d> from, to;
+        for (int c : children) {
+          from.push_back(rest_direction[u(c)]);
+          to.push_back(IsLateralBone(c)
+                           ? Vector3d(carrier(c) * alignment[u(axial)] * rest_direction[u(c)])
+                           : bone_direction(c));
+        }
+        global[u(j)] = MinimaxRotationFit(from, to);
+      } else {
+        // A leaf turns relative to its parent as the BVH joint does relative to the BVH joint of
+        // the parent, seen through the parent bone's rest alignment.
+        const Matrix3d& q = alignment[u(j)];
+        const Matrix3d relative =
+            frames[u(source[u(JointParent(j))])].transpose() * frames[u(source[u(j)])];
+        global[u(j)] = global[u(JointParent(j))] * q.transpose() * relative * q;
+      }
+    }
     PoseVector theta = RestPose();
-    std::array<Eigen::Matrix3d, kNumJoints> global;
     for (int j = 0; j < kNumJoints; ++j) {
       const int parent = JointParent(j);
-      const Eigen::Matrix3d parent_global =
-          parent < 0 ? Eigen::Matrix3d::Identity() : global[static_cast<size_t>(parent)];
-      std::vector<int> children = Children(j);
-      // The spine's own rotation includes the torso's twist: fit it to the shoulders as well as to
-      // ShoulderCenter, so the chest turns with the shoulders instead of shearing against them.
-      if (j == Index(Joint::kSpine))
-        children = {Index(Joint::kShoulderCenter), Index(Joint::kShoulderLeft),
-                    Index(Joint::kShoulderRight)};
-      Eigen::Matrix3d g = parent_global;
-      if (children.size() == 1) {
-        const int c = children[0];
-        const Eigen::Vector3d from = parent_global * (at(rest, c) - at(rest, j));
-        const Eigen::Vector3d to = at(target, c) - at(target, j);
-        if (from.norm() > 1e-9 && to.norm() > 1e-9)
-          g = Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix() * parent_global;
-      } else if (children.size() > 1) {
-        std::vector<Eigen::Vector3d> u, t;
-        for (int c : children) {
-          const Eigen::Vector3d a = parent_global * (at(rest, c) - at(rest, j));
-          const Eigen::Vector3d b = at(target, c) - at(target, j);
-          if (a.norm() < 1e-9 || b.norm() < 1e-9) continue;
-          u.push_back(a.normalized());
-          t.push_back(b.normalized());
-        }
-        if (u.size() >= 2) g = Kabsch(u, t) * parent_global;
-      }
-      global[static_cast<size_t>(j)] = g;
-      SetJointRotation(theta, j, Eigen::Quaterniond(parent_global.transpose() * g).normalized());
+      const Matrix3d local =
+          parent < 0 ? global[u(j)] : Matrix3d(global[u(parent)].transpose() * global[u(j)]);
+      SetJointRotation(theta, j, Eigen::Quaterniond(local).normalized());
     }
-    const Eigen::Vector3d translation = at(target, 0) - at(rest, 0);
+    const Vector3d translation = target[0] - rest[0];
     for (int k = 0; k < 3; ++k) theta[kTranslationParameter + k] = translation[k];
     clip.poses.push_back(theta);
     clip.targets_m.push_back(target);

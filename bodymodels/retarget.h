@@ -3,6 +3,17 @@
 // bone directions follow the BVH's. Only directions are copied, so the rest poses of source and
 // target may differ (CMU's T-pose vs the MakeHuman A-pose); the root trajectory is scaled by the
 // ratio of leg lengths.
+//
+// Bones and what they follow (bone = parent joint -> child joint of the canonical tree):
+//  * "axial" bones (every bone except the four below): the BVH's own world direction between the
+//    two mapped BVH joints;
+//  * "lateral" bones HipCenter->HipLeft/HipRight and ShoulderCenter->ShoulderLeft/ShoulderRight:
+//    their rest directions are part of each skeleton's shape (CMU's hip joints sit 48° below its
+//    root, Boxing's beside it, ours beside it; CMU's and Boxing's collarbones rise or lie level,
+//    ours fall) and no rotation can change the angle between two bones of one joint, so they follow
+//    the BVH's *rotation* of that bone: our rest bone, turned as our axial bone (Spine, Head) must
+//    turn to meet the BVH's at rest, then by the world rotation of the BVH joint whose frame
+//    carries the bone (BvhBoneFrameJoint).
 #pragma once
 
 #include <array>
@@ -29,6 +40,19 @@ const RetargetMap& BoxingRetargetMap();
 // The map whose joint names all exist in `motion`; bad-input Error naming the file otherwise.
 const RetargetMap& DetectRetargetMap(const BvhMotion& motion);
 
+// True for the four lateral bones (the bone ending at `joint`): HipLeft, HipRight, ShoulderLeft,
+// ShoulderRight.
+bool IsLateralBone(int joint);
+
+// World rotations of every BVH joint in frame `frame` (-1: the rest pose, all identity), in the
+// convention of BvhMotion::GlobalPositions (R = R_parent R_channels).
+std::vector<Eigen::Matrix3d> BvhGlobalRotations(const BvhMotion& motion, int frame);
+
+// The BVH joint whose frame carries the canonical bone ending at `joint` (mapped BVH joint
+// `child`, parent mapped to `ancestor`): the parent of the last joint on the path with a non-zero
+// offset (CMU's Neck sits at Spine1's end with a zero offset, so Spine carries that bone).
+int BvhBoneFrameJoint(const BvhMotion& motion, int ancestor, int child);
+
 struct MotionClip {
   std::string name;  // E.g. "bvh_01_01".
   double frame_time_s = 0.0;
@@ -37,10 +61,16 @@ struct MotionClip {
   std::vector<std::array<Eigen::Vector3d, kNumJoints>> targets_m;
 };
 
-// Retargets every frame of `motion` to `rig`. Root: rotation by Kabsch on the root's three bones;
-// single-child joints: the shortest rotation taking the bone onto the target direction (twist
-// inherited from the parent); Spine: Kabsch on the vectors to ShoulderCenter and both shoulders
-// (it carries the torso's twist); ShoulderCenter: Kabsch on its three bones; leaves: identity.
+// Retargets every frame of `motion` to `rig` by direction matching. For each single-child joint j
+// with child c: g_j = S · F · Q, where Q is the smallest rotation from our rest bone to the BVH's
+// rest bone (the rest-pose difference), F the world rotation of the BVH frame carrying the bone
+// (it supplies the twist about the bone, so limbs do not candy-wrap) and S the smallest rotation
+// that puts F Q a exactly onto the BVH's bone direction; so every such bone matches exactly.
+// HipCenter and ShoulderCenter (three bones each) take the minimax rotation (Lawson's reweighting
+// of Wahba's least-squares problem, each solved by Horn's quaternion method) onto their axial
+// bone's BVH direction and their two lateral bones' targets. Leaves turn relative to their parent
+// as the BVH's joint does.
+// Deterministic (no iteration depends on timing or threads).
 MotionClip Retarget(const BvhMotion& motion, const RetargetMap& map, const Rig& rig,
                     const std::string& name);
 
