@@ -313,13 +313,32 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      where, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                 aiProcess_PreTransformVertices | aiProcess_GenSmoothNormals);
-  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
-    throw Error::BadInput(
+  // Import first, check what the importer built, then post-process: assimp's importers do not
+  // check face indices, and its own post-processing crashed on a binary PLY whose faces index
+  // past its vertices (found by fuzzing, docs/fuzzing.md).
+  const aiScene* scene = importer.ReadFile(where, 0);
+  auto refuse = [&] {
+    return Error::BadInput(
         where, StrCat("cannot load mesh: ", internal::OneLine(importer.GetErrorString())));
+  };
+  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) throw refuse();
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* part = scene->mMeshes[m];
+    if (part == nullptr) throw Error::BadInput(where, "cannot load mesh: a mesh is missing");
+    for (unsigned f = 0; f < part->mNumFaces; ++f) {
+      const aiFace& face = part->mFaces[f];
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices == nullptr || face.mIndices[k] >= part->mNumVertices)
+          throw Error::BadInput(where, StrCat("mesh ", m, " face ", f, " refers to vertex ",
+                                              face.mIndices == nullptr ? -1 : face.mIndices[k],
+                                              " of ", part->mNumVertices));
+      }
+    }
   }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_SortByPType | aiProcess_PreTransformVertices |
+                                       aiProcess_GenSmoothNormals);
+  if (scene == nullptr) throw refuse();
 
   TriangleMesh mesh;
   TextureLoader textures(*scene, path.parent_path(), where);
