@@ -314,8 +314,8 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Import first, check what the importer built, then post-process: assimp's importers do not
-  // check face indices, and its own post-processing crashed on a binary PLY whose faces index
-  // past its vertices (found by fuzzing, docs/fuzzing.md).
+  // check faces, and its own post-processing crashed on a binary PLY whose faces index past its
+  // vertices, and aborted on one with an empty face (found by fuzzing, docs/fuzzing.md).
   const aiScene* scene = importer.ReadFile(where, 0);
   auto refuse = [&] {
     return Error::BadInput(
@@ -327,6 +327,9 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
     if (part == nullptr) throw Error::BadInput(where, "cannot load mesh: a mesh is missing");
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
+      // A face without vertices trips an assertion (abort) in assimp's triangulation.
+      if (face.mNumIndices == 0)
+        throw Error::BadInput(where, StrCat("mesh ", m, " face ", f, " has no vertices"));
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices == nullptr || face.mIndices[k] >= part->mNumVertices)
           throw Error::BadInput(where, StrCat("mesh ", m, " face ", f, " refers to vertex ",
