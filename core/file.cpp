@@ -138,12 +138,11 @@ void WriteFileAtomically(const std::filesystem::path& path,
     std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
     if (!out)
       throw Error::Internal(StrCat(path.string(), ": cannot open for writing: ", ErrnoMessage()));
+    errno = 0;  // The stream keeps no error code: errno of its failed write(2) is the reason.
     writer(out);
-    errno = 0;
     out.flush();
     if (out) out.close();
     if (!out) {
-      // The stream keeps no error code; errno of the failed write(2) or close(2) is the reason.
       throw Error::Internal(StrCat(path.string(), ": write failed: ",
                                    errno != 0 ? ErrnoMessage() : std::string("stream error")));
     }
