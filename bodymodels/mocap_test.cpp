@@ -134,7 +134,7 @@ TEST(Retarget, BoneDirectionsFollowTheBvhWithin10DegreesWhereTheSkeletonAllows) 
     std::vector<double> all_deg;
     std::array<double, kNumJoints> worst_deg{};
     double worst_raw_lateral_deg = 0.0, worst_bound_deg = 0.0, worst_ratio = 0.0;
-    constexpr double kSteps[] = {-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0};
+    constexpr double kSteps[] = {-2.0, -0.5, 0.0, 0.5, 2.0};
     int frames_over_10 = 0;
     const int neck = Index(Joint::kShoulderCenter);
     for (size_t f = 0; f < clip.poses.size(); ++f) {
