@@ -51,6 +51,25 @@ foreach(module IN ITEMS core bodymodels render scenes forest fitting methods met
 endforeach()
 # The posebench command links every module above.
 add_subdirectory(cli)
+# The Python module (python/, docs/python.md), for Debian's python3 by default; ON when pybind11-dev
+# and python3-numpy are found.
+if(NOT DEFINED POSEBENCH_BUILD_PYTHON OR POSEBENCH_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter of the posebench module")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+endif()
+if(Python3_NumPy_FOUND AND pybind11_FOUND)
+  option(POSEBENCH_BUILD_PYTHON "Build the posebench Python module (python/)" ON)
+else()
+  option(POSEBENCH_BUILD_PYTHON "Build the posebench Python module (python/)" OFF)
+endif()
+if(POSEBENCH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 # Fuzz targets and their regression replay in the module test binaries (docs/fuzzing.md).
 include(PosebenchFuzz)
 
