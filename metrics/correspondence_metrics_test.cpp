@@ -35,15 +35,16 @@ TEST(CorrespondenceErrors, LookUpTheTableAndMissingIsInfinite) {
 }
 
 TEST(CorrespondenceCurve, PoolsPixelsOverFrames) {
-  // Frame 0: errors 0, 0.1, 0.2; frame 1: 0.05 and one pixel without a prediction.
-  const std::vector<std::vector<float>> per_frame = {{0.0f, 0.1f, 0.2f}, {0.05f, kInf}};
+  // Frame 0: errors 0, 0.09, 0.2; frame 1: 0.04 and one pixel without a prediction. (Errors are
+  // floats compared with double thresholds: values are kept off the thresholds.)
+  const std::vector<std::vector<float>> per_frame = {{0.0f, 0.09f, 0.2f}, {0.04f, kInf}};
   const std::vector<double> d = {0.0, 0.05, 0.1, 0.3};
   // Pooled over 5 pixels: <=0: 1, <=0.05: 2, <=0.1: 3, <=0.3: 4.
   EXPECT_EQ(CorrespondenceCurve(per_frame, d), (std::vector<double>{0.2, 0.4, 0.6, 0.8}));
   EXPECT_DOUBLE_EQ(CorrespondenceAccuracy(per_frame, 0.1).value, 0.6);
   EXPECT_NEAR(CorrespondenceCurveMean(per_frame, d).value, (0.2 + 0.4 + 0.6 + 0.8) / 4.0, 1e-12);
-  // Mean over the 4 predicted pixels: (0 + 0.1 + 0.2 + 0.05) / 4.
-  EXPECT_NEAR(MeanCorrespondenceError(per_frame).value, 0.0875, 1e-7);
+  // Mean over the 4 predicted pixels: (0 + 0.09 + 0.2 + 0.04) / 4.
+  EXPECT_NEAR(MeanCorrespondenceError(per_frame).value, 0.0825, 1e-7);
 }
 
 TEST(CorrespondenceAccuracy, BootstrapIntervalContainsTheValueAndIsDeterministic) {
