@@ -39,6 +39,7 @@ if(POSEBENCH_BUILD_BENCHMARKS)
 endif()
 
 include(PosebenchVersion)
+include(PosebenchPch)
 
 # Modules, in dependency order (see docs/architecture.md). Each folder is one library; a planned
 # module's folder appears with its code, and is built once it has a CMakeLists.txt.

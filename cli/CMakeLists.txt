@@ -14,6 +14,9 @@ target_link_libraries(posebench PRIVATE posebench_flags CLI11::CLI11)
 # Lets commands find the repository's configs (scenes/configs, benchmarks/suites) when run from
 # elsewhere in the build tree.
 target_compile_definitions(posebench PRIVATE POSEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(POSEBENCH_PRECOMPILED_HEADERS)  # Its own PCH: most commands include CLI11 (cmake/PosebenchPch.cmake).
+  target_precompile_headers(posebench PRIVATE ${POSEBENCH_PCH_HEADERS} <CLI/CLI.hpp>)
+endif()
 foreach(module IN LISTS POSEBENCH_MODULES)
   target_link_libraries(posebench PRIVATE posebench::${module})
 endforeach()
@@ -29,5 +32,6 @@ if(POSEBENCH_BUILD_TESTS AND cli_tests)
   target_compile_definitions(posebench_cli_tests PRIVATE
     POSEBENCH_CLI_PATH="$<TARGET_FILE:posebench>" POSEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(posebench_cli_tests posebench)
+  posebench_use_pch(posebench_cli_tests EXECUTABLE)
   gtest_discover_tests(posebench_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()
