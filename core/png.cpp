@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <png.h>
+#include <zlib.h>
 
 #include "core/error.h"
 #include "core/file.h"
@@ -56,7 +57,7 @@ int ColorTypeFor(int channels) {
 
 // Returns false and fills state->message on failure. rows[y] points at row y of the image.
 bool EncodeRows(png_bytep const* rows, int width, int height, int channels, int bit_depth,
-                int compression_level, bool row_filters, std::string* out, PngErrorState* state) {
+                const PngWriteOptions& options, std::string* out, PngErrorState* state) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, state, OnPngError, OnPngWarning);
   if (png == nullptr) return false;
   png_infop info = png_create_info_struct(png);
@@ -70,8 +71,13 @@ bool EncodeRows(png_bytep const* rows, int width, int height, int channels, int 
     return false;
   }
   png_set_write_fn(png, &writer, WriteToMemory, FlushMemory);
-  png_set_compression_level(png, compression_level);
-  if (!row_filters) png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+  png_set_compression_level(png, options.compression_level);
+  if (!options.row_filters) {
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+  } else if (options.sub_filter_only) {
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  }
+  if (options.run_length) png_set_compression_strategy(png, Z_RLE);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
                bit_depth, ColorTypeFor(channels), PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
@@ -103,8 +109,7 @@ std::string Encode(ImageView<const T> image, const PngWriteOptions& options) {
                 1024);
   PngErrorState state;
   if (!EncodeRows(rows.data(), image.width(), image.height(), image.channels(),
-                  static_cast<int>(8 * sizeof(T)), options.compression_level, options.row_filters,
-                  &bytes, &state)) {
+                  static_cast<int>(8 * sizeof(T)), options, &bytes, &state)) {
     throw Error::Internal(StrCat("cannot encode PNG: ", state.message));
   }
   return bytes;

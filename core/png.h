@@ -16,6 +16,12 @@ struct PngWriteOptions {
   // Adaptive per-row filters (libpng's default). Off writes every row unfiltered: several times
   // faster for masks and label images, whose runs of equal values compress well without them.
   bool row_filters = true;
+  // With row_filters on: the Sub filter on every row instead of libpng's per-row choice. For
+  // smooth 16-bit depth it is as small (here 30 KB vs 33 KB at 320x240) at half the cost.
+  bool sub_filter_only = false;
+  // zlib's run-length strategy (Z_RLE) instead of its default: for masks and label images it is
+  // both faster and smaller (a 320x240 part image: 1.6 KB vs 1.9 KB unfiltered).
+  bool run_length = false;
 };
 
 void WritePng(const std::filesystem::path& path, ImageView<const uint8_t> image,

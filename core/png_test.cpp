@@ -46,6 +46,32 @@ TEST(Png, SixteenBitImagesRoundTripBitExactly) {
   }
 }
 
+TEST(Png, EveryFilterAndStrategyChoiceRoundTripsBitExactly) {
+  ScopedTempDir dir;
+  // A label-like image (long runs) and a noisy one, 8 and 16 bits.
+  Image<uint8_t> labels(64, 48, 1, 0);
+  for (int y = 10; y < 40; ++y) {
+    for (int x = 5 + y / 4; x < 50; ++x) labels(x, y) = static_cast<uint8_t>(1 + x / 9);
+  }
+  const Image<uint16_t> noisy = RandomImage<uint16_t>(64, 48, 3, 11);
+  const PngWriteOptions choices[] = {
+      {.compression_level = 1},
+      {.compression_level = 1, .row_filters = false},
+      {.compression_level = 1, .sub_filter_only = true},
+      {.compression_level = 1, .row_filters = false, .run_length = true},
+      {.compression_level = 6, .sub_filter_only = true, .run_length = true},
+  };
+  for (size_t i = 0; i < std::size(choices); ++i) {
+    WritePng(dir / "labels.png", labels.view(), choices[i]);
+    EXPECT_TRUE(SameContents<uint8_t>(ReadPng8(dir / "labels.png").view(), labels.view())) << i;
+    WritePng(dir / "noisy.png", noisy.view(), choices[i]);
+    EXPECT_TRUE(SameContents<uint16_t>(ReadPng16(dir / "noisy.png").view(), noisy.view())) << i;
+  }
+  // The choices reach zlib: run-length coding changes the bytes of a label image.
+  EXPECT_NE(EncodePng(labels.view(), choices[1]), EncodePng(labels.view(), choices[3]));
+  EXPECT_NE(EncodePng(noisy.view(), choices[0]), EncodePng(noisy.view(), choices[2]));
+}
+
 TEST(Png, EncodesStridedViews) {
   const Image<uint8_t> image = RandomImage<uint8_t>(10, 10, 3, 9);
   ScopedTempDir dir;

@@ -533,7 +533,14 @@ std::string HumanScene::EncodeCorrespondenceExr(const HumanLabels& labels) const
 }
 
 std::string HumanScene::EncodePng8(const core::Image<uint8_t>& image) const {
-  return core::EncodePng(image.view(), {.compression_level = options_.png_compression_level});
+  return core::EncodePng(
+      image.view(), {.compression_level = options_.png_compression_level, .sub_filter_only = true});
+}
+
+std::string HumanScene::EncodeLabelPng(const core::Image<uint8_t>& image) const {
+  return core::EncodePng(image.view(), {.compression_level = options_.png_compression_level,
+                                        .row_filters = false,
+                                        .run_length = true});
 }
 
 std::string HumanScene::EncodeDepthPngMm(const core::Image<float>& depth_m) const {
@@ -542,7 +549,8 @@ std::string HumanScene::EncodeDepthPngMm(const core::Image<float>& depth_m) cons
     const double v = std::round(static_cast<double>(depth_m.data()[i]) * 1000.0);
     mm.data()[i] = static_cast<uint16_t>(std::clamp(v, 0.0, 65535.0));
   }
-  return core::EncodePng(mm.view(), {.compression_level = options_.png_compression_level});
+  return core::EncodePng(
+      mm.view(), {.compression_level = options_.png_compression_level, .sub_filter_only = true});
 }
 
 }  // namespace posebench::scenes

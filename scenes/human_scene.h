@@ -166,6 +166,10 @@ class HumanScene {
   std::string EncodeFloatExr(const core::Image<float>& image, const std::string& channel) const;
   std::string EncodeCorrespondenceExr(const HumanLabels& labels) const;
   std::string EncodePng8(const core::Image<uint8_t>& image) const;
+  // PNG choices measured on rendered frames (core/png.h): images and depth use the Sub filter on
+  // every row (as small as libpng's adaptive choice, about half the cost); part labels and masks
+  // are unfiltered with zlib's run-length strategy (smaller and 4x cheaper than adaptive).
+  std::string EncodeLabelPng(const core::Image<uint8_t>& image) const;
   std::string EncodeDepthPngMm(const core::Image<float>& depth_m) const;
 
  private:

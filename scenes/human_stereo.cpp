@@ -184,9 +184,9 @@ class HumanStereoGenerator final : public KindGenerator {
     files.push_back({HumanFramePath(frame, "depth.png"), scene_.EncodeDepthPngMm(s.depth_m)});
     files.push_back(
         {HumanFramePath(frame, "gt_depth.exr"), scene_.EncodeFloatExr(labels.gt_depth_m, "Y")});
-    files.push_back({HumanFramePath(frame, "mask.png"), scene_.EncodePng8(mask)});
-    files.push_back({HumanFramePath(frame, "gt_mask.png"), scene_.EncodePng8(labels.mask)});
-    files.push_back({HumanFramePath(frame, "parts.png"), scene_.EncodePng8(labels.parts)});
+    files.push_back({HumanFramePath(frame, "mask.png"), scene_.EncodeLabelPng(mask)});
+    files.push_back({HumanFramePath(frame, "gt_mask.png"), scene_.EncodeLabelPng(labels.mask)});
+    files.push_back({HumanFramePath(frame, "parts.png"), scene_.EncodeLabelPng(labels.parts)});
     if (scene_.options().correspondences) {
       files.push_back(
           {HumanFramePath(frame, "correspondences.exr"), scene_.EncodeCorrespondenceExr(labels)});

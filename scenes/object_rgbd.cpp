@@ -509,9 +509,13 @@ class ObjectRgbdGenerator final : public KindGenerator {
     renderer.SetScene(meshes);
 
     const std::string dir = SceneDir(o_, frame);
-    const core::PngWriteOptions png{o_.png_compression};
+    // Sub filter for RGB and depth, run-length zlib for masks: smaller and cheaper than libpng's
+    // adaptive filters on these images (measured, core/png.h).
+    const core::PngWriteOptions png{.compression_level = o_.png_compression,
+                                    .sub_filter_only = true};
     // Masks are runs of 0 and 255: unfiltered rows compress as well and encode 5x faster.
-    const core::PngWriteOptions mask_png{o_.png_compression, /*row_filters=*/false};
+    const core::PngWriteOptions mask_png{
+        .compression_level = o_.png_compression, .row_filters = false, .run_length = true};
     std::vector<OutputFile> files;
     std::vector<std::pair<int, OrderedJson>> scene_camera, scene_gt, scene_gt_info;
     int num_annotated = 0;
