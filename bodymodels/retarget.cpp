@@ -114,12 +114,13 @@ double AngleBetween(const Vector3d& a, const Vector3d& b) {
 }
 
 // The rotation minimising the largest angle between R u_i and t_i (unit vectors): Lawson's
-// iteratively reweighted least squares on WeightedRotationFit, a fixed number of rounds, keeping
-// the best rotation seen (deterministic).
+// iteratively reweighted least squares on WeightedRotationFit, at most 40 rounds and until the
+// worst angle stops changing, keeping the best rotation seen (deterministic).
 Matrix3d MinimaxRotationFit(const std::vector<Vector3d>& u, const std::vector<Vector3d>& t) {
   std::vector<double> w(u.size(), 1.0);
   Matrix3d best = Matrix3d::Identity();
   double best_error = 1e300;
+  double previous_worst = -1.0;
   for (int round = 0; round < 40; ++round) {
     const Matrix3d r = WeightedRotationFit(u, t, w);
     double worst = 0.0, sum = 0.0;
@@ -129,6 +130,10 @@ Matrix3d MinimaxRotationFit(const std::vector<Vector3d>& u, const std::vector<Ve
       worst = std::max(worst, e[i]);
     }
     if (worst < best_error) best_error = worst, best = r;
+    // Converged: the worst angle no longer moves (1e-8 rad). Most frames get here in a few
+    // rounds; running all 40 made loading the mocap clips ten times slower.
+    if (std::abs(worst - previous_worst) < 1e-8) break;
+    previous_worst = worst;
     for (size_t i = 0; i < u.size(); ++i) sum += w[i] * e[i];
     if (!(sum > 1e-15)) break;
     for (size_t i = 0; i < u.size(); ++i) w[i] = std::max(w[i] * e[i] / sum, 1e-12);
