@@ -61,7 +61,9 @@ void WriteExr(const std::filesystem::path& path, const std::string& channel_name
               ExrCompression compression = ExrCompression::kZip);
 
 // Reads every channel. Throws a bad-input Error naming the file if it is missing, not an EXR file,
-// truncated, or larger than max_pixels.
+// truncated, wider or taller than 65,536 pixels, or holding more than max_pixels samples over all
+// its channels together (width x height x channels), checked from the header before OpenEXR
+// allocates anything.
 ExrImage ReadExr(const std::filesystem::path& path, int64_t max_pixels = int64_t{1} << 28);
 // Reads one float or half channel; throws naming the file and channel if it is absent or uint.
 Image<float> ReadExrFloatChannel(const std::filesystem::path& path, std::string_view channel_name);
