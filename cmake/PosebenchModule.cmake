@@ -45,7 +45,8 @@ function(posebench_add_module)
   endif()
   if(POSEBENCH_BUILD_BENCHMARKS AND benchmarks)
     add_executable(${target}_benchmarks ${benchmarks})
+    # No PCH: the executables' PCH is built with GoogleTest's compile definitions, which a
+    # benchmark does not have (gcc then rejects the PCH, an error under -Werror).
     target_link_libraries(${target}_benchmarks PRIVATE ${target} benchmark::benchmark_main)
-    posebench_use_pch(${target}_benchmarks EXECUTABLE)
   endif()
 endfunction()

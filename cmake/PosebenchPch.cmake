@@ -4,10 +4,10 @@
 # includes GoogleTest and GoogleMock: parsing them was a third to a half of each small file's
 # compile time in the ASan build. They are compiled once per kind of target and reused:
 #   posebench_pch       position-independent code (-fPIC), for the module libraries;
-#   posebench_exe_pch   -fPIE, with GoogleTest/GoogleMock when tests are on, for the test and
-#                       benchmark executables (gcc rejects a PCH built with other -fpic/-fpie
-#                       settings, and with -Winvalid-pch under -Werror that is an error, not a
-#                       silent slow build).
+#   posebench_exe_pch   -fPIE, with GoogleTest/GoogleMock when tests are on, for the test
+#                       executables (gcc rejects a PCH built with other -fpic/-fpie settings or
+#                       without the same macros, e.g. GoogleTest's GTEST_HAS_PTHREAD, and with
+#                       -Winvalid-pch under -Werror that is an error, not a silent slow build).
 # Headers in the PCH are the project's own includes plus nothing that changes behaviour (no
 # macros defined before them); the code still includes what it uses, so a build with
 # -DPOSEBENCH_PRECOMPILED_HEADERS=OFF works the same.
