@@ -221,10 +221,10 @@ TEST_F(BadInput, MeshesExitTwoNamingTheFile) {
     return "render --mesh " + Write(name, text) + out;
   };
   Expect({
-      {"mesh", "empty PLY", render("empty.ply", ""), "empty.ply: cannot load mesh"},
+      {"mesh", "empty PLY", render("empty.ply", ""), "empty.ply:1: bad PLY header"},
       {"mesh", "empty OBJ", render("empty.obj", ""), "empty.obj: cannot load mesh"},
       {"mesh", "wrong type (text as PLY)", render("text.ply", "hello\n"),
-       "text.ply: cannot load mesh"},
+       "text.ply:1: bad PLY header: first line must be 'ply'"},
       {"mesh", "NaN vertex", render("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
        "nan.obj: vertex 0 has a non-finite position"},
       {"mesh", "huge vertex (1e300, inf as float)",
@@ -340,7 +340,7 @@ TEST_F(BadInput, DatasetsOnDiskExitTwoNamingTheFile) {
                                core::WriteFileAtomically(d / "frames/000000/depth.exr",
                                                          bytes.substr(0, 200));
                              }),
-       "frames/000000/depth.exr: cannot read EXR"},
+       "frames/000000/depth.exr: not a valid EXR file"},
       {"PNG in a dataset", "text as parts.png",
        train + DatasetCopy("png",
                            [](const fs::path& d) {

@@ -43,7 +43,7 @@ std::string ChangeOneByte(const fs::path& path, size_t offset) {
 void ExpectEveryOneByteChangeIsFound(const fs::path& dir, int manifest_offsets) {
   const auto fresh = RunPosebenchCommand("verify " + Quote(dir));
   ASSERT_EQ(fresh.exit_code, 0) << fresh.output << fresh.error;
-  EXPECT_THAT(fresh.output, HasSubstr(": intact"));
+  EXPECT_THAT(fresh.output, HasSubstr("files checked, intact"));
 
   std::vector<std::pair<std::string, size_t>> changes;
   core::Rng rng(8);
