@@ -6,7 +6,9 @@
 #   scripts/fuzz.sh TARGET SECONDS [libFuzzer flags...]
 #                                        fuzzes one target for SECONDS (e.g. -runs=N to stop earlier)
 #   scripts/fuzz.sh --all SECONDS [-j N] fuzzes every target for SECONDS each, N at a time
-#                                        (default 2); what the test command (scripts/test.sh) runs
+#                                        (default 2); what the test command (scripts/test.sh) runs;
+#                                        targets named in $POSEBENCH_FUZZ_SKIP (space-separated)
+#                                        are left out, with a line saying so
 #   scripts/fuzz.sh --seeds TARGET       only (re)builds the seed corpus of TARGET
 #
 # Each run builds what is missing, then writes a fresh seed corpus to build/fuzz/seeds/TARGET/ from
@@ -143,7 +145,15 @@ case ${1:-} in
     export -f run_target make_seeds prefixed package_files
     export root build bin
     # Associative arrays do not cross into child shells: pass "target module" pairs.
-    for t in "${targets[@]}"; do echo "$t ${module_of[$t]}"; done |
+    run=()
+    for t in "${targets[@]}"; do
+      if [[ " ${POSEBENCH_FUZZ_SKIP:-} " == *" $t "* ]]; then
+        echo "$t: skipped (POSEBENCH_FUZZ_SKIP)" >&2
+      else
+        run+=("$t")
+      fi
+    done
+    for t in "${run[@]}"; do echo "$t ${module_of[$t]}"; done |
       xargs -P "$jobs" -L 1 bash -c 'declare -A module_of=([$0]=$1); run_target "$0" '"$seconds" ||
       { echo "fuzz.sh --all: at least one target has a finding (see above)" >&2; exit 1; } ;;
   *)
