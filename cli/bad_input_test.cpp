@@ -20,11 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using testing::Quote;
 using testing::RunPosebenchCommand;
-
-std::string Quote(const fs::path& path) {
-  return "'" + path.string() + "'";
-}
 
 const std::string kSource = POSEBENCH_SOURCE_DIR;
 const std::string kPairsConfig = kSource + "/scenes/configs/skeleton_pairs_quick.yaml";

@@ -27,15 +27,12 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using testing::Quote;
 using testing::RunPosebenchCommand;
 using Clock = std::chrono::steady_clock;
 
 const std::string kQuickConfig =
     std::string(POSEBENCH_SOURCE_DIR) + "/scenes/configs/skeleton_pairs_quick.yaml";
-
-std::string Quote(const fs::path& path) {
-  return "'" + path.string() + "'";
-}
 
 std::vector<std::string> TemporaryFiles(const fs::path& dir) {
   std::vector<std::string> found;

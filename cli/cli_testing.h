@@ -16,6 +16,11 @@
 
 namespace posebench::cli::testing {
 
+// A path as one shell word for the command lines above (test paths hold no single quote).
+inline std::string Quote(const std::filesystem::path& path) {
+  return "'" + path.string() + "'";
+}
+
 struct CliResult {
   int exit_code = -1;
   std::string output;  // stdout

@@ -15,14 +15,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using testing::Quote;
 using testing::RunPosebenchCommand;
 
 const std::string kQuickConfig =
     std::string(POSEBENCH_SOURCE_DIR) + "/scenes/configs/skeleton_pairs_quick.yaml";
-
-std::string Quote(const fs::path& path) {
-  return "'" + path.string() + "'";
-}
 
 TEST(Generate, WritesAManifestWithTheContractKeys) {
   const core::ScopedTempDir temp;

@@ -19,11 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
+using testing::Quote;
 using testing::RunPosebenchCommand;
-
-std::string Quote(const fs::path& path) {
-  return "'" + path.string() + "'";
-}
 
 std::string Config(const std::string& name) {
   return std::string(POSEBENCH_SOURCE_DIR) + "/scenes/configs/" + name;
