@@ -6,6 +6,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -16,6 +17,7 @@
 #include <assimp/scene.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <zlib.h>
 
 #include "core/error.h"
 #include "core/file.h"
@@ -300,6 +302,450 @@ void CheckPlyHeader(const std::filesystem::path& path, const std::string& where)
   }
 }
 
+// Debian's assimp 5.2.5 reads Collada index lists (<p>, <vcount>, <v>) with a loop that stops only
+// at the end of the text and does not advance on a character that is neither a digit nor a space,
+// so one stray byte in a <p> grows a vector until memory runs out (found by fuzzing,
+// docs/fuzzing.md, findings 11 and 12). It also sizes vectors by the file's `count`, `offset` and
+// <vcount> values before reading the data they describe. CheckColladaDocument scans the XML once
+// (no tree, no allocation per element beyond a few counters) and refuses, before assimp sees the
+// file:
+//  - an index list (<p>, <vcount>, <v>, <h>) holding anything but decimal integers below 2^31
+//    separated by spaces, or any markup (comment, CDATA) inside it or inside a data array;
+//  - a `count`, `offset` or `stride` attribute of an array, accessor, primitive or
+//    <vertex_weights> (or an <input> `offset` in them) that is not an integer in 0..2^31-1;
+//  - a data array (<float_array>, <int_array>, <Name_array>, ...) whose `count` exceeds the values
+//    it holds (assimp refuses these too, but only after reserving `count` entries);
+//  - a primitive whose declared indices (3 x count for <triangles>, 2 x count for <lines>, the sum
+//  of
+//    <vcount> for <polylist>, times the number of inputs) exceed the indices of its <p> elements
+//    (twice that for <lines>, which SketchUp writes with a wrong count and assimp accepts), or
+//    whose `count` exceeds the values of its <vcount>;
+//  - a <vertex_weights> whose `count` exceeds its <vcount> values, or whose <vcount> sum exceeds
+//    half the values of its <v> (one joint and one weight index per influence);
+//  - an accessor that reads past the data array it names: offset + (count - 1) x stride + the
+//    width of its params (16 for float4x4) must not exceed the array's count.
+// Every valid Collada file of assimp-testmodels passes (core/mesh_io_test.cpp).
+class ColladaCheck {
+ public:
+  ColladaCheck(std::string text, std::string where)
+      : text_(std::move(text)), where_(std::move(where)) {
+    // assimp removes every NUL byte before parsing (which is how it reads UTF-16 files); so do we.
+    text_.erase(std::remove(text_.begin(), text_.end(), '\0'), text_.end());
+  }
+
+  void Run() {
+    size_t pos = 0;
+    while ((pos = text_.find('<', pos)) != std::string::npos) pos = Markup(pos);
+    for (const Element& element : stack_) {  // Unclosed at the end (the XML parser refuses that).
+      if (element.group >= 0) CheckGroup(groups_[element.group]);
+    }
+    for (const Accessor& accessor : accessors_) CheckAccessor(accessor);
+  }
+
+ private:
+  struct Group {  // A primitive (<triangles>, <polylist>, ...) or <vertex_weights>.
+    std::string name;
+    size_t pos = 0;
+    uint64_t count = 0;
+    uint64_t max_offset = 0;
+    uint64_t p_values = 0, vcount_values = 0, vcount_sum = 0, v_values = 0;
+    bool has_vcount = false;
+  };
+  struct Accessor {
+    size_t pos = 0;
+    std::string source;
+    uint64_t count = 0, offset = 0, stride = 1, width = 0;
+  };
+  struct Element {
+    std::string name;
+    int group = -1;     // Index into groups_ when this element is a group.
+    int accessor = -1;  // Index into accessors_ when this element is an accessor.
+  };
+
+  static constexpr uint64_t kMaxValue = (uint64_t{1} << 31) - 1;
+
+  [[noreturn]] void Fail(size_t pos, std::string_view what) const {
+    const auto line =
+        1 + std::count(text_.begin(), text_.begin() + static_cast<ptrdiff_t>(pos), '\n');
+    throw Error::BadInput(StrCat(where_, ":", line), StrCat("bad Collada file: ", what));
+  }
+
+  static bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+  // Handles the markup starting at text_[lt] == '<'; returns the position after it.
+  size_t Markup(size_t lt) {
+    auto skip_to = [&](std::string_view end) {
+      const size_t found = text_.find(end, lt);
+      return found == std::string::npos ? text_.size() : found + end.size();
+    };
+    if (text_.compare(lt, 4, "<!--") == 0) return skip_to("-->");
+    if (text_.compare(lt, 9, "<![CDATA[") == 0) return skip_to("]]>");
+    if (text_.compare(lt, 2, "<?") == 0) return skip_to("?>");
+    if (text_.compare(lt, 2, "<!") == 0) return skip_to(">");
+    const bool closing = text_.compare(lt, 2, "</") == 0;
+    size_t pos = lt + (closing ? 2 : 1);
+    const size_t name_end = text_.find_first_of(" \t\r\n/>", pos);
+    if (name_end == std::string::npos)
+      return text_.size();  // Truncated: the XML parser refuses it.
+    const std::string name = text_.substr(pos, name_end - pos);
+    pos = name_end;
+    if (closing) {
+      const size_t gt = text_.find('>', pos);
+      Close(name);
+      return gt == std::string::npos ? text_.size() : gt + 1;
+    }
+    std::map<std::string, std::string, std::less<>> attributes;
+    bool empty_element = false;
+    for (;;) {
+      while (pos < text_.size() && IsSpace(text_[pos])) ++pos;
+      if (pos >= text_.size()) return text_.size();
+      if (text_[pos] == '>') break;
+      if (text_.compare(pos, 2, "/>") == 0) {
+        empty_element = true;
+        ++pos;
+        break;
+      }
+      const size_t eq = text_.find('=', pos);
+      if (eq == std::string::npos) return text_.size();
+      std::string key = text_.substr(pos, eq - pos);
+      while (!key.empty() && IsSpace(key.back())) key.pop_back();
+      pos = eq + 1;
+      while (pos < text_.size() && IsSpace(text_[pos])) ++pos;
+      if (pos >= text_.size() || (text_[pos] != '"' && text_[pos] != '\'')) {
+        Fail(lt, StrCat("malformed attribute in <", internal::OneLine(name.substr(0, 40)), ">"));
+      }
+      const size_t close = text_.find(text_[pos], pos + 1);
+      if (close == std::string::npos) return text_.size();
+      attributes[key] = text_.substr(pos + 1, close - pos - 1);
+      pos = close + 1;
+    }
+    Open(name, lt, attributes);
+    const size_t after = pos + 1;
+    if (empty_element) {
+      Close(name);
+      return after;
+    }
+    if (IsIndexList(name) || IsArray(name)) return Text(name, lt, after);
+    return after;
+  }
+
+  static bool IsIndexList(std::string_view name) {
+    return name == "p" || name == "vcount" || name == "v" || name == "h";
+  }
+  static bool IsArray(std::string_view name) {
+    return name == "float_array" || name == "int_array" || name == "Name_array" ||
+           name == "IDREF_array" || name == "SIDREF_array" || name == "bool_array" ||
+           name == "token_array";
+  }
+  static bool IsPrimitive(std::string_view name) {
+    return name == "triangles" || name == "polylist" || name == "polygons" || name == "lines" ||
+           name == "linestrips" || name == "trifans" || name == "tristrips";
+  }
+
+  // The integer attribute `key` of <element> (absent: `fallback`), in 0..2^31-1.
+  uint64_t Integer(const std::map<std::string, std::string, std::less<>>& attributes,
+                   std::string_view key, std::string_view element, size_t pos, uint64_t fallback) {
+    const auto it = attributes.find(key);
+    if (it == attributes.end()) return fallback;
+    std::string_view value = it->second;
+    while (!value.empty() && IsSpace(value.front())) value.remove_prefix(1);
+    while (!value.empty() && IsSpace(value.back())) value.remove_suffix(1);
+    uint64_t result = 0;
+    bool ok = !value.empty() && value.size() <= 10;
+    for (const char c : value) {
+      ok = ok && c >= '0' && c <= '9';
+      if (ok) result = result * 10 + static_cast<uint64_t>(c - '0');
+    }
+    if (!ok || result > kMaxValue) {
+      Fail(pos, StrCat("attribute ", key, " of <", element, "> is '",
+                       internal::OneLine(it->second.substr(0, 40)),
+                       "', not an integer in 0..2147483647"));
+    }
+    return result;
+  }
+
+  void Open(const std::string& name, size_t pos,
+            const std::map<std::string, std::string, std::less<>>& attributes) {
+    Element element;
+    element.name = name;
+    Group* parent =
+        !stack_.empty() && stack_.back().group >= 0 ? &groups_[stack_.back().group] : nullptr;
+    if (IsPrimitive(name) || name == "vertex_weights") {
+      Group group;
+      group.name = name;
+      group.pos = pos;
+      group.count = Integer(attributes, "count", name, pos, 0);
+      element.group = static_cast<int>(groups_.size());
+      groups_.push_back(group);
+    } else if (name == "vcount" && parent != nullptr) {
+      parent->has_vcount = true;  // assimp reserves `count` values even for an empty <vcount>.
+    } else if (name == "input" && parent != nullptr) {
+      parent->max_offset =
+          std::max(parent->max_offset, Integer(attributes, "offset", name, pos, 0));
+    } else if (IsArray(name)) {
+      pending_array_count_ = Integer(attributes, "count", name, pos, 0);
+      const auto id = attributes.find("id");
+      pending_array_id_ = id == attributes.end() ? std::string() : id->second;
+    } else if (name == "accessor") {
+      Accessor accessor;
+      accessor.pos = pos;
+      const auto source = attributes.find("source");
+      if (source != attributes.end() && !source->second.empty() && source->second[0] == '#')
+        accessor.source = source->second.substr(1);
+      accessor.count = Integer(attributes, "count", name, pos, 0);
+      accessor.offset = Integer(attributes, "offset", name, pos, 0);
+      accessor.stride = Integer(attributes, "stride", name, pos, 1);
+      element.accessor = static_cast<int>(accessors_.size());
+      accessors_.push_back(accessor);
+    } else if (name == "param" && !stack_.empty() && stack_.back().accessor >= 0) {
+      const auto type = attributes.find("type");
+      accessors_[stack_.back().accessor].width +=
+          type != attributes.end() && type->second == "float4x4" ? 16 : 1;
+    }
+    stack_.push_back(std::move(element));
+  }
+
+  void Close(const std::string& name) {
+    // Unbalanced markup is the XML parser's to refuse; pop to the matching element if there is one.
+    auto it = std::find_if(stack_.rbegin(), stack_.rend(),
+                           [&](const Element& e) { return e.name == name; });
+    if (it == stack_.rend()) return;
+    const size_t keep = static_cast<size_t>(stack_.rend() - it) - 1;
+    for (size_t i = stack_.size(); i-- > keep;) {
+      if (stack_[i].group >= 0) CheckGroup(groups_[stack_[i].group]);
+    }
+    stack_.resize(keep);
+  }
+
+  // The text of an index list or data array, up to its end tag; returns the position after it.
+  size_t Text(const std::string& name, size_t lt, size_t begin) {
+    const size_t end = text_.find('<', begin);
+    if (end == std::string::npos) return text_.size();
+    if (text_.compare(end, 2 + name.size(), "</" + name) != 0)
+      Fail(lt, StrCat("markup inside <", name, ">"));
+    const std::string_view body(text_.data() + begin, end - begin);
+    uint64_t values = 0, sum = 0;
+    const bool index_list = IsIndexList(name);
+    for (size_t i = 0; i < body.size();) {
+      if (IsSpace(body[i])) {
+        ++i;
+        continue;
+      }
+      size_t j = i;
+      while (j < body.size() && !IsSpace(body[j])) ++j;
+      const std::string_view token = body.substr(i, j - i);
+      ++values;
+      if (index_list) {
+        const std::string_view digits =
+            token[0] == '-' || token[0] == '+' ? token.substr(1) : token;
+        uint64_t value = 0;
+        bool ok = !digits.empty() && digits.size() <= 10;
+        for (const char c : digits) {
+          ok = ok && c >= '0' && c <= '9';
+          if (ok) value = value * 10 + static_cast<uint64_t>(c - '0');
+        }
+        if (!ok || value > kMaxValue) {
+          Fail(begin + i, StrCat("<", name, "> holds '", internal::OneLine(token.substr(0, 40)),
+                                 "', not an index"));
+        }
+        if (token[0] != '-') sum += value;
+      }
+      i = j;
+    }
+    Group* parent = stack_.size() >= 2 && stack_[stack_.size() - 2].group >= 0
+                        ? &groups_[stack_[stack_.size() - 2].group]
+                        : nullptr;
+    if (parent != nullptr && name == "p") parent->p_values += values;
+    if (parent != nullptr && name == "vcount") {
+      parent->vcount_values += values;
+      parent->vcount_sum += sum;
+    }
+    if (parent != nullptr && name == "v") parent->v_values += values;
+    if (IsArray(name)) {
+      if (pending_array_count_ > values) {
+        Fail(lt,
+             StrCat("<", name, " count=\"", pending_array_count_, "\"> holds ", values, " values"));
+      }
+      if (!pending_array_id_.empty()) arrays_[pending_array_id_] = pending_array_count_;
+    }
+    Close(name);
+    return text_.find('>', end) == std::string::npos ? text_.size() : text_.find('>', end) + 1;
+  }
+
+  void CheckGroup(const Group& group) {
+    const std::string element = StrCat("<", group.name, " count=\"", group.count, "\">");
+    if (group.name == "vertex_weights") {
+      if (group.count > group.vcount_values)
+        Fail(group.pos, StrCat(element, " has ", group.vcount_values, " <vcount> values"));
+      if (group.vcount_sum > group.v_values / 2) {
+        Fail(group.pos, StrCat(element, ": its <vcount> adds up to ", group.vcount_sum,
+                               " influences but <v> holds ", group.v_values, " indices"));
+      }
+      return;
+    }
+    if (group.has_vcount && group.count > group.vcount_values)
+      Fail(group.pos, StrCat(element, " has ", group.vcount_values, " <vcount> values"));
+    uint64_t corners = 0;
+    if (group.name == "triangles") corners = 3 * group.count;
+    if (group.name == "lines") corners = 2 * group.count;
+    if (group.name == "polylist") corners = group.vcount_sum;
+    const uint64_t inputs = group.max_offset + 1;
+    const uint64_t limit = group.name == "lines" ? 2 * group.p_values : group.p_values;
+    // corners <= 2^35 and inputs <= 2^31: no overflow in uint64.
+    if (corners > 0 && corners * inputs > limit) {
+      Fail(group.pos, StrCat(element, " with ", inputs, " inputs declares ", corners * inputs,
+                             " indices but its <p> elements hold ", group.p_values));
+    }
+  }
+
+  void CheckAccessor(const Accessor& accessor) const {
+    const auto it = arrays_.find(accessor.source);
+    if (it == arrays_.end() || accessor.count == 0) return;  // Unresolved: assimp refuses it.
+    const uint64_t needed = accessor.offset + (accessor.count - 1) * accessor.stride +
+                            std::max<uint64_t>(accessor.width, 1);
+    if (needed > it->second) {
+      Fail(accessor.pos,
+           StrCat("<accessor count=\"", accessor.count, "\" offset=\"", accessor.offset,
+                  "\" stride=\"", accessor.stride, "\"> reads ", needed, " values of '",
+                  internal::OneLine(accessor.source.substr(0, 60)), "', which holds ", it->second));
+    }
+  }
+
+  std::string text_;
+  std::string where_;
+  std::vector<Element> stack_;
+  std::vector<Group> groups_;
+  std::vector<Accessor> accessors_;
+  std::map<std::string, uint64_t, std::less<>> arrays_;
+  uint64_t pending_array_count_ = 0;
+  std::string pending_array_id_;
+};
+
+uint32_t ReadLe(std::string_view bytes, size_t pos, int size) {
+  uint32_t value = 0;
+  for (int i = size; i-- > 0;) value = (value << 8) | static_cast<uint8_t>(bytes[pos + i]);
+  return value;
+}
+
+// The uncompressed entries of a zip archive, for the Collada check of a .zae (assimp reads the
+// .dae named by its manifest, or the first .dae, through minizip). Returns false when `bytes` is
+// no zip archive we can read (no end-of-central-directory record, zip64, or an inconsistent
+// directory). assimp's minizip reader allocates each entry at the size the directory states
+// before inflating it, so an entry that states more than 256 MiB is refused here. The entries
+// are inflated with zlib, at most to their stated size.
+bool ForEachZipEntry(std::string_view bytes, const std::string& where,
+                     const std::function<void(const std::string&, const std::string&)>& visit) {
+  constexpr uint64_t kMaxEntryBytes = uint64_t{256} << 20;
+  if (bytes.size() < 22) return false;
+  // The end-of-central-directory record, searched from the end like minizip (comment <= 64 KiB).
+  size_t eocd = std::string_view::npos;
+  for (size_t i = bytes.size() - 22 + 1; i-- > 0 && bytes.size() - i <= 22 + 0xffff;) {
+    if (bytes.compare(i, 4, "PK\5\6") == 0) {
+      eocd = i;
+      break;
+    }
+  }
+  if (eocd == std::string_view::npos) return false;
+  const uint32_t entries = ReadLe(bytes, eocd + 10, 2);
+  const uint64_t directory_size = ReadLe(bytes, eocd + 12, 4);
+  const uint64_t directory_offset = ReadLe(bytes, eocd + 16, 4);
+  if (directory_offset + directory_size > eocd) return false;  // Also zip64's 0xffffffff.
+  // Bytes prepended to the archive shift every offset (minizip allows them too).
+  const uint64_t shift = eocd - (directory_offset + directory_size);
+  size_t pos = directory_offset + shift;
+  for (uint32_t e = 0; e < entries; ++e) {
+    if (pos + 46 > eocd || bytes.compare(pos, 4, "PK\1\2") != 0) return false;
+    const uint32_t flags = ReadLe(bytes, pos + 8, 2);
+    const uint32_t method = ReadLe(bytes, pos + 10, 2);
+    const uint64_t compressed = ReadLe(bytes, pos + 20, 4);
+    const uint64_t size = ReadLe(bytes, pos + 24, 4);
+    const size_t name_length = ReadLe(bytes, pos + 28, 2);
+    const size_t extra_length = ReadLe(bytes, pos + 30, 2);
+    const size_t comment_length = ReadLe(bytes, pos + 32, 2);
+    const uint64_t local = ReadLe(bytes, pos + 42, 4) + shift;
+    if (pos + 46 + name_length > eocd) return false;
+    const std::string name(bytes.substr(pos + 46, name_length));
+    pos += 46 + name_length + extra_length + comment_length;
+    if (size > kMaxEntryBytes) {
+      throw Error::BadInput(
+          where, StrCat("bad Collada archive: entry '", internal::OneLine(name.substr(0, 60)),
+                        "' states ", size, " bytes (at most ", kMaxEntryBytes, ")"));
+    }
+    if ((flags & 1) != 0 || (method != 0 && method != 8)) continue;  // minizip cannot read it.
+    if (local + 30 > bytes.size() || bytes.compare(local, 4, "PK\3\4") != 0) continue;
+    const uint64_t data = local + 30 + ReadLe(bytes, local + 26, 2) + ReadLe(bytes, local + 28, 2);
+    if (data > bytes.size()) continue;
+    const std::string_view input =
+        bytes.substr(data, std::min<uint64_t>(compressed, bytes.size() - data));
+    std::string output;
+    if (method == 0) {
+      output.assign(input.substr(0, std::min<uint64_t>(size, input.size())));
+    } else {
+      z_stream stream{};
+      if (inflateInit2(&stream, -MAX_WBITS) != Z_OK) continue;
+      stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(input.data()));
+      stream.avail_in = static_cast<uInt>(input.size());
+      char chunk[1 << 16];
+      int status = Z_OK;
+      while (status == Z_OK && output.size() < size) {
+        stream.next_out = reinterpret_cast<Bytef*>(chunk);
+        stream.avail_out =
+            static_cast<uInt>(std::min<uint64_t>(sizeof(chunk), size - output.size()));
+        status = inflate(&stream, Z_NO_FLUSH);
+        output.append(chunk, sizeof(chunk) - stream.avail_out);
+        if (status == Z_OK && stream.avail_out != 0 && stream.avail_in == 0) break;
+      }
+      inflateEnd(&stream);
+    }
+    visit(name, output);
+  }
+  return true;
+}
+
+bool ContainsColladaRoot(std::string_view text) {
+  // assimp's Collada reader looks for a <COLLADA> element; its format sniffing for files of other
+  // extensions looks for "<collada" in any case among the first bytes, NUL bytes removed.
+  std::string head(text.substr(0, 4096));
+  head.erase(std::remove(head.begin(), head.end(), '\0'), head.end());
+  std::transform(head.begin(), head.end(), head.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return head.find("<collada") != std::string::npos;
+}
+
+// Runs ColladaCheck on the Collada documents assimp may read from `path`: the file itself when it
+// is a .dae or looks like Collada, each Collada document inside it when it is a zip archive (a
+// .zae, or any zip: assimp's Collada reader takes zips with a .dae inside).
+void CheckCollada(const std::filesystem::path& path, const std::string& where) {
+  const std::string extension = Lowercase(path.extension().string());
+  std::string bytes;
+  {
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (file == nullptr) return;  // assimp reports it.
+    bytes.resize(4096);
+    bytes.resize(std::fread(bytes.data(), 1, bytes.size(), file));
+    const bool zip = bytes.compare(0, 4, "PK\3\4") == 0;
+    if (extension == ".dae" || extension == ".zae" || zip || ContainsColladaRoot(bytes)) {
+      char chunk[1 << 16];
+      size_t n = 0;
+      while ((n = std::fread(chunk, 1, sizeof(chunk), file)) > 0) bytes.append(chunk, n);
+    } else {
+      bytes.clear();
+    }
+    std::fclose(file);
+  }
+  if (bytes.empty()) return;
+  if (extension == ".zae" || bytes.compare(0, 4, "PK\3\4") == 0) {
+    const bool read =
+        ForEachZipEntry(bytes, where, [&](const std::string& name, const std::string& document) {
+          if (document.find("<COLLADA") == std::string::npos) return;
+          ColladaCheck(document, StrCat(where, ":", internal::OneLine(name.substr(0, 60)))).Run();
+        });
+    if (read) return;
+    if (extension != ".zae" && !ContainsColladaRoot(bytes)) return;
+  }
+  ColladaCheck(std::move(bytes), where).Run();
+}
+
 }  // namespace
 
 TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
@@ -310,6 +756,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
     throw Error::BadInput(where, StrCat("mesh scale must be positive, got ", options.scale));
 
   CheckPlyHeader(path, where);
+  CheckCollada(path, where);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);

@@ -1,6 +1,13 @@
 #include "core/mesh_io.h"
 
+#include <array>
+#include <cctype>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include "core/data_paths.h"
 #include "core/error.h"
@@ -46,6 +53,144 @@ TEST(LoadMesh, ReadsTheZippedMakeHumanMeshWithEmbeddedEyeTexture) {
   const Eigen::AlignedBox3f box = human.Bounds();
   EXPECT_NEAR(box.max().y(), 1.66f, 0.01f);
   EXPECT_NEAR(box.min().y(), 0.0f, 0.01f);
+}
+
+// One triangle in Collada, with a skin controller so that <vertex_weights> is read too.
+std::string ColladaTriangle() {
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries>
+    <geometry id="tri" name="tri"><mesh>
+      <source id="tri-pos">
+        <float_array id="tri-pos-array" count="9">0 0 0 1 0 0 0 1 0</float_array>
+        <technique_common>
+          <accessor source="#tri-pos-array" count="3" stride="3">
+            <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+          </accessor>
+        </technique_common>
+      </source>
+      <vertices id="tri-vtx"><input semantic="POSITION" source="#tri-pos"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_controllers>
+    <controller id="skin"><skin source="#tri">
+      <vertex_weights count="3"><vcount>1 1 1</vcount><v>0 0 0 0 0 0</v></vertex_weights>
+    </skin></controller>
+  </library_controllers>
+  <library_visual_scenes>
+    <visual_scene id="scene"><node id="n"><instance_geometry url="#tri"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+)";
+}
+
+// `text` with its first `from` replaced by `to`.
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+// An uncompressed ("stored") zip archive holding `files`.
+std::string StoredZip(const std::vector<std::pair<std::string, std::string>>& files) {
+  auto le = [](std::string& out, uint32_t value, int bytes) {
+    for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
+  };
+  std::string zip, directory;
+  for (const auto& [name, data] : files) {
+    const auto crc = static_cast<uint32_t>(
+        crc32(0, reinterpret_cast<const Bytef*>(data.data()), static_cast<uInt>(data.size())));
+    const auto offset = static_cast<uint32_t>(zip.size());
+    const auto size = static_cast<uint32_t>(data.size());
+    const auto name_length = static_cast<uint32_t>(name.size());
+    zip += "PK\3\4";
+    le(zip, 10, 2), le(zip, 0, 2), le(zip, 0, 2), le(zip, 0, 4), le(zip, crc, 4);
+    le(zip, size, 4), le(zip, size, 4), le(zip, name_length, 2), le(zip, 0, 2);
+    zip += name + data;
+    directory += "PK\1\2";
+    le(directory, 20, 2), le(directory, 10, 2), le(directory, 0, 2), le(directory, 0, 2);
+    le(directory, 0, 4), le(directory, crc, 4), le(directory, size, 4), le(directory, size, 4);
+    le(directory, name_length, 2), le(directory, 0, 2), le(directory, 0, 2), le(directory, 0, 2);
+    le(directory, 0, 2), le(directory, 0, 4), le(directory, offset, 4);
+    directory += name;
+  }
+  const auto directory_offset = static_cast<uint32_t>(zip.size());
+  zip += directory + "PK\5\6";
+  le(zip, 0, 4), le(zip, static_cast<uint32_t>(files.size()), 2);
+  le(zip, static_cast<uint32_t>(files.size()), 2);
+  le(zip, static_cast<uint32_t>(directory.size()), 4), le(zip, directory_offset, 4), le(zip, 0, 2);
+  return zip;
+}
+
+// The bad-input message LoadMesh gives for `bytes` written to `name`, or "" when it loads.
+std::string LoadError(const std::string& name, const std::string& bytes) {
+  ScopedTempDir dir;
+  WriteFileAtomically(dir.path() / name, bytes);
+  try {
+    LoadMesh(dir.path() / name);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << e.what();
+    EXPECT_NE(std::string(e.what()).find((dir.path() / name).string()), std::string::npos);
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LoadMesh, ColladaCheckPassesEveryColladaTestModel) {
+  const auto folder = RequireDataFile("duck").parent_path();
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    std::string extension = entry.path().extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (extension != ".dae" && extension != ".zae") continue;
+    ++checked;
+    try {
+      LoadMesh(entry.path());
+    } catch (const Error& e) {  // Some hold only cameras or lights; none may fail our check.
+      EXPECT_EQ(std::string(e.what()).find("bad Collada"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(checked, 25);
+}
+
+TEST(LoadMesh, ReadsTheSmallColladaTriangle) {
+  EXPECT_EQ(LoadError("tri.dae", ColladaTriangle()), "");
+  EXPECT_EQ(LoadError("tri.zae", StoredZip({{"tri.dae", ColladaTriangle()}})), "");
+}
+
+// Debian's assimp grows a vector without end on a stray byte in <p> (fuzzing findings 11, 12).
+TEST(LoadMesh, ColladaIndexListWithAStrayByteIsBadInputNamingTheElement) {
+  const std::string bad = Replaced(ColladaTriangle(), "<p>0 1 2</p>", "<p>0 1 \x01 2</p>");
+  EXPECT_NE(LoadError("tri.dae", bad).find(":14: bad Collada file: <p> holds '\\x01'"),
+            std::string::npos)
+      << LoadError("tri.dae", bad);
+  EXPECT_NE(LoadError("tri.zae", StoredZip({{"tri.dae", bad}})).find("tri.dae:14: bad Collada"),
+            std::string::npos);
+  EXPECT_NE(LoadError("tri.xml", bad).find("bad Collada"), std::string::npos);  // Sniffed.
+  EXPECT_NE(
+      LoadError("tri.dae", Replaced(ColladaTriangle(), "<p>0 1 2</p>", "<p>0 1 <!-- x --> 2</p>"))
+          .find("markup inside <p>"),
+      std::string::npos);
+}
+
+TEST(LoadMesh, ColladaCountsBeyondTheDataAreBadInput) {
+  const std::vector<std::array<std::string, 3>> cases = {
+      {R"(count="9">0 0 0)", R"(count="900000000">0 0 0)", "holds 9 values"},
+      {R"(<triangles count="1">)", R"(<triangles count="100000000">)", "its <p> elements hold 3"},
+      {R"(offset="0"/><p>)", R"(offset="2000000000"/><p>)", "with 2000000001 inputs"},
+      {R"(offset="0"/><p>)", R"(offset="-1"/><p>)", "not an integer in 0..2147483647"},
+      {R"(count="3" stride="3")", R"(count="300000000" stride="3")", "reads 900000000 values"},
+      {R"(<vertex_weights count="3">)", R"(<vertex_weights count="30000000">)", "3 <vcount>"},
+      {"<vcount>1 1 1</vcount>", "<vcount>1 1 100000000</vcount>", "adds up to 100000002"},
+  };
+  for (const auto& [from, to, message] : cases) {
+    const std::string error = LoadError("tri.dae", Replaced(ColladaTriangle(), from, to));
+    EXPECT_NE(error.find(message), std::string::npos) << to << ": " << error;
+  }
 }
 
 TEST(LoadMesh, AppliesTheScale) {
