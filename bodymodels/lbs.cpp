@@ -1,5 +1,6 @@
 #include "bodymodels/lbs.h"
 
+#include "core/error.h"
 #include "core/thread_pool.h"
 
 namespace posebench::bodymodels {
@@ -8,8 +9,29 @@ PoseVector RestPose() {
   PoseVector theta = PoseVector::Zero();
   theta[kScaleParameter] = 1.0;
   theta[kGlobalRotationParameter] = 1.0;
-  for (int j = 0; j < kNumJoints; ++j) theta[JointRotationParameter(j)] = 1.0;
+  for (int r = 0; r < kNumPoseRotations; ++r) theta[JointRotationParameter(r)] = 1.0;
   return theta;
+}
+
+namespace {
+void CheckPoseRotation(int rotation) {
+  if (rotation < 0 || rotation >= kNumPoseRotations)
+    throw core::Error::Internal(core::StrCat("pose rotation index out of range: ", rotation));
+}
+}  // namespace
+
+std::string_view PoseRotationName(int rotation) {
+  CheckPoseRotation(rotation);
+  if (rotation == kClavicleLeft) return "ClavicleLeft";
+  if (rotation == kClavicleRight) return "ClavicleRight";
+  return JointName(rotation);
+}
+
+int MirrorPoseRotation(int rotation) {
+  CheckPoseRotation(rotation);
+  if (rotation == kClavicleLeft) return kClavicleRight;
+  if (rotation == kClavicleRight) return kClavicleLeft;
+  return MirrorJoint(rotation);
 }
 
 namespace {
@@ -21,12 +43,14 @@ void SetQuaternion(PoseVector& theta, int offset, const Eigen::Quaterniond& q) {
 }
 }  // namespace
 
-void SetJointRotation(PoseVector& theta, int joint, const Eigen::Quaterniond& q) {
-  SetQuaternion(theta, JointRotationParameter(joint), q);
+void SetJointRotation(PoseVector& theta, int rotation, const Eigen::Quaterniond& q) {
+  CheckPoseRotation(rotation);
+  SetQuaternion(theta, JointRotationParameter(rotation), q);
 }
 
-Eigen::Quaterniond JointRotation(const PoseVector& theta, int joint) {
-  const int o = JointRotationParameter(joint);
+Eigen::Quaterniond JointRotation(const PoseVector& theta, int rotation) {
+  CheckPoseRotation(rotation);
+  const int o = JointRotationParameter(rotation);
   return Eigen::Quaterniond(theta[o], theta[o + 1], theta[o + 2], theta[o + 3]).normalized();
 }
 

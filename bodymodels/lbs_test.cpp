@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "bodymodels/internal/test_bodies.h"
+#include "core/error.h"
 #include "core/rng.h"
 
 namespace posebench::bodymodels {
@@ -63,6 +64,49 @@ TEST(Lbs, RotatingTheElbowMovesOnlyTheForearmChain) {
   const Eigen::Vector3d after = joints[6] - joints[5];
   EXPECT_NEAR(after.norm(), before.norm(), 1e-9);
   EXPECT_NEAR(after.dot(before), 0.0, 1e-9);
+}
+
+TEST(Lbs, TheLeftClavicleTurnsTheCollarboneAndCarriesTheWholeLeftArmRigidly) {
+  const BodyModel& body = TestCapsuleBody();
+  PoseVector theta = RestPose();
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.2, 0.3, 1.0).normalized()));
+  SetJointRotation(theta, Index(Joint::kElbowLeft),
+                   Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitX())));
+  const auto before = PoseJoints(body.rig, theta);
+  SetJointRotation(theta, kClavicleLeft, q);
+  const auto after = PoseJoints(body.rig, theta);
+  const auto centre = static_cast<size_t>(Index(Joint::kShoulderCenter));
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto sj = static_cast<size_t>(j);
+    const bool left_arm = j == Index(Joint::kShoulderLeft) || j == Index(Joint::kElbowLeft) ||
+                          j == Index(Joint::kWristLeft) || j == Index(Joint::kHandLeft);
+    // The left arm turns by q about ShoulderCenter (whose frame is the world frame here).
+    const Eigen::Vector3d expected =
+        left_arm ? Eigen::Vector3d(before[centre] + q * (before[sj] - before[centre])) : before[sj];
+    EXPECT_LT((after[sj] - expected).norm(), 1e-9) << JointName(j);
+    if (left_arm) {
+      EXPECT_GT((after[sj] - before[sj]).norm(), 0.02) << JointName(j);
+    }
+  }
+  // The upper-arm limb's skin moves with it; the collar region (ShoulderCenter's limb) does not.
+  LimbTransforms<double> limbs;
+  ForwardKinematics<double>(body.rig.joints_m, theta.data(), &limbs, nullptr);
+  const auto shoulder = static_cast<size_t>(Index(Joint::kShoulderLeft));
+  EXPECT_LT((limbs.linear[shoulder] - q.toRotationMatrix()).norm(), 1e-12);
+  EXPECT_LT((limbs.linear[centre] - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+}
+
+TEST(Lbs, PoseRotationsNameAndMirrorTheClavicles) {
+  EXPECT_EQ(kNumPoseParameters, 96);
+  EXPECT_EQ(JointRotationParameter(kClavicleLeft), 88);
+  EXPECT_EQ(JointRotationParameter(kClavicleRight), 92);
+  EXPECT_EQ(PoseRotationName(kClavicleLeft), "ClavicleLeft");
+  EXPECT_EQ(PoseRotationName(Index(Joint::kElbowRight)), "ElbowRight");
+  EXPECT_EQ(MirrorPoseRotation(kClavicleLeft), kClavicleRight);
+  EXPECT_EQ(MirrorPoseRotation(Index(Joint::kHipLeft)), Index(Joint::kHipRight));
+  EXPECT_EQ(ClavicleRotation(Index(Joint::kShoulderRight)), kClavicleRight);
+  EXPECT_EQ(ClavicleRotation(Index(Joint::kHead)), -1);
+  EXPECT_THROW(JointRotation(RestPose(), kNumPoseRotations), core::Error);
 }
 
 TEST(Lbs, JetDerivativesMatchCentralDifferences) {

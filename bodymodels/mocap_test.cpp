@@ -99,7 +99,7 @@ TEST(Retarget, BvhGlobalRotationsReproduceTheBvhJointPositions) {
   }
 }
 
-TEST(Retarget, BoneDirectionsFollowTheBvhWithin10DegreesWhereTheSkeletonAllows) {
+TEST(Retarget, BoneDirectionsFollowTheBvhWithin10Degrees) {
   // Axial bones (all but the four lateral ones) against the BVH's own bone direction; lateral
   // bones (hips, collarbones), whose rest directions are part of each skeleton's shape, against
   // our rest bone turned by the world rotation of the BVH frame carrying that bone (retarget.h).
@@ -133,9 +133,8 @@ TEST(Retarget, BoneDirectionsFollowTheBvhWithin10DegreesWhereTheSkeletonAllows) 
     }
     std::vector<double> all_deg;
     std::array<double, kNumJoints> worst_deg{};
-    double worst_raw_lateral_deg = 0.0, worst_bound_deg = 0.0, worst_ratio = 0.0;
-    constexpr double kSteps[] = {-2.0, -0.5, 0.0, 0.5, 2.0};
-    int frames_over_10 = 0;
+    double worst_raw_lateral_deg = 0.0, worst_bound_deg = 0.0, worst_clavicle_deg = 0.0;
+    int frames_bound_over_10 = 0;
     const int neck = Index(Joint::kShoulderCenter);
     for (size_t f = 0; f < clip.poses.size(); ++f) {
       const auto joints = PoseJoints(rig, clip.poses[f]);
@@ -154,21 +153,22 @@ TEST(Retarget, BoneDirectionsFollowTheBvhWithin10DegreesWhereTheSkeletonAllows) 
         deg[sj] = angle_deg(ours, targets[sj]);
         worst_deg[sj] = std::max(worst_deg[sj], deg[sj]);
         all_deg.push_back(deg[sj]);
-        // Every bone not attached to ShoulderCenter, on every frame.
-        if (JointParent(j) != neck) {
-          ASSERT_LE(deg[sj], 10.0) << clip.name << " frame " << f << " " << JointName(j);
-        }
+        ASSERT_LE(deg[sj], 10.0) << clip.name << " frame " << f << " " << JointName(j);
       }
-      // ShoulderCenter's three bones (neck, collarbones) turn together, but the BVH moves its
-      // neck and collar joints separately. A rotation keeps the angle between two bones, so one
-      // of them is off by at least half the change of that angle: a lower bound for any
-      // retargeting onto this skeleton (reported).
+      for (int c : {kClavicleLeft, kClavicleRight})
+        worst_clavicle_deg = std::max(
+            worst_clavicle_deg,
+            JointRotation(clip.poses[f], c).angularDistance(Eigen::Quaterniond::Identity()) *
+                180.0 / M_PI);
+      // Why θ has clavicle rotations: without them ShoulderCenter's three bones (neck,
+      // collarbones) turn together, but the BVH moves its neck and collar joints separately. A
+      // rotation keeps the angle between two bones, so one of them would be off by at least half
+      // the change of that angle (reported).
       const std::array<int, 3> trio = {Index(Joint::kHead), Index(Joint::kShoulderLeft),
                                        Index(Joint::kShoulderRight)};
-      double bound_deg = 0.0, trio_deg = 0.0;
+      double bound_deg = 0.0;
       for (size_t a = 0; a < trio.size(); ++a) {
         const auto ca = static_cast<size_t>(trio[a]);
-        trio_deg = std::max(trio_deg, deg[ca]);
         for (size_t b = 0; b < a; ++b) {
           const auto cb = static_cast<size_t>(trio[b]), sn = static_cast<size_t>(neck);
           const double rest_deg = angle_deg((rig.joints_m[ca] - rig.joints_m[sn]).cast<double>(),
@@ -178,31 +178,7 @@ TEST(Retarget, BoneDirectionsFollowTheBvhWithin10DegreesWhereTheSkeletonAllows) 
         }
       }
       worst_bound_deg = std::max(worst_bound_deg, bound_deg);
-      if (trio_deg > 10.0) {
-        // Where the three cannot all be within 10 degrees, the fit must be minimax-optimal: no
-        // nearby rotation of ShoulderCenter's frame (grid of +-2 degrees about each axis) lowers
-        // the worst of the three errors.
-        ++frames_over_10;
-        worst_ratio = std::max(worst_ratio, trio_deg / bound_deg);
-        const auto sn = static_cast<size_t>(neck);
-        double best_deg = trio_deg;
-        for (double x : kSteps)
-          for (double y : kSteps)
-            for (double z : kSteps) {
-              const Eigen::Matrix3d turn =
-                  (Eigen::AngleAxisd(x * M_PI / 180, Eigen::Vector3d::UnitX()) *
-                   Eigen::AngleAxisd(y * M_PI / 180, Eigen::Vector3d::UnitY()) *
-                   Eigen::AngleAxisd(z * M_PI / 180, Eigen::Vector3d::UnitZ()))
-                      .toRotationMatrix();
-              double worst = 0.0;
-              for (int c : trio) {
-                const auto sc = static_cast<size_t>(c);
-                worst = std::max(worst, angle_deg(turn * (joints[sc] - joints[sn]), targets[sc]));
-              }
-              best_deg = std::min(best_deg, worst);
-            }
-        ASSERT_GT(best_deg, trio_deg - 0.05) << clip.name << " frame " << f;
-      }
+      frames_bound_over_10 += bound_deg > 10.0 ? 1 : 0;
     }
     std::sort(all_deg.begin(), all_deg.end());
     const double p99 = all_deg[all_deg.size() * 99 / 100];
@@ -212,12 +188,11 @@ TEST(Retarget, BoneDirectionsFollowTheBvhWithin10DegreesWhereTheSkeletonAllows) 
                                std::round(worst_deg[static_cast<size_t>(j)] * 100.0) / 100.0);
     std::printf(
         "%s: %zu frames x 19 bones, bone direction error max %.2f deg, 99th percentile %.2f deg; "
-        "frames with a ShoulderCenter bone over 10 deg: %d (%.1f%%), worst error / lower bound "
-        "there %.2f, worst lower bound %.2f deg; lateral bones' raw angle to the BVH bone (shape "
-        "included) max %.1f deg\n  worst per bone (deg):%s\n",
-        clip.name.c_str(), clip.poses.size(), all_deg.back(), p99, frames_over_10,
-        100.0 * frames_over_10 / static_cast<double>(clip.poses.size()), worst_ratio,
-        worst_bound_deg, worst_raw_lateral_deg, per_bone.c_str());
+        "largest clavicle rotation %.1f deg; without clavicle rotations ShoulderCenter's bones "
+        "would be off by up to %.2f deg at least (%d frames over 10 deg); lateral bones' raw angle "
+        "to the BVH bone (shape included) max %.1f deg\n  worst per bone (deg):%s\n",
+        clip.name.c_str(), clip.poses.size(), all_deg.back(), p99, worst_clavicle_deg,
+        worst_bound_deg, frames_bound_over_10, worst_raw_lateral_deg, per_bone.c_str());
     RecordProperty(clip.name + "_max_bone_deg", std::to_string(all_deg.back()));
     RecordProperty(clip.name + "_p99_bone_deg", std::to_string(p99));
   }
@@ -331,6 +306,12 @@ TEST(PoseSampler, MirroringReflectsTheJointsAndIsAnInvolution) {
   const PoseVector& theta = Clips()[0].poses[500];
   const PoseVector mirrored = MirrorPose(theta);
   EXPECT_TRUE(MirrorPose(mirrored).isApprox(theta, 1e-15));
+  // The clavicles swap sides (and the frame has them turned, so the joint check below covers them).
+  const Eigen::Quaterniond right = JointRotation(theta, kClavicleRight);
+  EXPECT_GT(right.angularDistance(Eigen::Quaterniond::Identity()), 1e-3);
+  EXPECT_LT(JointRotation(mirrored, kClavicleLeft)
+                .angularDistance(Eigen::Quaterniond(right.w(), right.x(), -right.y(), -right.z())),
+            1e-12);
   const auto a = PoseJoints(rig, theta);
   const auto b = PoseJoints(rig, mirrored);
   for (int j = 0; j < kNumJoints; ++j) {
@@ -364,9 +345,9 @@ TEST(PoseSampler, SameSeedGivesSamePosesForAnyThreadCountAndPerturbationsStayWit
     ASSERT_EQ(one[i].theta, two[i].theta);
     EXPECT_EQ(one[i].clip, "bvh_boxing_toes");
     if (one[i].perturbation < 0) continue;
-    for (int j = 1; j < kNumJoints; ++j) {
+    for (int j = 1; j < kNumPoseRotations; ++j) {
       ASSERT_TRUE(WithinJointLimits(limits, j, JointRotation(one[i].theta, j), 1e-6))
-          << "sample " << i << " " << JointName(j);
+          << "sample " << i << " " << PoseRotationName(j);
       if (one[i].mirrored) continue;
       ++perturbed_joints;
       changed_joints += JointRotation(one[i].theta, j)
@@ -376,7 +357,7 @@ TEST(PoseSampler, SameSeedGivesSamePosesForAnyThreadCountAndPerturbationsStayWit
   }
   EXPECT_GT(changed_joints, perturbed_joints / 2);  // Perturbations do change the poses.
   // The limits lie within the anatomical table.
-  for (int j = 1; j < kNumJoints; ++j) {
+  for (int j = 1; j < kNumPoseRotations; ++j) {
     const JointRange& r = limits[static_cast<size_t>(j)];
     const JointRange& a = AnatomicalJointLimits()[static_cast<size_t>(j)];
     EXPECT_GE(r.min.flex_deg, a.min.flex_deg);
@@ -411,25 +392,38 @@ TEST(JointLimits, AnglesRoundTripMirrorAndClampIntoTheAnatomicalRanges) {
   const int shoulder = Index(Joint::kShoulderLeft);
   EXPECT_GT((ComposeJointRotation(shoulder, {-60.0, 0.0, 0.0}) * LimitedBoneAxis(shoulder)).z(),
             0.8);
+  // Clavicle elevation lifts the collarbone's outer end, positive flex (retraction) moves it
+  // backwards; the right clavicle mirrors.
+  EXPECT_NEAR(
+      (ComposeJointRotation(kClavicleLeft, {0.0, 30.0, 0.0}) * LimitedBoneAxis(kClavicleLeft)).y(),
+      0.5, 1e-12);
+  EXPECT_NEAR(
+      (ComposeJointRotation(kClavicleRight, {0.0, 30.0, 0.0}) * LimitedBoneAxis(kClavicleRight))
+          .y(),
+      0.5, 1e-12);
+  EXPECT_NEAR(
+      (ComposeJointRotation(kClavicleLeft, {30.0, 0.0, 0.0}) * LimitedBoneAxis(kClavicleLeft)).z(),
+      -0.5, 1e-12);
   // Random rotations: decomposition and composition are inverse, right joints measure their
   // mirror image, and clamping is idempotent and lands within the limits.
   core::Rng rng(11);
   for (int trial = 0; trial < 2000; ++trial) {
-    const int j = 1 + static_cast<int>(rng.UniformInt(static_cast<uint32_t>(kNumJoints - 1)));
+    const int j =
+        1 + static_cast<int>(rng.UniformInt(static_cast<uint32_t>(kNumPoseRotations - 1)));
     Eigen::Vector3d axis(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
     if (axis.norm() < 1e-3) continue;
     const Eigen::Quaterniond q(Eigen::AngleAxisd(rng.Uniform(0.0, 3.0), axis.normalized()));
     ASSERT_LT(ComposeJointRotation(j, DecomposeJointRotation(j, q)).angularDistance(q), 1e-9);
     const JointAngles a = DecomposeJointRotation(j, q);
-    const JointAngles m =
-        DecomposeJointRotation(MirrorJoint(j), Eigen::Quaterniond(q.w(), q.x(), -q.y(), -q.z()));
-    if (MirrorJoint(j) != j) {
+    const JointAngles m = DecomposeJointRotation(MirrorPoseRotation(j),
+                                                 Eigen::Quaterniond(q.w(), q.x(), -q.y(), -q.z()));
+    if (MirrorPoseRotation(j) != j) {
       EXPECT_NEAR(a.flex_deg, m.flex_deg, 1e-9);
       EXPECT_NEAR(a.abduct_deg, m.abduct_deg, 1e-9);
       EXPECT_NEAR(a.twist_deg, m.twist_deg, 1e-9);
     }
     const Eigen::Quaterniond c = ClampJointRotation(limits, j, q);
-    ASSERT_TRUE(WithinJointLimits(limits, j, c, 1e-6)) << JointName(j);
+    ASSERT_TRUE(WithinJointLimits(limits, j, c, 1e-6)) << PoseRotationName(j);
     ASSERT_LT(ClampJointRotation(limits, j, c).angularDistance(c), 1e-9);
   }
 }
@@ -437,20 +431,20 @@ TEST(JointLimits, AnglesRoundTripMirrorAndClampIntoTheAnatomicalRanges) {
 TEST(JointLimits, MostRetargetedMocapFramesLieWithinTheAnatomicalRanges) {
   // A check of the table's signs and of the retargeting: the mocap itself is anatomically valid.
   const JointLimits& limits = AnatomicalJointLimits();
-  std::array<int64_t, kNumJoints> inside{};
+  std::array<int64_t, kNumPoseRotations> inside{};
   int64_t frames = 0;
   for (const MotionClip& clip : Clips()) {
     for (const auto& theta : clip.poses)
-      for (int j = 1; j < kNumJoints; ++j)
+      for (int j = 1; j < kNumPoseRotations; ++j)
         inside[static_cast<size_t>(j)] +=
             WithinJointLimits(limits, j, JointRotation(theta, j), 0.0);
     frames += static_cast<int64_t>(clip.poses.size());
   }
   std::string line;
-  for (int j = 1; j < kNumJoints; ++j) {
+  for (int j = 1; j < kNumPoseRotations; ++j) {
     const double fraction = static_cast<double>(inside[static_cast<size_t>(j)]) / frames;
-    line += core::StrCat(" ", JointName(j), "=", std::round(fraction * 1000.0) / 10.0, "%");
-    EXPECT_GE(fraction, 0.90) << JointName(j);
+    line += core::StrCat(" ", PoseRotationName(j), "=", std::round(fraction * 1000.0) / 10.0, "%");
+    EXPECT_GE(fraction, 0.90) << PoseRotationName(j);
   }
   std::printf("mocap frames within the anatomical limits per joint:%s\n", line.c_str());
 }

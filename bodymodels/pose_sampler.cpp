@@ -58,16 +58,20 @@ PoseVector MirrorPose(const PoseVector& theta) {
     out[target + 3] = -theta[source + 3];
   };
   mirror_quaternion(kGlobalRotationParameter, kGlobalRotationParameter);
-  for (int j = 0; j < kNumJoints; ++j)
-    mirror_quaternion(JointRotationParameter(MirrorJoint(j)), JointRotationParameter(j));
+  for (int r = 0; r < kNumPoseRotations; ++r)
+    mirror_quaternion(JointRotationParameter(MirrorPoseRotation(r)), JointRotationParameter(r));
   out[kTranslationParameter] = -theta[kTranslationParameter];
   return out;
 }
 
 namespace {
 
-bool IsRightJoint(int joint) {
-  return MirrorJoint(joint) < joint;
+bool IsRightRotation(int rotation) {
+  return MirrorPoseRotation(rotation) < rotation;
+}
+
+int LeftRotation(int rotation) {
+  return IsRightRotation(rotation) ? MirrorPoseRotation(rotation) : rotation;
 }
 
 Eigen::Quaterniond MirrorQuaternion(const Eigen::Quaterniond& q) {
@@ -88,11 +92,15 @@ constexpr double kDeg = M_PI / 180.0;
 // leaning forward) and widened where a rest bone is off the canonical axis, so that a hinge's
 // flexion shows partly as abduction (elbow, knee when deeply flexed). Checked against the three
 // mocap clips: at least 90% of their frames lie inside for every joint, 99-100% for most, the knees
-// 93.5-94.6% (Boxing's deepest knee bends) (mocap_test.cpp).
-constexpr std::array<std::array<double, 6>, kNumJoints> kAnatomicalDeg = {{
+// 93.5-94.6% (Boxing's deepest knee bends) (mocap_test.cpp). Clavicles (sternoclavicular joint:
+// elevation 45 / depression 10, protraction 20 / retraction 30, axial rotation 30; Ludewig et al.
+// 2009), widened by the neck's lateral bend (45), which they take back: ShoulderCenter's frame
+// follows the neck (retarget.h), so a collarbone that stays put while the neck bends turns by
+// the opposite amount relative to it.
+constexpr std::array<std::array<double, 6>, kNumPoseRotations> kAnatomicalDeg = {{
     {-180, -180, -180, 180, 180, 180},  // HipCenter: unlimited.
     {-25, -35, -45, 80, 35, 45},        // Spine: chest relative to the pelvis.
-    {-60, -45, -50, 50, 45, 50},        // ShoulderCenter: neck and collarbones.
+    {-60, -45, -50, 50, 45, 50},        // ShoulderCenter: neck (and collarbones, via clavicles).
     {-75, -40, -70, 50, 40, 70},        // Head.
     {-170, -75, -90, 75, 140, 90},      // ShoulderLeft: upper arm.
     {-150, -30, -85, 45, 90, 85},       // ElbowLeft: forearm.
@@ -109,7 +117,9 @@ constexpr std::array<std::array<double, 6>, kNumJoints> kAnatomicalDeg = {{
     {},
     {},
     {},
-    {},  // Right leg: the mirror of the left.
+    {},                           // Right leg: the mirror of the left.
+    {-20, -55, -30, 30, 90, 30},  // ClavicleLeft: collarbone.
+    {},                           // ClavicleRight: the mirror of the left.
 }};
 
 double Clamp(double v, double lo, double hi) {
@@ -118,9 +128,10 @@ double Clamp(double v, double lo, double hi) {
 
 }  // namespace
 
-Eigen::Vector3d LimitedBoneAxis(int joint) {
-  const int left = IsRightJoint(joint) ? MirrorJoint(joint) : joint;
+Eigen::Vector3d LimitedBoneAxis(int rotation) {
+  const int left = LeftRotation(rotation);
   Eigen::Vector3d d = Eigen::Vector3d::UnitY();
+  if (left == kClavicleLeft) d = Eigen::Vector3d::UnitX();
   switch (static_cast<Joint>(left)) {
     case Joint::kShoulderLeft:
     case Joint::kElbowLeft:
@@ -139,25 +150,28 @@ Eigen::Vector3d LimitedBoneAxis(int joint) {
     default:
       break;
   }
-  if (IsRightJoint(joint)) d.x() = -d.x();
+  if (IsRightRotation(rotation)) d.x() = -d.x();
   return d;
 }
 
 namespace {
 
-// The swing axes e_x (x made perpendicular to d) and e_z = d x e_x.
+// The swing axes e_x (x made perpendicular to d; y for a bone along x, the collarbone) and
+// e_z = d x e_x.
 void SwingAxes(const Eigen::Vector3d& d, Eigen::Vector3d* ex, Eigen::Vector3d* ez) {
-  *ex = (Eigen::Vector3d::UnitX() - d.x() * d).normalized();
+  const Eigen::Vector3d reference =
+      std::abs(d.x()) > 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+  *ex = (reference - reference.dot(d) * d).normalized();
   *ez = d.cross(*ex);
 }
 
 }  // namespace
 
-JointAngles DecomposeJointRotation(int joint, const Eigen::Quaterniond& rotation) {
-  const bool right = IsRightJoint(joint);
-  Eigen::Quaterniond q = (right ? MirrorQuaternion(rotation) : rotation).normalized();
+JointAngles DecomposeJointRotation(int rotation, const Eigen::Quaterniond& quaternion) {
+  const bool right = IsRightRotation(rotation);
+  Eigen::Quaterniond q = (right ? MirrorQuaternion(quaternion) : quaternion).normalized();
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  const Eigen::Vector3d d = LimitedBoneAxis(right ? MirrorJoint(joint) : joint);
+  const Eigen::Vector3d d = LimitedBoneAxis(LeftRotation(rotation));
   // Swing-twist: the twist keeps the part of q's vector along d.
   const double along = q.vec().dot(d);
   const double twist_norm = std::sqrt(q.w() * q.w() + along * along);
@@ -182,9 +196,9 @@ JointAngles DecomposeJointRotation(int joint, const Eigen::Quaterniond& rotation
   return angles;
 }
 
-Eigen::Quaterniond ComposeJointRotation(int joint, const JointAngles& angles) {
-  const bool right = IsRightJoint(joint);
-  const Eigen::Vector3d d = LimitedBoneAxis(right ? MirrorJoint(joint) : joint);
+Eigen::Quaterniond ComposeJointRotation(int rotation, const JointAngles& angles) {
+  const bool right = IsRightRotation(rotation);
+  const Eigen::Vector3d d = LimitedBoneAxis(LeftRotation(rotation));
   Eigen::Vector3d ex, ez;
   SwingAxes(d, &ex, &ez);
   const Eigen::Vector3d swing_vector = (angles.flex_deg * ex + angles.abduct_deg * ez) * kDeg;
@@ -198,22 +212,22 @@ Eigen::Quaterniond ComposeJointRotation(int joint, const JointAngles& angles) {
   return right ? MirrorQuaternion(q) : q;
 }
 
-Eigen::Quaterniond ClampJointRotation(const JointLimits& limits, int joint,
+Eigen::Quaterniond ClampJointRotation(const JointLimits& limits, int rotation,
                                       const Eigen::Quaterniond& q) {
-  if (joint == Index(Joint::kHipCenter)) return q;
-  const JointRange& r = limits[static_cast<size_t>(joint)];
-  JointAngles a = DecomposeJointRotation(joint, q);
+  if (rotation == Index(Joint::kHipCenter)) return q;
+  const JointRange& r = limits[static_cast<size_t>(rotation)];
+  JointAngles a = DecomposeJointRotation(rotation, q);
   a.flex_deg = Clamp(a.flex_deg, r.min.flex_deg, r.max.flex_deg);
   a.abduct_deg = Clamp(a.abduct_deg, r.min.abduct_deg, r.max.abduct_deg);
   a.twist_deg = Clamp(a.twist_deg, r.min.twist_deg, r.max.twist_deg);
-  return ComposeJointRotation(joint, a);
+  return ComposeJointRotation(rotation, a);
 }
 
-bool WithinJointLimits(const JointLimits& limits, int joint, const Eigen::Quaterniond& q,
+bool WithinJointLimits(const JointLimits& limits, int rotation, const Eigen::Quaterniond& q,
                        double tolerance_deg) {
-  if (joint == Index(Joint::kHipCenter)) return true;
-  const JointRange& r = limits[static_cast<size_t>(joint)];
-  const JointAngles a = DecomposeJointRotation(joint, q);
+  if (rotation == Index(Joint::kHipCenter)) return true;
+  const JointRange& r = limits[static_cast<size_t>(rotation)];
+  const JointAngles a = DecomposeJointRotation(rotation, q);
   auto in = [&](double v, double lo, double hi) {
     return v >= lo - tolerance_deg && v <= hi + tolerance_deg;
   };
@@ -225,8 +239,8 @@ bool WithinJointLimits(const JointLimits& limits, int joint, const Eigen::Quater
 const JointLimits& AnatomicalJointLimits() {
   static const JointLimits limits = [] {
     JointLimits out{};
-    for (int j = 0; j < kNumJoints; ++j) {
-      const auto& t = kAnatomicalDeg[static_cast<size_t>(IsRightJoint(j) ? MirrorJoint(j) : j)];
+    for (int j = 0; j < kNumPoseRotations; ++j) {
+      const auto& t = kAnatomicalDeg[static_cast<size_t>(LeftRotation(j))];
       out[static_cast<size_t>(j)] = {{t[0], t[1], t[2]}, {t[3], t[4], t[5]}};
     }
     return out;
@@ -240,9 +254,9 @@ JointLimits JointLimitsFromClips(const std::vector<const MotionClip*>& clips) {
   for (auto& r : seen) r = {{kBig, kBig, kBig}, {-kBig, -kBig, -kBig}};
   for (const MotionClip* clip : clips)
     for (const auto& theta : clip->poses)
-      for (int j = 1; j < kNumJoints; ++j) {
-        // Pooled per left/midline joint: right joints are measured mirrored already.
-        const int slot = IsRightJoint(j) ? MirrorJoint(j) : j;
+      for (int j = 1; j < kNumPoseRotations; ++j) {
+        // Pooled per left/midline rotation: right ones are measured mirrored already.
+        const int slot = LeftRotation(j);
         const JointAngles a = DecomposeJointRotation(j, JointRotation(theta, j));
         JointRange& r = seen[static_cast<size_t>(slot)];
         r.min = {std::min(r.min.flex_deg, a.flex_deg), std::min(r.min.abduct_deg, a.abduct_deg),
@@ -252,10 +266,10 @@ JointLimits JointLimitsFromClips(const std::vector<const MotionClip*>& clips) {
       }
   const JointLimits& anatomical = AnatomicalJointLimits();
   JointLimits limits = anatomical;
-  for (int j = 1; j < kNumJoints; ++j) {
-    const int slot = IsRightJoint(j) ? MirrorJoint(j) : j;
+  for (int j = 1; j < kNumPoseRotations; ++j) {
+    const int slot = LeftRotation(j);
     JointRange r = seen[static_cast<size_t>(slot)];
-    if (MirrorJoint(j) == j) {  // Midline: mirroring flips abduction and twist.
+    if (MirrorPoseRotation(j) == j) {  // Midline: mirroring flips abduction and twist.
       const double abduct = std::max(std::abs(r.min.abduct_deg), std::abs(r.max.abduct_deg));
       const double twist = std::max(std::abs(r.min.twist_deg), std::abs(r.max.twist_deg));
       r.min.abduct_deg = -abduct, r.max.abduct_deg = abduct;
@@ -309,9 +323,9 @@ std::vector<PoseSample> SamplePoses(const Rig& rig, const MotionClip& clip,
           core::HashCombine(core::HashCombine(clip_key, static_cast<uint64_t>(f)),
                             static_cast<uint64_t>(k)));
       PoseVector theta = clip.poses[static_cast<size_t>(f)];
-      // Each joint but the root turns by a random rotation of up to perturbation_deg about a
-      // random axis, then is clamped into its limits.
-      for (int j = 1; j < kNumJoints; ++j) {
+      // Each pose rotation but the root (joints, then clavicles) turns by a random rotation of up
+      // to perturbation_deg about a random axis, then is clamped into its limits.
+      for (int j = 1; j < kNumPoseRotations; ++j) {
         const Eigen::Quaterniond q = JointRotation(theta, j);
         SetJointRotation(
             theta, j,

@@ -25,22 +25,28 @@ double MeanJointDistance(const std::array<Eigen::Vector3d, kNumJoints>& a,
 std::vector<int> SelectDistinctFrames(const Rig& rig, const MotionClip& clip,
                                       double min_distance_m);
 
-// θ of the mirror image (x -> -x in the body frame): left and right joints swap, each quaternion
-// (w, x, y, z) becomes (w, x, -y, -z), the translation's x flips. Exact for a symmetric rig.
+// θ of the mirror image (x -> -x in the body frame): left and right joints (and clavicles) swap,
+// each quaternion (w, x, y, z) becomes (w, x, -y, -z), the translation's x flips. Exact for a
+// symmetric rig.
 PoseVector MirrorPose(const PoseVector& theta);
 
-// Joint limits. A joint's rotation q (relative to its parent, lbs.h) turns one bone: the child
-// bone (Head's bone for ShoulderCenter), or the tip segment of a leaf. Angles are measured about
-// that bone's canonical A-pose direction d (LimitedBoneAxis: up for chest, neck and head; down for
-// thigh and shin; 40 degrees out from down for the arm, forearm, hand and fingers; forward for the
-// foot and toes), so they do not depend on a particular rig: q = swing * twist, twist about d,
-// swing about an axis perpendicular to d with rotation vector flex * e_x + abduct * e_z, where e_x
-// is the body's left-right axis x made perpendicular to d and e_z = d x e_x. A right joint is
-// measured on its mirror image (x -> -x, as MirrorPose), so one range serves both sides.
+// Joint limits, per pose rotation of θ (lbs.h: the 20 joints, then the two clavicles). A rotation
+// q (relative to its parent's frame) turns one bone: the child bone (Head's bone for
+// ShoulderCenter, the collarbone for a clavicle), or the tip segment of a leaf. Angles are
+// measured about that bone's canonical A-pose direction d (LimitedBoneAxis: up for chest, neck and
+// head; down for thigh and shin; 40 degrees out from down for the arm, forearm, hand and fingers;
+// forward for the foot and toes; sideways, +x, for the left collarbone), so they do not depend on
+// a particular rig: q = swing * twist, twist about d, swing about an axis perpendicular to d with
+// rotation vector flex * e_x + abduct * e_z, where e_x is the body's left-right axis x made
+// perpendicular to d (the vertical axis y for the sideways collarbone) and e_z = d x e_x. A right
+// rotation is measured on its mirror image (x -> -x, as MirrorPose), so one range serves both
+// sides.
 //   flex > 0: a bone pointing down (thigh, shin, arm, forearm) swings backwards (hip or shoulder
 //             extension, knee flexion, elbow extension); a bone pointing up (chest, neck, head)
-//             bends forwards; the foot's and toes' tips move down (plantar flexion).
-//   abduct > 0: a left limb moves outwards, away from the midline (for the feet: toes out).
+//             bends forwards; the foot's and toes' tips move down (plantar flexion); the
+//             collarbone's outer end moves backwards (retraction).
+//   abduct > 0: a left limb moves outwards, away from the midline (for the feet: toes out; for the
+//             collarbone: its outer end moves up, elevation).
 //   twist > 0: right-handed about d (thigh, shin: toes turn inwards).
 struct JointAngles {
   double flex_deg = 0.0;
@@ -50,17 +56,19 @@ struct JointAngles {
 struct JointRange {
   JointAngles min, max;
 };
-using JointLimits = std::array<JointRange, kNumJoints>;
+using JointLimits = std::array<JointRange, kNumPoseRotations>;
 
-// Unit canonical direction of the bone that `joint`'s rotation turns (left-side joints as listed;
-// right joints the mirror image).
-Eigen::Vector3d LimitedBoneAxis(int joint);
-JointAngles DecomposeJointRotation(int joint, const Eigen::Quaterniond& q);
-Eigen::Quaterniond ComposeJointRotation(int joint, const JointAngles& angles);
-// Each angle clamped into the joint's range. HipCenter (the body's orientation) is never limited.
-Eigen::Quaterniond ClampJointRotation(const JointLimits& limits, int joint,
+// `rotation` below is a pose rotation index (a joint, kClavicleLeft or kClavicleRight).
+// Unit canonical direction of the bone that the rotation turns (left-side rotations as listed;
+// right ones the mirror image).
+Eigen::Vector3d LimitedBoneAxis(int rotation);
+JointAngles DecomposeJointRotation(int rotation, const Eigen::Quaterniond& q);
+Eigen::Quaterniond ComposeJointRotation(int rotation, const JointAngles& angles);
+// Each angle clamped into the rotation's range. HipCenter (the body's orientation) is never
+// limited.
+Eigen::Quaterniond ClampJointRotation(const JointLimits& limits, int rotation,
                                       const Eigen::Quaterniond& q);
-bool WithinJointLimits(const JointLimits& limits, int joint, const Eigen::Quaterniond& q,
+bool WithinJointLimits(const JointLimits& limits, int rotation, const Eigen::Quaterniond& q,
                        double tolerance_deg = 1e-6);
 
 // Anatomical ranges of motion relative to the A-pose rest (table in pose_sampler.cpp and
@@ -68,15 +76,16 @@ bool WithinJointLimits(const JointLimits& limits, int joint, const Eigen::Quater
 // the A-pose's 40 degrees of shoulder abduction taken off. HipCenter: unlimited.
 const JointLimits& AnatomicalJointLimits();
 
-// The limits perturbations are clamped into: per joint and angle, the range the clips' frames
-// cover (a joint and its mirror pooled; midline joints' abduction and twist made symmetric, so
+// The limits perturbations are clamped into: per rotation and angle, the range the clips' frames
+// cover (a rotation and its mirror pooled; midline joints' abduction and twist made symmetric, so
 // that mirrored poses respect them too), intersected with AnatomicalJointLimits().
 JointLimits JointLimitsFromClips(const std::vector<const MotionClip*>& clips);
 
 struct PoseSamplerOptions {
   uint64_t seed = 0;
   double min_mean_joint_distance_m = 0.05;
-  double perturbation_deg = 8.0;   // Largest extra rotation per joint (random axis), then clamped.
+  // Largest extra rotation per pose rotation (joints and clavicles; random axis), then clamped.
+  double perturbation_deg = 8.0;
   int perturbations_per_pose = 0;  // Extra perturbed copies of each kept frame.
   bool mirror = true;              // Also add the mirror image of every pose.
 };

@@ -141,6 +141,24 @@ Matrix3d MinimaxRotationFit(const std::vector<Vector3d>& u, const std::vector<Ve
   return best;
 }
 
+// The rotation R with R u0 = t0 exactly that best fits the other pairs (u_i, t_i): the smallest
+// rotation S taking u0 onto t0, then the turn by psi about t0 maximising sum_i t_i . R u_i
+// (Wahba's least-squares problem restricted to rotations that fix u0 -> t0). With v_i = S u_i
+// and n = t0: t_i . Rot(n, psi) v_i = const + cos(psi) t_i . (v_i - (n . v_i) n) + sin(psi)
+// t_i . (n x v_i), so psi = atan2(sum of the sine terms, sum of the cosine terms).
+Matrix3d AxisExactRotationFit(const Vector3d& u0, const Vector3d& t0,
+                              const std::vector<Vector3d>& u, const std::vector<Vector3d>& t) {
+  const Matrix3d s = SmallestRotation(u0, t0);
+  double c = 0.0, sn = 0.0;
+  for (size_t i = 0; i < u.size(); ++i) {
+    const Vector3d v = s * u[i];
+    c += t[i].dot(v - t0.dot(v) * t0);
+    sn += t[i].dot(t0.cross(v));
+  }
+  const double psi = (c == 0.0 && sn == 0.0) ? 0.0 : std::atan2(sn, c);
+  return Eigen::AngleAxisd(psi, t0).toRotationMatrix() * s;
+}
+
 }  // namespace
 
 const RetargetMap& CmuRetargetMap() {
@@ -270,7 +288,8 @@ MotionClip Retarget(const BvhMotion& motion, const RetargetMap& map, const Rig& 
     };
     auto carrier = [&](int c) -> const Matrix3d& { return frames[u(frame_joint[u(c)])]; };
 
-    std::array<Matrix3d, kNumJoints> global;  // World rotation of each limb's frame.
+    std::array<Matrix3d, kNumJoints> global;       // World rotation of each limb's frame.
+    std::array<Vector3d, kNumJoints> bone_target;  // Targets of the bones of multi-child joints.
     for (int j = 0; j < kNumJoints; ++j) {
       const std::vector<int> children = Children(j);
       if (children.size() == 1) {
@@ -288,14 +307,25 @@ MotionClip Retarget(const BvhMotion& motion, const RetargetMap& map, const Rig& 
         for (int c : children)
           if (!IsLateralBone(c)) axial = c;
         POSEBENCH_CHECK(axial >= 0);
-        std::vector<Vector3d> from, to;
+        std::vector<Vector3d> from, to, lateral_from, lateral_to;
         for (int c : children) {
           from.push_back(rest_direction[u(c)]);
           to.push_back(IsLateralBone(c)
                            ? Vector3d(carrier(c) * alignment[u(axial)] * rest_direction[u(c)])
                            : bone_direction(c));
+          bone_target[u(c)] = to.back();
+          if (IsLateralBone(c))
+            lateral_from.push_back(from.back()), lateral_to.push_back(to.back());
         }
-        global[u(j)] = MinimaxRotationFit(from, to);
+        if (j == Index(Joint::kShoulderCenter)) {
+          // The neck exactly, turned about it to fit the collarbones best; the clavicle rotations
+          // (below) then put each collarbone on its target exactly.
+          global[u(j)] = AxisExactRotationFit(rest_direction[u(axial)], bone_direction(axial),
+                                              lateral_from, lateral_to);
+        } else {
+          // HipCenter: one rigid pelvis carries the Spine and both hip bones; the minimax fit.
+          global[u(j)] = MinimaxRotationFit(from, to);
+        }
       } else {
         // A leaf turns relative to its parent as the BVH joint does relative to the BVH joint of
         // the parent, seen through the parent bone's rest alignment.
@@ -308,9 +338,17 @@ MotionClip Retarget(const BvhMotion& motion, const RetargetMap& map, const Rig& 
     PoseVector theta = RestPose();
     for (int j = 0; j < kNumJoints; ++j) {
       const int parent = JointParent(j);
-      const Matrix3d local =
-          parent < 0 ? global[u(j)] : Matrix3d(global[u(parent)].transpose() * global[u(j)]);
-      SetJointRotation(theta, j, Eigen::Quaterniond(local).normalized());
+      Matrix3d carried = parent < 0 ? Matrix3d::Identity() : global[u(parent)];
+      if (const int clavicle = ClavicleRotation(j); clavicle >= 0) {
+        // The clavicle: the smallest rotation (no twist about the collarbone) that turns our
+        // rest collarbone, seen in ShoulderCenter's frame, onto its target.
+        const Matrix3d c = SmallestRotation(rest_direction[u(j)],
+                                            global[u(parent)].transpose() * bone_target[u(j)]);
+        SetJointRotation(theta, clavicle, Eigen::Quaterniond(c).normalized());
+        carried = carried * c;
+      }
+      SetJointRotation(theta, j,
+                       Eigen::Quaterniond(carried.transpose() * global[u(j)]).normalized());
     }
     const Vector3d translation = target[0] - rest[0];
     for (int k = 0; k < 3; ++k) theta[kTranslationParameter + k] = translation[k];

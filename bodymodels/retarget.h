@@ -14,6 +14,8 @@
 //    the BVH's *rotation* of that bone: our rest bone, turned as our axial bone (Spine, Head) must
 //    turn to meet the BVH's at rest, then by the world rotation of the BVH joint whose frame
 //    carries the bone (BvhBoneFrameJoint).
+// The collarbones have their own clavicle rotations in θ (lbs.h), so the neck and both
+// collarbones match their targets exactly; the hip bones turn rigidly with the pelvis (HipCenter).
 #pragma once
 
 #include <array>
@@ -66,10 +68,12 @@ struct MotionClip {
 // rest bone (the rest-pose difference), F the world rotation of the BVH frame carrying the bone
 // (it supplies the twist about the bone, so limbs do not candy-wrap) and S the smallest rotation
 // that puts F Q a exactly onto the BVH's bone direction; so every such bone matches exactly.
-// HipCenter and ShoulderCenter (three bones each) take the minimax rotation (Lawson's reweighting
-// of Wahba's least-squares problem, each solved by Horn's quaternion method) onto their axial
-// bone's BVH direction and their two lateral bones' targets. Leaves turn relative to their parent
-// as the BVH's joint does.
+// ShoulderCenter puts the neck exactly on the BVH's and takes the turn about the neck that best
+// fits the two collarbone targets (least squares); each clavicle rotation is then the smallest
+// rotation putting its collarbone exactly on its target. HipCenter (three bones of one rigid
+// pelvis) takes the minimax rotation (Lawson's reweighting of Wahba's least-squares problem, each
+// solved by Horn's quaternion method) onto the Spine's BVH direction and the two hip bones'
+// targets. Leaves turn relative to their parent as the BVH's joint does.
 // Deterministic (no iteration depends on timing or threads).
 MotionClip Retarget(const BvhMotion& motion, const RetargetMap& map, const Rig& rig,
                     const std::string& name);
