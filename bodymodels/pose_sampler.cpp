@@ -92,11 +92,11 @@ constexpr double kDeg = M_PI / 180.0;
 // leaning forward) and widened where a rest bone is off the canonical axis, so that a hinge's
 // flexion shows partly as abduction (elbow, knee when deeply flexed). Checked against the three
 // mocap clips: at least 90% of their frames lie inside for every joint, 99-100% for most, the knees
-// 93.5-94.6% (Boxing's deepest knee bends) (mocap_test.cpp). Clavicles (sternoclavicular joint:
-// elevation 45 / depression 10, protraction 20 / retraction 30, axial rotation 30; Ludewig et al.
-// 2009), widened by the neck's lateral bend (45), which they take back: ShoulderCenter's frame
-// follows the neck (retarget.h), so a collarbone that stays put while the neck bends turns by
-// the opposite amount relative to it.
+// 93.5-94.6% (Boxing's deepest knee bends) (mocap_test.cpp). Clavicles: own estimates after
+// textbook sternoclavicular ranges (elevation 45 / depression 10, protraction 20 / retraction 30,
+// axial rotation 30), the elevation range widened by the neck's lateral bend (45): ShoulderCenter's
+// frame follows the neck (retarget.h), so a collarbone that stays put while the neck bends
+// sideways turns the opposite way relative to it.
 constexpr std::array<std::array<double, 6>, kNumPoseRotations> kAnatomicalDeg = {{
     {-180, -180, -180, 180, 180, 180},  // HipCenter: unlimited.
     {-25, -35, -45, 80, 35, 45},        // Spine: chest relative to the pelvis.
