@@ -746,6 +746,108 @@ void CheckCollada(const std::filesystem::path& path, const std::string& where) {
   ColladaCheck(std::move(bytes), where).Run();
 }
 
+// Debian's assimp 5.2.5 reserves a 3DS keyframe track's keys at the 32-bit count the file states
+// (55 GB from a 4 KB file: found by fuzzing, docs/fuzzing.md). Check3dsTracks walks the chunk tree
+// (2-byte id, 4-byte length including the 6-byte header) down to the keyframer's tracks (0xB020 to
+// 0xB029: 2 flag bytes, 8 unused bytes, a 4-byte key count, then keys of at least 6 bytes each:
+// 4-byte frame, 2-byte spline flags) and refuses a track whose count exceeds what its chunk can
+// hold. Chunks that are too small or overrun their parent are left to assimp, which refuses them.
+void Check3dsTracks(const std::filesystem::path& path, const std::string& where) {
+  const std::string extension = Lowercase(path.extension().string());
+  std::string bytes;
+  {
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (file == nullptr) return;  // assimp reports it.
+    char chunk[1 << 16];
+    size_t n = std::fread(chunk, 1, 2, file);
+    bytes.assign(chunk, n);
+    // assimp takes a file as 3DS by its extension, or by a leading 0x4d4d or 0xc23d chunk id.
+    const bool magic = bytes == "MM" || bytes == "\xc2\x3d" || bytes == "\x3d\xc2";
+    if (extension != ".3ds" && extension != ".prj" && !magic) {
+      std::fclose(file);
+      return;
+    }
+    while ((n = std::fread(chunk, 1, sizeof(chunk), file)) > 0) bytes.append(chunk, n);
+    std::fclose(file);
+  }
+  struct Range {
+    size_t begin, end;
+  };
+  std::vector<Range> pending = {{0, bytes.size()}};
+  while (!pending.empty()) {
+    const Range range = pending.back();
+    pending.pop_back();
+    for (size_t pos = range.begin; pos + 6 <= range.end;) {
+      const uint32_t id = ReadLe(bytes, pos, 2);
+      const uint64_t length = ReadLe(bytes, pos + 2, 4);
+      if (length < 6 || pos + length > range.end) break;
+      const size_t body = pos + 6, end = pos + length;
+      if (id == 0x4d4d || id == 0xc23d || id == 0x3dc2 || (id >= 0xb000 && id <= 0xb007)) {
+        pending.push_back({body, end});
+      } else if (id >= 0xb020 && id <= 0xb029 && end - body >= 14) {
+        const uint64_t keys = ReadLe(bytes, body + 10, 4);
+        if (keys * 6 > end - body - 14) {
+          char name[8];
+          std::snprintf(name, sizeof(name), "0x%04x", static_cast<unsigned>(id));
+          throw Error::BadInput(
+              where, StrCat("bad 3DS file: keyframe track chunk ", name, " at byte ", pos,
+                            " states ", keys, " keys in ", length, " bytes"));
+        }
+      }
+      pos = end;
+    }
+  }
+}
+
+// assimp's post-processing walks the node tree and indexes the scene's meshes from it without
+// checks: a 3DS file whose importer left the root node empty aborted in PretransformVertices
+// (found by fuzzing, docs/fuzzing.md: a camera named differently in the 3DS keyframer than in the
+// editor has no node, and PretransformVertices asserts that every camera and light has one). The
+// tree is checked first: no missing node, mesh indices in range, at most 1000 levels (the steps
+// recurse) and 10^6 nodes, and a node named like every camera and light.
+void CheckNodeTree(const aiScene& scene, const std::string& where) {
+  auto bad = [&](std::string_view what) {
+    return Error::BadInput(where, StrCat("cannot load mesh: ", what));
+  };
+  if (scene.mRootNode == nullptr) throw bad("the scene has no root node");
+  std::vector<std::pair<const aiNode*, int>> pending = {{scene.mRootNode, 0}};
+  size_t visited = 0;
+  std::set<std::string, std::less<>> names;
+  while (!pending.empty()) {
+    const auto [node, depth] = pending.back();
+    pending.pop_back();
+    if (++visited > 1000000) throw bad("more than 10^6 scene nodes");
+    if (depth > 1000) throw bad("scene nodes nest deeper than 1000 levels");
+    if (scene.mNumCameras > 0 || scene.mNumLights > 0) names.insert(node->mName.C_Str());
+    if (node->mNumMeshes > 0 && node->mMeshes == nullptr)
+      throw bad("a node's mesh list is missing");
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+      if (node->mMeshes[i] >= scene.mNumMeshes)
+        throw bad(StrCat("a node refers to mesh ", node->mMeshes[i], " of ", scene.mNumMeshes));
+    }
+    if (node->mNumChildren > 0 && node->mChildren == nullptr)
+      throw bad("a node's children are missing");
+    for (unsigned i = 0; i < node->mNumChildren; ++i) {
+      if (node->mChildren[i] == nullptr) throw bad("a scene node is missing");
+      pending.emplace_back(node->mChildren[i], depth + 1);
+    }
+  }
+  for (unsigned i = 0; i < scene.mNumCameras; ++i) {
+    if (scene.mCameras == nullptr || scene.mCameras[i] == nullptr) throw bad("a camera is missing");
+    if (!names.contains(scene.mCameras[i]->mName.C_Str())) {
+      throw bad(StrCat("camera '", internal::OneLine(scene.mCameras[i]->mName.C_Str()),
+                       "' has no scene node"));
+    }
+  }
+  for (unsigned i = 0; i < scene.mNumLights; ++i) {
+    if (scene.mLights == nullptr || scene.mLights[i] == nullptr) throw bad("a light is missing");
+    if (!names.contains(scene.mLights[i]->mName.C_Str())) {
+      throw bad(StrCat("light '", internal::OneLine(scene.mLights[i]->mName.C_Str()),
+                       "' has no scene node"));
+    }
+  }
+}
+
 }  // namespace
 
 TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
@@ -757,6 +859,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
 
   CheckPlyHeader(path, where);
   CheckCollada(path, where);
+  Check3dsTracks(path, where);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -769,6 +872,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
         where, StrCat("cannot load mesh: ", internal::OneLine(importer.GetErrorString())));
   };
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) throw refuse();
+  CheckNodeTree(*scene, where);
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* part = scene->mMeshes[m];
     if (part == nullptr) throw Error::BadInput(where, "cannot load mesh: a mesh is missing");

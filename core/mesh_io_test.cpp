@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cctype>
+#include <cstdint>
+#include <iostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -140,21 +142,49 @@ std::string LoadError(const std::string& name, const std::string& bytes) {
   return "";
 }
 
-TEST(LoadMesh, ColladaCheckPassesEveryColladaTestModel) {
-  const auto folder = RequireDataFile("duck").parent_path();
+// The pre-checks and the scene-tree check refuse none of the Collada and 3DS files of
+// assimp-testmodels (some hold only cameras or lights and fail for that, with assimp's message).
+TEST(LoadMesh, PreChecksPassEveryColladaAnd3dsTestModel) {
+  const auto models = RequireDataFile("duck").parent_path().parent_path();
   int checked = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    std::string extension = entry.path().extension().string();
-    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (extension != ".dae" && extension != ".zae") continue;
-    ++checked;
-    try {
-      LoadMesh(entry.path());
-    } catch (const Error& e) {  // Some hold only cameras or lights; none may fail our check.
-      EXPECT_EQ(std::string(e.what()).find("bad Collada"), std::string::npos) << e.what();
+  for (const char* folder : {"Collada", "3DS"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(models / folder)) {
+      std::string extension = entry.path().extension().string();
+      for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (extension != ".dae" && extension != ".zae" && extension != ".3ds") continue;
+      ++checked;
+      try {
+        LoadMesh(entry.path());
+      } catch (const Error& e) {
+        for (const char* ours : {"bad Collada", "bad 3DS", "root node", "scene node", "mesh list",
+                                 "children are missing", "nest deeper"}) {
+          EXPECT_EQ(std::string(e.what()).find(ours), std::string::npos) << e.what();
+        }
+      }
     }
   }
-  EXPECT_GE(checked, 25);
+  EXPECT_GE(checked, 35);  // 37 in assimp-testmodels 5.2.5.
+}
+
+// assimp reserves a 3DS keyframe track at its stated key count (fuzzing: 55 GB from 4 KB).
+TEST(LoadMesh, ThreeDsTrackWithMoreKeysThanBytesIsBadInput) {
+  auto chunk = [](uint16_t id, const std::string& body) {
+    std::string out;
+    const auto length = static_cast<uint32_t>(6 + body.size());
+    out.push_back(static_cast<char>(id & 0xff));
+    out.push_back(static_cast<char>(id >> 8));
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((length >> (8 * i)) & 0xff));
+    return out + body;
+  };
+  const std::string track = std::string(10, '\0') + std::string("\0\0\0\x80", 4) +
+                            std::string(12, '\0');  // 2^31 keys, room for 2.
+  const std::string file = chunk(0x4d4d, chunk(0xb000, chunk(0xb002, chunk(0xb021, track))));
+  const std::string error = LoadError("track.3ds", file);
+  EXPECT_NE(
+      error.find("bad 3DS file: keyframe track chunk 0xb021 at byte 18 states 2147483648 keys"),
+      std::string::npos)
+      << error;
+  std::cout << "RELIABILITY | 3DS | track key count 2^31 | " << error << "\n";
 }
 
 TEST(LoadMesh, ReadsTheSmallColladaTriangle) {
@@ -165,6 +195,7 @@ TEST(LoadMesh, ReadsTheSmallColladaTriangle) {
 // Debian's assimp grows a vector without end on a stray byte in <p> (fuzzing findings 11, 12).
 TEST(LoadMesh, ColladaIndexListWithAStrayByteIsBadInputNamingTheElement) {
   const std::string bad = Replaced(ColladaTriangle(), "<p>0 1 2</p>", "<p>0 1 \x01 2</p>");
+  std::cout << "RELIABILITY | Collada | byte 0x01 in <p> | " << LoadError("tri.dae", bad) << "\n";
   EXPECT_NE(LoadError("tri.dae", bad).find(":14: bad Collada file: <p> holds '\\x01'"),
             std::string::npos)
       << LoadError("tri.dae", bad);
@@ -190,6 +221,7 @@ TEST(LoadMesh, ColladaCountsBeyondTheDataAreBadInput) {
   for (const auto& [from, to, message] : cases) {
     const std::string error = LoadError("tri.dae", Replaced(ColladaTriangle(), from, to));
     EXPECT_NE(error.find(message), std::string::npos) << to << ": " << error;
+    std::cout << "RELIABILITY | Collada | " << to << " | " << error << "\n";  // docs/reliability.md
   }
 }
 
