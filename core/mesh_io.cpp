@@ -245,15 +245,24 @@ __attribute__((format(printf, 2, 3))) void AppendFormatted(std::string& out, con
 void CheckPlyHeader(const std::filesystem::path& path, const std::string& where) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) return;  // assimp reports it.
-  std::string head(size_t{1} << 20, '\0');
+  // The first 4 bytes decide; only PLY files have their first MiB read (not allocated up front:
+  // a zero-filled MiB per call was most of mesh_io_fuzz's time under AddressSanitizer).
+  constexpr size_t kMaxHeader = size_t{1} << 20;
+  std::string head(4, '\0');
   head.resize(std::fread(head.data(), 1, head.size(), file));
-  std::fclose(file);
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = Lowercase(path.extension().string());
   const bool ply_content =
       head.size() >= 4 && head.compare(0, 3, "ply") == 0 && (head[3] == '\n' || head[3] == '\r');
-  if (extension != ".ply" && !ply_content) return;
+  if (extension != ".ply" && !ply_content) {
+    std::fclose(file);
+    return;
+  }
+  char chunk[4096];
+  size_t n = 0;
+  while (head.size() < kMaxHeader &&
+         (n = std::fread(chunk, 1, std::min(sizeof(chunk), kMaxHeader - head.size()), file)) > 0)
+    head.append(chunk, n);
+  std::fclose(file);
   static const std::set<std::string, std::less<>> kTypes = {
       "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
       "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
