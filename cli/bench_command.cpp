@@ -86,7 +86,8 @@ core::Json RunInProcess(const BenchRenderArgs& args, const std::vector<std::stri
     cases.push_back(render::ToJson(result));
     core::LogInfo("bench render: ", result.backend, " ", result.width, "x", result.height, ", ",
                   result.threads, " thread(s): ", result.images_per_s, " images/s (raw ray cast ",
-                  result.raw_raycast_images_per_s, ")");
+                  result.raw_raycast_images_per_s, "; per frame: update ", result.update_ms,
+                  " ms, render ", result.render_ms, " ms)");
   }
   return {{"cases", cases}};
 }

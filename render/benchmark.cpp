@@ -101,6 +101,8 @@ std::vector<RenderBenchmarkCase> RunRenderBenchmark(const core::TriangleMesh& bo
       const int batch = std::max(1, static_cast<int>(0.05 * options.min_time_s / one_frame_s));
       double backend_s = 0;
       double raw_s = 0;
+      double update_s = 0;
+      double render_s = 0;
       int frames = 0;
       while (frames < options.min_frames || backend_s < options.min_time_s) {
         raw_s += raw.TimeFrames(camera, batch);
@@ -108,12 +110,16 @@ std::vector<RenderBenchmarkCase> RunRenderBenchmark(const core::TriangleMesh& bo
         for (int i = 0; i < batch; ++i, ++frames) {
           renderer->UpdatePositions(0, poses[frames % kPoses]);
           renderer->Render(camera, request, g);
+          update_s += renderer->last_timings().update_s;
+          render_s += renderer->last_timings().render_s;
         }
         backend_s += std::chrono::duration<double>(Clock::now() - start).count();
       }
       result.frames = frames;
       result.images_per_s = frames / backend_s;
       result.raw_raycast_images_per_s = frames / raw_s;
+      result.update_ms = 1e3 * update_s / frames;
+      result.render_ms = 1e3 * render_s / frames;
       results.push_back(result);
     }
   }
@@ -131,7 +137,9 @@ core::Json ToJson(const RenderBenchmarkCase& r) {
           {"ratio_to_raw", r.images_per_s / r.raw_raycast_images_per_s},
           {"coverage", r.coverage},
           {"distance_m", r.distance_m},
-          {"frames", r.frames}};
+          {"frames", r.frames},
+          {"update_ms", r.update_ms},
+          {"render_ms", r.render_ms}};
 }
 
 }  // namespace posebench::render

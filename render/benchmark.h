@@ -31,6 +31,11 @@ struct RenderBenchmarkCase {
   double coverage = 0;    // Fraction of pixels on the body.
   double distance_m = 0;  // Camera to body centre.
   int frames = 0;
+  // Mean per frame, from the renderer's own timings (Renderer::last_timings): the BVH refit or
+  // vertex upload, and the ray casting / rasterisation with the resolve; the rest of a frame is
+  // copying the new positions in (UpdatePositions).
+  double update_ms = 0;
+  double render_ms = 0;
 };
 
 // Runs every backend x size on the default thread pool's current thread count. `body` is the

@@ -1,5 +1,6 @@
 #include "render/renderer.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -148,6 +149,73 @@ TEST_P(BackendTest, DerivedBuffersFollowTheHitTriangle) {
     EXPECT_GT(g.rgb(u, v, 0), 0);
   }
   EXPECT_EQ(g.depth_m.width(), 41);
+}
+
+// Triangles in every corner order and winding, paired (consecutive, sharing an edge) or not: a
+// lone triangle, and two consecutive triangles that share only a vertex. Whatever the backend does
+// internally (Embree intersects consecutive edge-sharing triangles as quads), every pixel must get
+// the triangle it sees and barycentrics that interpolate to the hit point.
+TEST_P(BackendTest, EveryCornerOrderAndPairingResolvesToTheSeenTriangle) {
+  auto renderer = Make();
+  core::TriangleMesh mesh;
+  // Six unit squares side by side in x at z = 3, each as two triangles with a different rotation
+  // and winding of their corners; then a lone triangle, and two triangles sharing one vertex.
+  const std::array<std::array<int, 3>, 6> kOrders = {
+      {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}}};
+  auto add_vertex = [&](float x, float y) {
+    mesh.positions.emplace_back(x, y, 3.0f);
+    return static_cast<uint32_t>(mesh.positions.size() - 1);
+  };
+  for (int square = 0; square < 6; ++square) {
+    const float x0 = -3.0f + static_cast<float>(square);
+    const std::array<uint32_t, 4> c = {add_vertex(x0, -1.0f), add_vertex(x0 + 1, -1.0f),
+                                       add_vertex(x0 + 1, 0.0f), add_vertex(x0, 0.0f)};
+    const std::array<uint32_t, 3> a = {c[0], c[1], c[2]};
+    const std::array<uint32_t, 3> b = {c[0], c[2], c[3]};
+    const auto& order = kOrders[static_cast<size_t>(square)];
+    const auto& order_b = kOrders[static_cast<size_t>(5 - square)];
+    mesh.triangles.push_back({a[order[0]], a[order[1]], a[order[2]]});
+    mesh.triangles.push_back({b[order_b[0]], b[order_b[1]], b[order_b[2]]});
+  }
+  mesh.triangles.push_back({add_vertex(-3, 0.2f), add_vertex(-1, 0.2f), add_vertex(-2, 1.2f)});
+  const uint32_t shared = add_vertex(1, 0.2f);
+  mesh.triangles.push_back({add_vertex(0, 0.2f), shared, add_vertex(0.5f, 1.2f)});
+  mesh.triangles.push_back({shared, add_vertex(2, 0.2f), add_vertex(1.5f, 1.2f)});
+  std::vector<float> xy;
+  for (const auto& p : mesh.positions) xy.insert(xy.end(), {p.x(), p.y()});
+  mesh.vertex_float_attributes["xy"] = {2, xy};
+  renderer->SetScene({&mesh, 1});
+  RenderRequest request;
+  request.buffers = {.barycentrics = true, .float_attributes = {"xy"}};
+  const core::PinholeIntrinsics k = Intrinsics(97, 41, 40.0);
+  GBuffer g;
+  renderer->Render(AxisCamera(k), request, g);
+  int hits = 0;
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const uint32_t id = g.triangle_id(u, v);
+      if (id == 0) continue;
+      ++hits;
+      const Eigen::Vector3d p = k.Unproject(Eigen::Vector2d(u, v), 3.0);
+      ASSERT_NEAR(g.float_attributes.at("xy")(u, v, 0), p.x(), 1e-4) << u << "," << v;
+      ASSERT_NEAR(g.float_attributes.at("xy")(u, v, 1), p.y(), 1e-4) << u << "," << v;
+      // The pixel's ray passes inside (or on the edge of) the triangle it reports.
+      const auto& t = mesh.triangles[id - 1];
+      const Eigen::Vector2f q(static_cast<float>(p.x()), static_cast<float>(p.y()));
+      auto edge = [&](int i, int j) {
+        const Eigen::Vector2f a = mesh.positions[t[i]].head<2>();
+        const Eigen::Vector2f b = mesh.positions[t[j]].head<2>();
+        const Eigen::Vector2f c = mesh.positions[t[3 - i - j]].head<2>();
+        auto cross = [](const Eigen::Vector2f& e, const Eigen::Vector2f& f) {
+          return e.x() * f.y() - e.y() * f.x();
+        };
+        return cross(b - a, q - a) * cross(b - a, c - a) >= -1e-5f;
+      };
+      EXPECT_TRUE(edge(0, 1) && edge(1, 2) && edge(0, 2))
+          << "pixel " << u << "," << v << " id " << id;
+    }
+  }
+  EXPECT_GT(hits, 600);
 }
 
 TEST_P(BackendTest, UpdatedPositionsMoveTheSurface) {
