@@ -22,11 +22,10 @@ build/ci/bin/posebench compare results/smoke/results.json "$smoke_dir/results/re
 # sources the targets need) and runs every fuzz target for POSEBENCH_FUZZ_SECONDS (default 20),
 # two at a time, from seed corpora made of the Debian data packages and posebench's own writers.
 # A crash, leak, UB, hang, huge allocation or non-one-line error fails the suite. 0 skips it.
-# mesh_io_fuzz is left out until its open findings are fixed: Debian's assimp Collada importer
-# allocates over 1 GiB from some 5-15 KB .dae files (docs/fuzzing.md, findings 11 and 12); it
-# found one within 229 executions in a CI run, so it would fail every run rather than guard one.
+# POSEBENCH_FUZZ_SKIP="target ..." leaves targets out (none by default: mesh_io_fuzz is back since
+# its assimp findings 11-14 are fixed by LoadMesh's pre-checks, docs/fuzzing.md).
 fuzz_seconds=${POSEBENCH_FUZZ_SECONDS:-20}
 if ((fuzz_seconds > 0)); then
-  POSEBENCH_FUZZ_SKIP=${POSEBENCH_FUZZ_SKIP-mesh_io_fuzz} scripts/fuzz.sh --all "$fuzz_seconds"
+  POSEBENCH_FUZZ_SKIP=${POSEBENCH_FUZZ_SKIP-} scripts/fuzz.sh --all "$fuzz_seconds"
 fi
 # ---- end of fuzzing ----------------------------------------------------------------------------
