@@ -200,17 +200,33 @@ TEST(Retarget, BoneDirectionsFollowTheBvhWithin10Degrees) {
 
 TEST(Retarget, PosingEveryFrameGivesFiniteVerticesAndBoundedEdgeStretch) {
   // Edge stretch of a posed edge: max(l'/l, l/l') >= 1. Pooled over every edge of every frame in
-  // a histogram of 0.001-wide bins (stretches >= 11 share the last bin).
+  // a histogram of 0.001-wide bins (stretches >= 11 share the last bin); a second histogram holds
+  // the collar region (edges with a vertex weighted > 0.1 to ShoulderCenter's limb, whose skin
+  // does not follow the clavicle rotations, lbs.h).
   const BodyModel& body = TestMakeHumanBody();
   std::vector<std::pair<uint32_t, uint32_t>> edges;
+  std::vector<bool> collar;
+  auto collar_weight = [&](uint32_t v) {
+    float w = 0.0f;
+    for (int k = 0; k < kMaxInfluences; ++k)
+      if (body.rig.weights[v].joints[static_cast<size_t>(k)] == Index(Joint::kShoulderCenter))
+        w = body.rig.weights[v].weights[static_cast<size_t>(k)];
+    return w;
+  };
   for (const auto& t : body.rest_mesh.triangles)
     for (int k = 0; k < 3; ++k) {
       const auto a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
-      if (a < b) edges.emplace_back(a, b);
+      if (a < b) {
+        edges.emplace_back(a, b);
+        collar.push_back(std::max(collar_weight(a), collar_weight(b)) > 0.1f);
+      }
     }
+  const auto collar_edges = static_cast<int64_t>(std::count(collar.begin(), collar.end(), true));
+  ASSERT_GT(collar_edges, 1000);
   constexpr int kBins = 10001;
   struct Stats {
     std::vector<int64_t> histogram = std::vector<int64_t>(kBins, 0);
+    std::vector<int64_t> collar_histogram = std::vector<int64_t>(kBins, 0);
     std::vector<double> frame_worst;
     int64_t non_finite = 0;
   };
@@ -241,44 +257,54 @@ TEST(Retarget, PosingEveryFrameGivesFiniteVerticesAndBoundedEdgeStretch) {
               s.non_finite += posed[v].allFinite() ? 0 : 1;
             }
             double worst = 1.0;
-            for (const auto& [u, w] : edges) {
+            for (size_t i = 0; i < edges.size(); ++i) {
+              const auto [u, w] = edges[i];
               const double rest =
                   (body.rest_mesh.positions[u] - body.rest_mesh.positions[w]).cast<double>().norm();
               const double ratio = (posed[u] - posed[w]).norm() / rest;
               const double stretch = std::max(ratio, 1.0 / ratio);
               worst = std::max(worst, stretch);
-              ++s.histogram[static_cast<size_t>(
-                  std::min<double>(kBins - 1, (stretch - 1.0) * 1000.0))];
+              const auto bin =
+                  static_cast<size_t>(std::min<double>(kBins - 1, (stretch - 1.0) * 1000.0));
+              ++s.histogram[bin];
+              if (collar[i]) ++s.collar_histogram[bin];
             }
             s.frame_worst.push_back(worst);
           }
           return s;
         },
         [](Stats acc, Stats s) {
-          for (int i = 0; i < kBins; ++i)
+          for (int i = 0; i < kBins; ++i) {
             acc.histogram[static_cast<size_t>(i)] += s.histogram[static_cast<size_t>(i)];
+            acc.collar_histogram[static_cast<size_t>(i)] +=
+                s.collar_histogram[static_cast<size_t>(i)];
+          }
           acc.frame_worst.insert(acc.frame_worst.end(), s.frame_worst.begin(), s.frame_worst.end());
           acc.non_finite += s.non_finite;
           return acc;
         });
     EXPECT_EQ(stats.non_finite, 0) << clip.name;
     ASSERT_EQ(stats.frame_worst.size(), sub.poses.size());
-    const int64_t total = static_cast<int64_t>(edges.size() * sub.poses.size());
-    int64_t seen = 0;
-    int bin = 0;
-    while (seen + stats.histogram[static_cast<size_t>(bin)] < total * 99 / 100)
-      seen += stats.histogram[static_cast<size_t>(bin++)];
-    const double p99 = 1.0 + (bin + 1) * 0.001;
+    auto percentile99 = [&](const std::vector<int64_t>& histogram, int64_t total) {
+      int64_t seen = 0;
+      int bin = 0;
+      while (seen + histogram[static_cast<size_t>(bin)] < total * 99 / 100)
+        seen += histogram[static_cast<size_t>(bin++)];
+      return 1.0 + (bin + 1) * 0.001;
+    };
+    const auto frames = static_cast<int64_t>(sub.poses.size());
+    const double p99 = percentile99(stats.histogram, static_cast<int64_t>(edges.size()) * frames);
+    const double collar_p99 = percentile99(stats.collar_histogram, collar_edges * frames);
     std::vector<double> worst = stats.frame_worst;
     std::sort(worst.begin(), worst.end());
     std::printf(
-        "%s: %zu frames (every 8th), 99th percentile edge stretch %.3f; worst edge per frame: "
-        "median %.2f, "
-        "99th percentile %.2f, max %.2f\n",
-        clip.name.c_str(), sub.poses.size(), p99, worst[worst.size() / 2],
-        worst[worst.size() * 99 / 100], worst.back());
+        "%s: %zu frames (every 8th), 99th percentile edge stretch %.3f (collar region, %lld "
+        "edges: %.3f); worst edge per frame: median %.2f, 99th percentile %.2f, max %.2f\n",
+        clip.name.c_str(), sub.poses.size(), p99, static_cast<long long>(collar_edges), collar_p99,
+        worst[worst.size() / 2], worst[worst.size() * 99 / 100], worst.back());
     RecordProperty(clip.name + "_p99_edge_stretch", std::to_string(p99));
     EXPECT_LT(p99, 2.0) << clip.name;
+    EXPECT_LT(collar_p99, 2.0) << clip.name;
     EXPECT_TRUE(std::isfinite(worst.back())) << clip.name;
   }
 }
