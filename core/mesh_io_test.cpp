@@ -196,6 +196,8 @@ TEST(LoadMesh, ReadsTheSmallColladaTriangle) {
 TEST(LoadMesh, ColladaIndexListWithAStrayByteIsBadInputNamingTheElement) {
   const std::string bad = Replaced(ColladaTriangle(), "<p>0 1 2</p>", "<p>0 1 \x01 2</p>");
   std::cout << "RELIABILITY | Collada | byte 0x01 in <p> | " << LoadError("tri.dae", bad) << "\n";
+  std::cout << "RELIABILITY | Collada | the same in a .zae | "
+            << LoadError("tri.zae", StoredZip({{"tri.dae", bad}})) << "\n";
   EXPECT_NE(LoadError("tri.dae", bad).find(":14: bad Collada file: <p> holds '\\x01'"),
             std::string::npos)
       << LoadError("tri.dae", bad);
