@@ -33,6 +33,22 @@ GBuffer RenderIdeal(Renderer& renderer, const core::Camera& camera, bool normals
   return g;
 }
 
+// Throws unless `ideal` holds a depth image (and normals when `normals`) of the camera's size.
+void CheckIdeal(const GBuffer& ideal, const core::Camera& camera, bool normals,
+                std::string_view sensor) {
+  const int w = camera.intrinsics.width, h = camera.intrinsics.height;
+  const bool depth_ok =
+      ideal.depth_m.width() == w && ideal.depth_m.height() == h && ideal.depth_m.channels() == 1;
+  const bool normals_ok =
+      !normals || (ideal.normal_camera.width() == w && ideal.normal_camera.height() == h &&
+                   ideal.normal_camera.channels() == 3);
+  if (!depth_ok || !normals_ok) {
+    throw core::Error::Internal(core::StrCat("sensor ", sensor, ": CaptureFrom needs the ", w, "x",
+                                             h, " depth", normals ? " and normal" : "",
+                                             " buffers of the camera's render"));
+  }
+}
+
 // Angle between the viewing ray of pixel (x, y) and the surface normal, in [0, pi/2].
 double IncidenceAngle(const core::PinholeIntrinsics& k, const core::Image<float>& normals, int x,
                       int y) {
@@ -58,6 +74,14 @@ class IdealSensor final : public Sensor {
     SensorFrame out;
     out.ideal_depth_m = std::move(RenderIdeal(renderer, camera, false).depth_m);
     out.depth_m = out.ideal_depth_m.Clone();
+    return out;
+  }
+  SensorFrame CaptureFrom(Renderer& /*renderer*/, const core::Camera& camera, const GBuffer& ideal,
+                          uint64_t /*seed*/, uint64_t /*frame*/) const override {
+    CheckIdeal(ideal, camera, false, name());
+    SensorFrame out;
+    out.ideal_depth_m = ideal.depth_m.Clone();
+    out.depth_m = ideal.depth_m.Clone();
     return out;
   }
 };
@@ -97,10 +121,33 @@ class KinectV1Sensor final : public Sensor {
             {"dot_max_spread_px", o_.dot_max_spread_px}};
   }
 
+  BufferSet IdealBuffers() const override {
+    BufferSet buffers = Sensor::IdealBuffers();
+    buffers.normal = true;
+    return buffers;
+  }
   SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t seed,
                       uint64_t frame) const override {
-    const core::PinholeIntrinsics& k = camera.intrinsics;
     GBuffer ideal = RenderIdeal(renderer, camera, true);
+    SensorFrame out = Model(renderer, camera, ideal.depth_m, ideal.normal_camera, seed, frame);
+    out.ideal_depth_m = std::move(ideal.depth_m);
+    return out;
+  }
+  SensorFrame CaptureFrom(Renderer& renderer, const core::Camera& camera, const GBuffer& ideal,
+                          uint64_t seed, uint64_t frame) const override {
+    CheckIdeal(ideal, camera, true, name());
+    SensorFrame out = Model(renderer, camera, ideal.depth_m, ideal.normal_camera, seed, frame);
+    out.ideal_depth_m = ideal.depth_m.Clone();
+    return out;
+  }
+
+ private:
+  // The model on the camera's noiseless depth and camera-frame normals; renders the projector
+  // view itself. Leaves SensorFrame::ideal_depth_m to the caller.
+  SensorFrame Model(Renderer& renderer, const core::Camera& camera,
+                    const core::Image<float>& ideal_depth_m,
+                    const core::Image<float>& normal_camera, uint64_t seed, uint64_t frame) const {
+    const core::PinholeIntrinsics& k = camera.intrinsics;
     // The projector view: the camera moved baseline_m along +x, its image widened on the left by
     // the largest disparity in range, so it covers every point the camera can measure (a real
     // projector's field of view is wider than the camera's).
@@ -128,17 +175,17 @@ class KinectV1Sensor final : public Sensor {
           const double n_dy = rng.Normal();
           const double n_z = rng.Normal();
           depth(x, y) = 0.0f;
-          if (ideal.depth_m(x, y) <= 0.0f) continue;
-          const double theta = IncidenceAngle(k, ideal.normal_camera, x, y);
+          if (ideal_depth_m(x, y) <= 0.0f) continue;
+          const double theta = IncidenceAngle(k, normal_camera, x, y);
           if (theta > max_theta) continue;  // Grazing angle: the pattern is not seen.
-          double z = ideal.depth_m(x, y);
+          double z = ideal_depth_m(x, y);
           // Whether the pattern reaches the surface is decided at the true surface point; the
           // lateral jitter then moves where the sensor samples it.
           if (o_.projector_shadow && Shadowed(k, projector.intrinsics, projector_depth, x, y, z))
             continue;
           if (o_.lateral_noise) {
             const double sigma_l = KinectLateralSigmaPx(theta);
-            z = LookUp(ideal.depth_m, x, y, sigma_l * n_dx, sigma_l * n_dy);
+            z = LookUp(ideal_depth_m, x, y, sigma_l * n_dx, sigma_l * n_dy);
             if (z <= 0.0) continue;
           }
           if (o_.axial_noise) z += KinectAxialSigma(z, theta) * n_z;
@@ -161,12 +208,10 @@ class KinectV1Sensor final : public Sensor {
       }
     });
     SensorFrame out;
-    out.ideal_depth_m = std::move(ideal.depth_m);
     out.depth_m = std::move(depth);
     return out;
   }
 
- private:
   // True when the projector (intrinsics kp, baseline_m along +x) cannot see the surface point of
   // pixel (x, y) at depth z: all four projector pixels around its image are nearer by more than
   // the tolerance (an occluder), or it falls outside the projector's image. Taking the farthest of
@@ -296,8 +341,24 @@ class TofSensor final : public Sensor {
   }
   SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t seed,
                       uint64_t frame) const override {
-    const core::PinholeIntrinsics& k = camera.intrinsics;
     core::Image<float> ideal = std::move(RenderIdeal(renderer, camera, false).depth_m);
+    SensorFrame out = Model(camera, ideal, seed, frame);
+    out.ideal_depth_m = std::move(ideal);
+    return out;
+  }
+  SensorFrame CaptureFrom(Renderer& /*renderer*/, const core::Camera& camera, const GBuffer& ideal,
+                          uint64_t seed, uint64_t frame) const override {
+    CheckIdeal(ideal, camera, false, name());
+    SensorFrame out = Model(camera, ideal.depth_m, seed, frame);
+    out.ideal_depth_m = ideal.depth_m.Clone();
+    return out;
+  }
+
+ private:
+  // The model on the camera's noiseless depth; leaves SensorFrame::ideal_depth_m to the caller.
+  SensorFrame Model(const core::Camera& camera, const core::Image<float>& ideal, uint64_t seed,
+                    uint64_t frame) const {
+    const core::PinholeIntrinsics& k = camera.intrinsics;
     core::Image<float> depth(k.width, k.height);
     core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
       for (auto y = static_cast<int>(begin); y < end; ++y) {
@@ -335,12 +396,10 @@ class TofSensor final : public Sensor {
       }
     });
     SensorFrame out;
-    out.ideal_depth_m = std::move(ideal);
     out.depth_m = std::move(out_depth);
     return out;
   }
 
- private:
   TofOptions o_;
 };
 
@@ -430,6 +489,17 @@ class StereoSensor final : public Sensor {
 };
 
 }  // namespace
+
+BufferSet Sensor::IdealBuffers() const {
+  BufferSet buffers;
+  buffers.triangle_id = false;
+  return buffers;
+}
+
+SensorFrame Sensor::CaptureFrom(Renderer& renderer, const core::Camera& camera,
+                                const GBuffer& /*ideal*/, uint64_t seed, uint64_t frame) const {
+  return Capture(renderer, camera, seed, frame);
+}
 
 double KinectAxialSigma(double depth_m, double theta_rad) {
   const double a = std::numbers::pi / 2 - theta_rad;

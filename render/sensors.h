@@ -46,6 +46,18 @@ class Sensor {
   // Renders the scene of `renderer` from `camera` and applies the model.
   virtual SensorFrame Capture(Renderer& renderer, const core::Camera& camera, uint64_t seed,
                               uint64_t frame) const = 0;
+
+  // The buffers of the camera's own noiseless render that the model reads (depth, and normals
+  // for kinect_v1). A caller that renders the view anyway (for RGB, labels) can add these to its
+  // request and pass its G-buffer to CaptureFrom, saving the sensor's own render of the view.
+  virtual BufferSet IdealBuffers() const;
+  // Capture with the camera's noiseless render taken from `ideal` (a G-buffer of `renderer`'s
+  // current scene seen from `camera`, holding at least IdealBuffers()) instead of rendering it:
+  // the result is byte-identical to Capture's. Renders that the model needs besides (kinect_v1's
+  // projector view) are still made. A sensor that renders other views only (stereo) ignores
+  // `ideal`. Throws an internal Error when `ideal` lacks a buffer or has another size.
+  virtual SensorFrame CaptureFrom(Renderer& renderer, const core::Camera& camera,
+                                  const GBuffer& ideal, uint64_t seed, uint64_t frame) const;
 };
 
 struct KinectV1Options {

@@ -179,6 +179,38 @@ TEST(KinectV1Sensor, SameSeedSameBytesAnyThreadCount) {
   EXPECT_FALSE(SameBytes(a.depth_m, d.depth_m));
 }
 
+TEST(Sensor, CaptureFromTheCallersRenderGivesCapturesBytes) {
+  // A sphere in front of a wall (projector shadow, grazing normals, edges), seen by a caller that
+  // renders RGB and triangle ids besides the sensor's buffers.
+  auto renderer = RendererFor(
+      {MakeUvSphere(Eigen::Vector3d(0, 0, 2), 0.5, 32, 64), MakeRectangle(-5, -5, 5, 5, 3.0)});
+  const core::Camera camera = AxisCamera(96, 72, 90);
+  for (const char* name : {"ideal", "kinect_v1", "tof"}) {
+    const auto sensor = CreateSensor(name);
+    RenderRequest request;
+    request.buffers = sensor->IdealBuffers();
+    request.buffers.rgb = true;
+    request.buffers.triangle_id = true;
+    GBuffer g;
+    renderer->Render(camera, request, g);
+    const SensorFrame own = sensor->Capture(*renderer, camera, 11, 4);
+    const SensorFrame from = sensor->CaptureFrom(*renderer, camera, g, 11, 4);
+    EXPECT_TRUE(SameBytes(own.depth_m, from.depth_m)) << name;
+    EXPECT_TRUE(SameBytes(own.ideal_depth_m, from.ideal_depth_m)) << name;
+    int valid = 0;
+    for (const float z : from.depth_m.pixels()) valid += z > 0.0f;
+    EXPECT_GT(valid, 96 * 72 / 2) << name;
+  }
+  // kinect_v1 reads normals: a depth-only G-buffer is refused, as is one of another size.
+  RenderRequest depth_only;
+  depth_only.buffers.triangle_id = false;
+  GBuffer g;
+  renderer->Render(camera, depth_only, g);
+  EXPECT_THROW(CreateSensor("kinect_v1")->CaptureFrom(*renderer, camera, g, 1, 0), core::Error);
+  EXPECT_THROW(CreateSensor("tof")->CaptureFrom(*renderer, AxisCamera(48, 36, 45), g, 1, 0),
+               core::Error);
+}
+
 TEST(TofSensor, NoiseMatchesTheFormulaAndFlyingPixelsVanish) {
   auto renderer = RendererFor({MakeRectangle(-20, -20, 20, 20, 2.0)});
   TofOptions options;

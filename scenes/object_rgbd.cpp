@@ -522,16 +522,20 @@ class ObjectRgbdGenerator final : public KindGenerator {
     for (const Instance& instance : layout.instances) num_annotated += instance.obj_id > 0;
 
     render::GBuffer g;  // Reused by every view.
+    const render::BufferSet ideal_buffers = sensor_->IdealBuffers();
     for (int im = 0; im < static_cast<int>(layout.views.size()); ++im) {
       const View& view = layout.views[static_cast<size_t>(im)];
       const core::Camera& camera = view.camera;
+      // One render of the view gives RGB, the instance ids and the sensor's noiseless input.
       render::RenderRequest request;
+      request.buffers = ideal_buffers;
+      request.buffers.triangle_id = true;
       request.buffers.rgb = true;
       request.light = view.light;
       request.background_rgb = layout.background_rgb;
       renderer.Render(camera, request, g);
-      const render::SensorFrame sensed = sensor_->Capture(
-          renderer, camera, seed_, static_cast<uint64_t>(frame) * o_.views_per_scene + im);
+      const render::SensorFrame sensed = sensor_->CaptureFrom(
+          renderer, camera, g, seed_, static_cast<uint64_t>(frame) * o_.views_per_scene + im);
 
       // Depth PNG: depth_m * 1000 / depth_scale, 0 where invalid or beyond 16 bits.
       core::Image<uint16_t> depth_png(o_.width, o_.height, 1, 0);
