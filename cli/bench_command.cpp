@@ -10,6 +10,7 @@
 
 #include "cli/bench.h"
 #include "cli/cli.h"
+#include "cli/validators.h"
 #include "core/data_paths.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -143,7 +144,7 @@ void AddBenchRenderCommand(CLI::App& app, CommandRegistry& registry, const Globa
       ->capture_default_str();
   command->add_option("--min-time", args->min_time_s, "Seconds per measurement")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   command->add_flag("--in-process", args->in_process,
                     "Measure only the current --threads in this process (used by the parent run)");
   registry.Add(command, [args] { return RunBenchRender(*args); });

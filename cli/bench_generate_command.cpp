@@ -13,6 +13,7 @@
 
 #include "cli/bench.h"
 #include "cli/cli.h"
+#include "cli/validators.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/strings.h"
@@ -100,7 +101,7 @@ void AddBenchGenerateCommand(CLI::App& app, CommandRegistry& registry,
   command->add_option("--json", args->json, "Write the results as one JSON object to this file")
       ->required();
   command->add_option("--kinds", args->kinds, "Kinds to run (default: every kind)");
-  command->add_option("--frames", args->frames, "Frames per kind")->check(CLI::PositiveNumber);
+  command->add_option("--frames", args->frames, "Frames per kind")->check(PositiveNumber());
   command->add_option("--config-dir", args->config_dir,
                       "Folder of <kind>.yaml benchmark configs (default: scenes/configs/bench)");
   command->add_option("--work-dir", args->work_dir,

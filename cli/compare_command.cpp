@@ -6,6 +6,7 @@
 
 #include "benchmarks/compare.h"
 #include "cli/cli.h"
+#include "cli/validators.h"
 
 namespace posebench::cli {
 namespace {
@@ -25,7 +26,7 @@ void AddCompareCommand(CLI::App& app, CommandRegistry& registry, const GlobalOpt
   command
       ->add_option("--tolerance", args->options.absolute_tolerance,
                    "Absolute difference that never counts as a regression (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
   command->add_flag("--use-ci", args->options.use_confidence_intervals,
                     "Regress only when NEW falls outside BASE's confidence interval");
   registry.Add(command, [args] {

@@ -8,6 +8,7 @@
 
 #include "benchmarks/tasks.h"
 #include "cli/cli.h"
+#include "cli/validators.h"
 #include "core/json.h"
 #include "core/log.h"
 #include "core/strings.h"
@@ -32,7 +33,7 @@ void AddEvalCommand(CLI::App& app, CommandRegistry& registry, const GlobalOption
   command->add_option("--json", args->json, "Write every metric, interval and curve here");
   command->add_option("--bootstrap-resamples", args->resamples, "Bootstrap resamples")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   command->add_option("--seed", args->seed, "Bootstrap seed")->capture_default_str();
   registry.Add(command, [args] {
     benchmarks::EvalOptions options;

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.h"
+#include "cli/validators.h"
 #include "core/strings.h"
 #include "scenes/generate.h"
 #include "scenes/generators.h"
@@ -36,7 +37,7 @@ void AddGenerateCommand(CLI::App& app, CommandRegistry& registry,
       ->required();
   command
       ->add_option("--frames", args->frames, "Frames of the whole dataset (overrides the config)")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   command->add_option("--shard", args->shard,
                       "Write only shard I of N (frames I*F/N .. (I+1)*F/N)");
   command->add_flag("--resume", args->resume,
