@@ -8,6 +8,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -348,7 +349,11 @@ class ColladaCheck {
     for (const Element& element : stack_) {  // Unclosed at the end (the XML parser refuses that).
       if (element.group >= 0) CheckGroup(groups_[element.group]);
     }
-    for (const Accessor& accessor : accessors_) CheckAccessor(accessor);
+    for (const Accessor& accessor : accessors_) {
+      CheckAccessor(accessor);
+      if (!accessor.owner.empty()) source_counts_.emplace(accessor.owner, accessor.count);
+    }
+    for (const Group& group : groups_) CheckSkin(group);
   }
 
  private:
@@ -359,16 +364,23 @@ class ColladaCheck {
     uint64_t max_offset = 0;
     uint64_t p_values = 0, vcount_values = 0, vcount_sum = 0, v_values = 0;
     bool has_vcount = false;
+    // <vertex_weights> of a <skin>: the skinned geometry, the JOINT and WEIGHT sources, and the
+    // largest joint and weight index of its <v> (assimp reads <v> as joint, weight pairs).
+    std::string skin_geometry, joint_source, weight_source;
+    uint64_t max_joint = 0, max_weight = 0;
+    bool any_pair = false;
   };
   struct Accessor {
     size_t pos = 0;
     std::string source;
     uint64_t count = 0, offset = 0, stride = 1, width = 0;
+    std::string owner;  // The <source> it is in.
   };
   struct Element {
     std::string name;
     int group = -1;     // Index into groups_ when this element is a group.
     int accessor = -1;  // Index into accessors_ when this element is an accessor.
+    std::string id;     // <source> and <geometry>: its id; <skin>: its geometry.
   };
 
   static constexpr uint64_t kMaxValue = (uint64_t{1} << 31) - 1;
@@ -479,11 +491,23 @@ class ColladaCheck {
     element.name = name;
     Group* parent =
         !stack_.empty() && stack_.back().group >= 0 ? &groups_[stack_.back().group] : nullptr;
+    auto attribute = [&](std::string_view key) {
+      const auto it = attributes.find(key);
+      return it == attributes.end() ? std::string() : it->second;
+    };
+    auto reference = [&](std::string_view key) {  // "#id" -> "id"
+      const std::string value = attribute(key);
+      return !value.empty() && value[0] == '#' ? value.substr(1) : std::string();
+    };
+    if (name == "source" || name == "geometry") element.id = attribute("id");
+    if (name == "skin") element.id = reference("source");
     if (IsPrimitive(name) || name == "vertex_weights") {
       Group group;
       group.name = name;
       group.pos = pos;
       group.count = Integer(attributes, "count", name, pos, 0);
+      if (name == "vertex_weights" && !stack_.empty() && stack_.back().name == "skin")
+        group.skin_geometry = stack_.back().id;
       element.group = static_cast<int>(groups_.size());
       groups_.push_back(group);
     } else if (name == "vcount" && parent != nullptr) {
@@ -491,6 +515,12 @@ class ColladaCheck {
     } else if (name == "input" && parent != nullptr) {
       parent->max_offset =
           std::max(parent->max_offset, Integer(attributes, "offset", name, pos, 0));
+      if (attribute("semantic") == "JOINT") parent->joint_source = reference("source");
+      if (attribute("semantic") == "WEIGHT") parent->weight_source = reference("source");
+    } else if (name == "input" && !stack_.empty() && stack_.back().name == "vertices" &&
+               attribute("semantic") == "POSITION") {
+      const Element* geometry = Enclosing("geometry");
+      if (geometry != nullptr) geometry_positions_[geometry->id] = reference("source");
     } else if (IsArray(name)) {
       pending_array_count_ = Integer(attributes, "count", name, pos, 0);
       const auto id = attributes.find("id");
@@ -504,6 +534,7 @@ class ColladaCheck {
       accessor.count = Integer(attributes, "count", name, pos, 0);
       accessor.offset = Integer(attributes, "offset", name, pos, 0);
       accessor.stride = Integer(attributes, "stride", name, pos, 1);
+      if (const Element* owner = Enclosing("source")) accessor.owner = owner->id;
       element.accessor = static_cast<int>(accessors_.size());
       accessors_.push_back(accessor);
     } else if (name == "param" && !stack_.empty() && stack_.back().accessor >= 0) {
@@ -533,7 +564,8 @@ class ColladaCheck {
     if (text_.compare(end, 2 + name.size(), "</" + name) != 0)
       Fail(lt, StrCat("markup inside <", name, ">"));
     const std::string_view body(text_.data() + begin, end - begin);
-    uint64_t values = 0, sum = 0;
+    // first_max: largest of the 1st, 3rd, ... values; second_max: of the 2nd, 4th, ...
+    uint64_t values = 0, sum = 0, first_max = 0, second_max = 0;
     const bool index_list = IsIndexList(name);
     for (size_t i = 0; i < body.size();) {
       if (IsSpace(body[i])) {
@@ -557,7 +589,11 @@ class ColladaCheck {
           Fail(begin + i, StrCat("<", name, "> holds '", internal::OneLine(token.substr(0, 40)),
                                  "', not an index"));
         }
-        if (token[0] != '-') sum += value;
+        if (token[0] != '-') {
+          sum += value;
+          uint64_t& max = values % 2 == 1 ? first_max : second_max;
+          max = std::max(max, value);
+        }
       }
       i = j;
     }
@@ -569,7 +605,12 @@ class ColladaCheck {
       parent->vcount_values += values;
       parent->vcount_sum += sum;
     }
-    if (parent != nullptr && name == "v") parent->v_values += values;
+    if (parent != nullptr && name == "v") {
+      parent->v_values += values;
+      parent->max_joint = std::max(parent->max_joint, first_max);
+      parent->max_weight = std::max(parent->max_weight, second_max);
+      parent->any_pair = parent->any_pair || values >= 2;
+    }
     if (IsArray(name)) {
       if (pending_array_count_ > values) {
         Fail(lt,
@@ -607,6 +648,40 @@ class ColladaCheck {
     }
   }
 
+  const Element* Enclosing(std::string_view name) const {
+    for (auto it = stack_.rbegin(); it != stack_.rend(); ++it) {
+      if (it->name == name) return &*it;
+    }
+    return nullptr;
+  }
+
+  // assimp indexes a skin's per-vertex weight counts by the skinned mesh's position index, and
+  // the joints and weights by the pairs of <v>, unchecked: a <vertex_weights count> below the
+  // mesh's positions read past the counts (SEGV, found by fuzzing). Checked when the sources
+  // resolve in this document.
+  void CheckSkin(const Group& group) const {
+    if (group.name != "vertex_weights") return;
+    const std::string element = StrCat("<vertex_weights count=\"", group.count, "\">");
+    auto count_of = [&](const std::string& source) -> std::optional<uint64_t> {
+      const auto it = source_counts_.find(source);
+      if (it == source_counts_.end()) return std::nullopt;
+      return it->second;
+    };
+    if (const auto positions = geometry_positions_.find(group.skin_geometry);
+        positions != geometry_positions_.end()) {
+      if (const auto vertices = count_of(positions->second); vertices && group.count < *vertices) {
+        Fail(group.pos,
+             StrCat(element, " has fewer entries than the ", *vertices, " positions of geometry '",
+                    internal::OneLine(group.skin_geometry.substr(0, 60)), "'"));
+      }
+    }
+    if (!group.any_pair) return;
+    if (const auto joints = count_of(group.joint_source); joints && group.max_joint >= *joints)
+      Fail(group.pos, StrCat(element, ": <v> names joint ", group.max_joint, " of ", *joints));
+    if (const auto weights = count_of(group.weight_source); weights && group.max_weight >= *weights)
+      Fail(group.pos, StrCat(element, ": <v> names weight ", group.max_weight, " of ", *weights));
+  }
+
   void CheckAccessor(const Accessor& accessor) const {
     const auto it = arrays_.find(accessor.source);
     if (it == arrays_.end() || accessor.count == 0) return;  // Unresolved: assimp refuses it.
@@ -626,6 +701,8 @@ class ColladaCheck {
   std::vector<Group> groups_;
   std::vector<Accessor> accessors_;
   std::map<std::string, uint64_t, std::less<>> arrays_;
+  std::map<std::string, std::string, std::less<>> geometry_positions_;  // Geometry -> source.
+  std::map<std::string, uint64_t, std::less<>> source_counts_;          // Source -> accessor count.
   uint64_t pending_array_count_ = 0;
   std::string pending_array_id_;
 };

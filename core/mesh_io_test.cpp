@@ -219,6 +219,9 @@ TEST(LoadMesh, ColladaCountsBeyondTheDataAreBadInput) {
       {R"(count="3" stride="3")", R"(count="300000000" stride="3")", "reads 900000000 values"},
       {R"(<vertex_weights count="3">)", R"(<vertex_weights count="30000000">)", "3 <vcount>"},
       {"<vcount>1 1 1</vcount>", "<vcount>1 1 100000000</vcount>", "adds up to 100000002"},
+      {R"(<vertex_weights count="3"><vcount>1 1 1</vcount><v>0 0 0 0 0 0</v>)",
+       R"(<vertex_weights count="2"><vcount>1 1</vcount><v>0 0 0 0</v>)",
+       "has fewer entries than the 3 positions of geometry 'tri'"},
   };
   for (const auto& [from, to, message] : cases) {
     const std::string error = LoadError("tri.dae", Replaced(ColladaTriangle(), from, to));
