@@ -262,7 +262,7 @@ TEST_F(BadInput, ForestModelFilesExitTwoNamingTheFile) {
       {"forest model", "another method's model",
        "predict --method mean_pose --model " + Quote(Dir() / "forest.model") + " --dataset " +
            Quote(Dir() / "human") + predict_out,
-       "forest.model:"},
+       "forest.model: is a posebench forest model (e.g. shotton_parts), not a mean_pose model"},
   });
 }
 

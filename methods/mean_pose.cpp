@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/json.h"
 #include "core/strings.h"
 #include "core/thread_pool.h"
 #include "methods/internal/human_frames.h"
@@ -120,8 +121,14 @@ class MeanPoseMethod final : public Method {
 }  // namespace
 
 std::array<Eigen::Vector3d, 20> LoadMeanPoseModel(const std::filesystem::path& path) {
-  const core::Json model = core::ReadJsonFile(path);
   const std::string where = path.string();
+  const std::string text = core::ReadFileToString(path);
+  // A forest model (another method's, e.g. shotton_parts) is binary: say so instead of a JSON
+  // parse error at line 1.
+  if (text.starts_with("PBFOREST"))
+    throw core::Error::BadInput(
+        where, "is a posebench forest model (e.g. shotton_parts), not a mean_pose model");
+  const core::Json model = core::ParseJson(text, where);
   if (!model.is_object() || model.value("format", "") != kFormatName)
     throw core::Error::BadInput(where, "not a mean_pose model (format)");
   if (model.value("version", 0) != kMeanPoseModelVersion)
