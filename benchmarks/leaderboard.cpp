@@ -289,8 +289,7 @@ std::string LeaderboardHtml(const SuiteResults& results) {
   html << CurveSvg(results, "joint_acc@0.10", "Accuracy per joint within 0.10 m");
   html << CurveSvg(results, "AP@0.10", "Average precision per joint at 0.10 m");
   html << CurveSvg(results, "median_error_m", "Median error per joint (m)");
-  html << CurveSvg(results, "correspondence",
-                   "Correspondences: fraction of pixels with geodesic error <= d");
+  html << CurveSvg(results, "correspondence", "Correspondences within geodesic error d");
   html << CurveSvg(results, "part_class_acc", "Per-pixel accuracy per body part");
   html << "</div>\n</body>\n</html>\n";
   return html.str();
