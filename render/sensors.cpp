@@ -49,19 +49,31 @@ void CheckIdeal(const GBuffer& ideal, const core::Camera& camera, bool normals,
   }
 }
 
-// Angle between the viewing ray of pixel (x, y) and the surface normal, in [0, pi/2].
-double IncidenceAngle(const core::PinholeIntrinsics& k, const core::Image<float>& normals, int x,
-                      int y) {
-  const Eigen::Vector3d ray = k.RayDirection(Eigen::Vector2d(x, y)).normalized();
+// Angle between the viewing ray of pixel (x, y) (`ray_z1`, its direction scaled to z = 1) and the
+// surface normal, in [0, pi/2].
+inline double IncidenceAngle(const Eigen::Vector3d& ray_z1, const core::Image<float>& normals,
+                             int x, int y) {
+  const Eigen::Vector3d ray = ray_z1.normalized();
   const Eigen::Vector3d n(normals(x, y, 0), normals(x, y, 1), normals(x, y, 2));
   const double c = std::min(1.0, std::abs(n.dot(ray)));
   return std::acos(c);
 }
 
-// Nearest pixel to (x + dx, y + dy), clamped onto the image.
-float LookUp(const core::Image<float>& image, int x, int y, double dx, double dy) {
-  const int sx = std::clamp(static_cast<int>(std::lround(x + dx)), 0, image.width() - 1);
-  const int sy = std::clamp(static_cast<int>(std::lround(y + dy)), 0, image.height() - 1);
+// std::lround (halves away from zero) for |v| < 2^31, without the libm call: v - trunc(v) is
+// exact in binary floating point, so the comparison with 0.5 decides as lround does.
+inline int RoundHalfAway(double v) {
+  const int t = static_cast<int>(v);
+  const double fraction = v - static_cast<double>(t);
+  return t + (fraction >= 0.5) - (fraction <= -0.5);
+}
+
+// Nearest pixel to (x + dx, y + dy), clamped onto the image (dx, dy are noise of a few pixels;
+// larger offsets are clamped before rounding, which lands on the same border pixel).
+inline float LookUp(const core::Image<float>& image, int x, int y, double dx, double dy) {
+  const double u = std::clamp(x + dx, -1.0, static_cast<double>(image.width()));
+  const double v = std::clamp(y + dy, -1.0, static_cast<double>(image.height()));
+  const int sx = std::clamp(RoundHalfAway(u), 0, image.width() - 1);
+  const int sy = std::clamp(RoundHalfAway(v), 0, image.height() - 1);
   return image(sx, sy);
 }
 
@@ -165,9 +177,13 @@ class KinectV1Sensor final : public Sensor {
     const double fb = k.fx * o_.baseline_m;
     const double max_theta = o_.max_incidence_deg * std::numbers::pi / 180.0;
     core::Image<float> depth(k.width, k.height);
+    // x of each column's viewing ray at z = 1, as PinholeIntrinsics::RayDirection computes it.
+    std::vector<double> ray_x(static_cast<size_t>(k.width));
+    for (int x = 0; x < k.width; ++x) ray_x[static_cast<size_t>(x)] = (x - k.cx) / k.fx;
     core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
       for (auto y = static_cast<int>(begin); y < end; ++y) {
         core::Rng rng = RowRng(seed, frame, 1, y);
+        const double ray_y = (y - k.cy) / k.fy;
         for (int x = 0; x < k.width; ++x) {
           // Draw the same numbers for every pixel, valid or not, so that one pixel's validity
           // never shifts another's noise.
@@ -176,12 +192,13 @@ class KinectV1Sensor final : public Sensor {
           const double n_z = rng.Normal();
           depth(x, y) = 0.0f;
           if (ideal_depth_m(x, y) <= 0.0f) continue;
-          const double theta = IncidenceAngle(k, normal_camera, x, y);
+          const Eigen::Vector3d ray(ray_x[static_cast<size_t>(x)], ray_y, 1.0);
+          const double theta = IncidenceAngle(ray, normal_camera, x, y);
           if (theta > max_theta) continue;  // Grazing angle: the pattern is not seen.
           double z = ideal_depth_m(x, y);
           // Whether the pattern reaches the surface is decided at the true surface point; the
           // lateral jitter then moves where the sensor samples it.
-          if (o_.projector_shadow && Shadowed(k, projector.intrinsics, projector_depth, x, y, z))
+          if (o_.projector_shadow && Shadowed(ray, projector.intrinsics, projector_depth, z))
             continue;
           if (o_.lateral_noise) {
             const double sigma_l = KinectLateralSigmaPx(theta);
@@ -212,16 +229,19 @@ class KinectV1Sensor final : public Sensor {
     return out;
   }
 
-  // True when the projector (intrinsics kp, baseline_m along +x) cannot see the surface point of
-  // pixel (x, y) at depth z: all four projector pixels around its image are nearer by more than
-  // the tolerance (an occluder), or it falls outside the projector's image. Taking the farthest of
-  // the four keeps steep but visible surfaces lit.
-  bool Shadowed(const core::PinholeIntrinsics& k, const core::PinholeIntrinsics& kp,
-                const core::Image<float>& projector_depth, int x, int y, double z) const {
-    const Eigen::Vector3d p_camera = k.Unproject(Eigen::Vector2d(x, y), z);
+  // True when the projector (intrinsics kp, baseline_m along +x) cannot see the surface point at
+  // depth z on the camera ray `ray_z1` (scaled to z = 1): all four projector pixels around its
+  // image are nearer by more than the tolerance (an occluder), or it falls outside the
+  // projector's image. Taking the farthest of the four keeps steep but visible surfaces lit.
+  // Unproject, Project and InImage of core/camera.h written out, with the same arithmetic.
+  bool Shadowed(const Eigen::Vector3d& ray_z1, const core::PinholeIntrinsics& kp,
+                const core::Image<float>& projector_depth, double z) const {
+    const Eigen::Vector3d p_camera = ray_z1 * z;
     const Eigen::Vector3d p_projector = p_camera - Eigen::Vector3d(o_.baseline_m, 0, 0);
-    const Eigen::Vector2d uv = kp.Project(p_projector);
-    if (!kp.InImage(uv)) return true;
+    const Eigen::Vector2d uv(kp.fx * p_projector.x() / p_projector.z() + kp.cx,
+                             kp.fy * p_projector.y() / p_projector.z() + kp.cy);
+    if (!(uv.x() >= -0.5 && uv.x() < kp.width - 0.5 && uv.y() >= -0.5 && uv.y() < kp.height - 0.5))
+      return true;
     const int u0 = static_cast<int>(std::floor(uv.x()));
     const int v0 = static_cast<int>(std::floor(uv.y()));
     float farthest = 0.0f;

@@ -259,6 +259,9 @@ struct Silhouette {
   core::Image<uint8_t> mask;  // 255 inside.
   int64_t px_count = 0;
   std::array<int, 4> bbox = {-1, -1, -1, -1};  // x, y, w, h as bop_toolkit (w = x_max - x_min).
+  // The pixels of `mask` that can be set lie in rows [row_begin, row_end) and columns
+  // [col_begin, col_end) (empty when none is).
+  int row_begin = 0, row_end = 0, col_begin = 0, col_end = 0;
 };
 
 Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
@@ -296,21 +299,33 @@ Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
       }
     }
   }
-  for (const uint8_t v : s.mask.pixels()) s.px_count += v != 0;
-  if (bx1 >= bx0) s.bbox = {bx0, by0, bx1 - bx0, by1 - by0};
+  if (bx1 >= bx0) {
+    s.bbox = {bx0, by0, bx1 - bx0, by1 - by0};
+    s.col_begin = std::clamp(bx0, 0, k.width), s.col_end = std::clamp(bx1 + 1, 0, k.width);
+    s.row_begin = std::clamp(by0, 0, k.height), s.row_end = std::clamp(by1 + 1, 0, k.height);
+  }
+  for (int y = s.row_begin; y < s.row_end; ++y)
+    for (int x = s.col_begin; x < s.col_end; ++x) s.px_count += s.mask(x, y) != 0;
   return s;
 }
 
-std::array<int, 4> MaskBbox(const core::Image<uint8_t>& mask) {
-  int x0 = mask.width(), y0 = mask.height(), x1 = -1, y1 = -1;
-  for (int y = 0; y < mask.height(); ++y) {
-    for (int x = 0; x < mask.width(); ++x) {
-      if (mask(x, y) == 0) continue;
-      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-    }
+// Bounding box of a set of pixels, grown pixel by pixel; x, y, w, h as bop_toolkit
+// (w = x_max - x_min), [-1, -1, -1, -1] when empty.
+struct PixelBox {
+  int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max(), x1 = -1, y1 = -1;
+  void Add(int x, int y) {
+    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   }
-  if (x1 < 0) return {-1, -1, -1, -1};
-  return {x0, y0, x1 - x0, y1 - y0};
+  std::array<int, 4> Bop() const {
+    if (x1 < 0) return {-1, -1, -1, -1};
+    return {x0, y0, x1 - x0, y1 - y0};
+  }
+};
+
+// std::lround for 0 <= v < 2^31 without the libm call (v - trunc(v) is exact).
+inline int64_t RoundNonNegative(double v) {
+  const auto t = static_cast<int64_t>(v);
+  return t + (v - static_cast<double>(t) >= 0.5);
 }
 
 OrderedJson RowMajor(const Eigen::Matrix3d& r) {
@@ -543,23 +558,28 @@ class ObjectRgbdGenerator final : public KindGenerator {
       for (const float d : sensed.depth_m.pixels()) {
         const double units = d * 1000.0 / o_.depth_scale_mm;
         depth_png.data()[idx++] =
-            (d > 0 && units < 65535.5) ? static_cast<uint16_t>(std::lround(units)) : 0;
+            (d > 0 && units < 65535.5) ? static_cast<uint16_t>(RoundNonNegative(units)) : 0;
       }
       // Visible masks: the pixels whose nearest surface belongs to the instance (from the triangle
       // ids; distractors and the table come after the annotated instances).
       std::vector<core::Image<uint8_t>> visible;
       std::vector<int64_t> visib(static_cast<size_t>(num_annotated), 0);
+      std::vector<PixelBox> visible_box(static_cast<size_t>(num_annotated));
       for (int i = 0; i < num_annotated; ++i) visible.emplace_back(o_.width, o_.height, 1, 0);
-      for (size_t p = 0; p < g.triangle_id.size(); ++p) {
-        const uint32_t id = g.triangle_id.data()[p];
-        if (id == 0 || num_annotated == 0 ||
-            id > triangle_end[static_cast<size_t>(num_annotated) - 1])
-          continue;
-        const auto instance =
-            static_cast<size_t>(std::upper_bound(triangle_end.begin(), triangle_end.end(), id - 1) -
-                                triangle_end.begin());
-        visible[instance].data()[p] = 255;
-        ++visib[instance];
+      const uint32_t last_annotated_id =
+          num_annotated == 0 ? 0 : triangle_end[static_cast<size_t>(num_annotated) - 1];
+      for (int y = 0; y < o_.height; ++y) {
+        const uint32_t* ids = &g.triangle_id(0, y);
+        for (int x = 0; x < o_.width; ++x) {
+          const uint32_t id = ids[x];
+          if (id == 0 || id > last_annotated_id) continue;
+          const auto instance = static_cast<size_t>(
+              std::upper_bound(triangle_end.begin(), triangle_end.end(), id - 1) -
+              triangle_end.begin());
+          visible[instance](x, y) = 255;
+          ++visib[instance];
+          visible_box[instance].Add(x, y);
+        }
       }
 
       files.push_back({core::StrCat(dir, "/rgb/", ImageName(im)), core::EncodePng(g.rgb, png)});
@@ -579,8 +599,9 @@ class ObjectRgbdGenerator final : public KindGenerator {
           p_camera.push_back(T_camera_from_model * p.cast<double>());
         const Silhouette full = Rasterize(p_camera, model.triangles, intrinsics_);
         int64_t valid = 0;
-        for (size_t p = 0; p < full.mask.size(); ++p)
-          valid += full.mask.data()[p] != 0 && sensed.depth_m.data()[p] > 0;
+        for (int y = full.row_begin; y < full.row_end; ++y)
+          for (int x = full.col_begin; x < full.col_end; ++x)
+            valid += full.mask(x, y) != 0 && sensed.depth_m(x, y) > 0;
         const int64_t visib_px = visib[static_cast<size_t>(gt_id)];
         const core::Image<uint8_t>& visible_mask = visible[static_cast<size_t>(gt_id)];
         gt.push_back({{"cam_R_m2c", RowMajor(T_camera_from_model.linear())},
@@ -588,7 +609,7 @@ class ObjectRgbdGenerator final : public KindGenerator {
                       {"obj_id", instance.obj_id}});
         const std::array<int, 4> bbox_obj =
             visib_px > 0 ? full.bbox : std::array<int, 4>{-1, -1, -1, -1};
-        const std::array<int, 4> bbox_visib = MaskBbox(visible_mask);
+        const std::array<int, 4> bbox_visib = visible_box[static_cast<size_t>(gt_id)].Bop();
         gt_info.push_back(
             {{"bbox_obj", bbox_obj},
              {"bbox_visib", bbox_visib},
