@@ -934,6 +934,27 @@ void CheckNodeTree(const aiScene& scene, const std::string& where) {
   }
 }
 
+// assimp's glTF importers allocate a binary glTF's JSON chunk at the length its header states
+// (4 GB from a 1 KB .glb: found by fuzzing, docs/fuzzing.md). CheckGlbHeader refuses a file that
+// starts with the GLB magic "glTF" whose first (JSON) chunk is longer than the file. The stated
+// total length is not checked: assimp-testmodels' glTF 1 BoxTextured.glb states 33 bytes more
+// than it has, and loads.
+void CheckGlbHeader(const std::filesystem::path& path, const std::string& where) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return;  // assimp reports it.
+  std::string head(20, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), file));
+  std::error_code ec;
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  std::fclose(file);
+  if (ec || head.size() < 20 || head.compare(0, 4, "glTF") != 0) return;
+  const uint64_t json_length = ReadLe(head, 12, 4);
+  if (20 + json_length > size) {
+    throw Error::BadInput(where, StrCat("bad binary glTF: JSON chunk of ", json_length,
+                                        " bytes in a file of ", size));
+  }
+}
+
 }  // namespace
 
 TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
@@ -946,6 +967,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   CheckPlyHeader(path, where);
   CheckCollada(path, where);
   Check3dsTracks(path, where);
+  CheckGlbHeader(path, where);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);

@@ -142,7 +142,7 @@ std::string LoadError(const std::string& name, const std::string& bytes) {
   return "";
 }
 
-// The pre-checks and the scene-tree check refuse none of the Collada and 3DS files of
+// The pre-checks and the scene-tree check refuse none of the Collada, 3DS and binary glTF files of
 // assimp-testmodels (some hold only cameras or lights and fail for that, with assimp's message).
 TEST(LoadMesh, PreChecksPassEveryColladaAnd3dsTestModel) {
   const auto models = RequireDataFile("duck").parent_path().parent_path();
@@ -164,6 +164,17 @@ TEST(LoadMesh, PreChecksPassEveryColladaAnd3dsTestModel) {
     }
   }
   EXPECT_GE(checked, 35);  // 37 in assimp-testmodels 5.2.5.
+  int binary_gltf = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(models)) {
+    if (entry.path().extension() != ".glb") continue;
+    ++binary_gltf;
+    try {
+      LoadMesh(entry.path());
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).find("bad binary glTF"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(binary_gltf, 5);
 }
 
 // assimp reserves a 3DS keyframe track at its stated key count (fuzzing: 55 GB from 4 KB).
