@@ -1,16 +1,10 @@
 // The "embree" backend: primary rays in 4x4 packets (rtcIntersect16) on core's thread pool, one
 // chunk per row of tiles, so every pixel's result is independent of the thread count. The scene is
-// one Embree quad geometry over SceneData's shared vertex array: consecutive triangles that share
-// an edge (how assimp and most exporters triangulate quad meshes) become one quad whose diagonal
-// is that edge, the others degenerate quads (last vertex repeated). Embree splits a quad along the
-// same diagonal, so every hit maps back to exactly one scene triangle; the BVH has half as many
-// primitives, which halves the per-frame refit. Changed positions refit the BVH
-// (RTC_BUILD_QUALITY_REFIT, dynamic scene) instead of rebuilding it.
-#include <array>
+// one Embree triangle geometry sharing SceneData's vertex and index arrays; changed positions
+// refit the BVH (RTC_BUILD_QUALITY_REFIT, dynamic scene) instead of rebuilding it.
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <vector>
 
 #include <embree3/rtcore.h>
 
@@ -52,125 +46,10 @@ RTCDevice NewDevice() {
   return device;
 }
 
-// Quads over a triangle list. Embree intersects quad (v0, v1, v2, v3) as triangles (v0, v1, v3)
-// and (v2, v3, v1) and reports the quad parametrisation p = v0 + u (v1 - v0) + v (v3 - v0) for
-// both (Embree's RTC_GEOMETRY_TYPE_QUAD: the second triangle's coordinates are mirrored,
-// u = 1 - u', v = 1 - v'), so the quad vertex weights are (1 - u - v, u, 0, v) on the first half
-// and (0, 1 - v, u + v - 1, 1 - u) on the second.
-constexpr uint32_t kNoTriangle = std::numeric_limits<uint32_t>::max();
-
-// What a hit on one quad resolves to; 32 bytes, so one cache line read per hit.
-struct QuadRecord {
-  std::array<uint32_t, 4> vertex;    // v0..v3 (scene vertex indices).
-  std::array<uint32_t, 2> triangle;  // Scene triangle of each half; kNoTriangle for none.
-  // For each half, the quad vertex (0-3) at the scene triangle's corners 0, 1 and 2.
-  std::array<std::array<uint8_t, 3>, 2> corner;
-  uint8_t padding[2] = {0, 0};
-};
-static_assert(sizeof(QuadRecord) == 32);
-
-class QuadList {
- public:
-  explicit QuadList(const SceneData& scene) {
-    const std::vector<uint32_t>& t = scene.triangles;
-    const size_t n = scene.num_triangles();
-    index_.reserve(4 * (n / 2 + 1));
-    records_.reserve(n / 2 + 1);
-    for (size_t i = 0; i < n;) {
-      if (i + 1 < n && Pair(&t[3 * i], &t[3 * i + 3], static_cast<uint32_t>(i))) {
-        i += 2;
-      } else {
-        const uint32_t* a = &t[3 * i];
-        AddQuad({a[0], a[1], a[2], a[2]}, static_cast<uint32_t>(i), kNoTriangle, a, nullptr);
-        i += 1;
-      }
-    }
-  }
-  const std::vector<uint32_t>& index() const { return index_; }
-  size_t size() const { return records_.size(); }
-
-  // The scene triangle, its barycentrics (b1, b2) of corners 1 and 2 and its nearest vertex
-  // (largest weight, ties to the lower corner, as Resolver::Hit) for a hit at quad coordinates
-  // (u, v). On the shared diagonal (u + v = 1) the first half is taken.
-  void Resolve(uint32_t quad, float u, float v, uint32_t* triangle, float* b1, float* b2,
-               uint32_t* nearest_vertex) const {
-    // Branch-free: which half and which corner wins depend on the pixel, so branches here would be
-    // mispredicted on about every other hit.
-    const QuadRecord& q = records_[quad];
-    const int second =
-        static_cast<int>(u + v > 1.0f) & static_cast<int>(q.triangle[1] != kNoTriangle);
-    const float s = static_cast<float>(second);
-    const float r = 1.0f - s;
-    const std::array<float, 4> w = {r * (1.0f - u - v), r * u + s * (1.0f - v), s * (u + v - 1.0f),
-                                    r * v + s * (1.0f - u)};
-    const std::array<uint8_t, 3>& corner = q.corner[static_cast<size_t>(second)];
-    const float c0 = w[corner[0]];
-    const float c1 = w[corner[1]];
-    const float c2 = w[corner[2]];
-    *triangle = q.triangle[static_cast<size_t>(second)];
-    *b1 = c1;
-    *b2 = c2;
-    const int first_wins = static_cast<int>(c0 >= c1) & static_cast<int>(c0 >= c2);
-    const int second_wins = static_cast<int>(c0 < c1) & static_cast<int>(c1 >= c2);
-    const int k = 2 - 2 * first_wins - second_wins;
-    *nearest_vertex = q.vertex[corner[static_cast<size_t>(k)]];
-  }
-
- private:
-  // Triangles a and b (consecutive) as one quad when they share exactly one edge.
-  bool Pair(const uint32_t* a, const uint32_t* b, uint32_t first) {
-    if (a[0] == a[1] || a[1] == a[2] || a[0] == a[2] || b[0] == b[1] || b[1] == b[2] ||
-        b[0] == b[2])
-      return false;
-    int shared = 0;
-    int a_only = -1;
-    for (int k = 0; k < 3; ++k) {
-      const bool in_b = a[k] == b[0] || a[k] == b[1] || a[k] == b[2];
-      shared += in_b ? 1 : 0;
-      if (!in_b) a_only = k;
-    }
-    if (shared != 2) return false;
-    // Quad (a's own vertex, s, b's own vertex, t) with diagonal s-t: its first half (v0, v1, v3)
-    // is a, its second half (v2, v3, v1) is b.
-    const uint32_t s = a[(a_only + 1) % 3];
-    const uint32_t t = a[(a_only + 2) % 3];
-    uint32_t b_only = b[0];
-    for (int k = 0; k < 3; ++k)
-      if (b[k] != s && b[k] != t) b_only = b[k];
-    AddQuad({a[a_only], s, b_only, t}, first, first + 1, a, b);
-    return true;
-  }
-
-  void AddQuad(const std::array<uint32_t, 4>& quad, uint32_t first, uint32_t second,
-               const uint32_t* a, const uint32_t* b) {
-    index_.insert(index_.end(), quad.begin(), quad.end());
-    QuadRecord q{quad, {first, second}, {}};
-    // The quad vertices of each half, in the order that puts a degenerate quad's repeated last
-    // vertex (v2 = v3) on v3, the one its first half uses.
-    constexpr std::array<std::array<uint8_t, 3>, 2> kHalfVertices = {{{0, 1, 3}, {2, 3, 1}}};
-    for (size_t half = 0; half < 2; ++half) {
-      const uint32_t* tri = half == 0 ? a : b;
-      if (tri == nullptr) continue;
-      for (size_t corner = 0; corner < 3; ++corner) {
-        for (uint8_t role : kHalfVertices[half]) {
-          if (quad[role] == tri[corner]) {
-            q.corner[half][corner] = role;
-            break;
-          }
-        }
-      }
-    }
-    records_.push_back(q);
-  }
-
-  std::vector<uint32_t> index_;  // 4 vertex indices per quad, Embree's index buffer.
-  std::vector<QuadRecord> records_;
-};
-
-// An Embree scene over `scene`'s shared vertex array, with the triangles as quads.
+// An Embree scene over `scene`'s shared vertex and index arrays.
 class EmbreeScene {
  public:
-  EmbreeScene(RTCDevice device, const SceneData& scene, bool dynamic) : quads_(scene) {
+  EmbreeScene(RTCDevice device, const SceneData& scene, bool dynamic) {
     scene_ = rtcNewScene(device);
     // Robust (watertight) intersection: a ray through a shared edge must not slip between the two
     // triangles, which non-robust mode lets happen for rays exactly on the edge.
@@ -180,13 +59,14 @@ class EmbreeScene {
     // used: with MEDIUM, every commit rebuilds the SAH BVH (measured: 15 ms instead of 0.4 ms
     // per frame for MakeHuman).
     rtcSetSceneBuildQuality(scene_, dynamic ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
-    geometry_ = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
+    geometry_ = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetGeometryBuildQuality(geometry_,
                                dynamic ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_MEDIUM);
     rtcSetSharedGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                scene.positions.data(), 0, 3 * sizeof(float), scene.num_vertices());
-    rtcSetSharedGeometryBuffer(geometry_, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
-                               quads_.index().data(), 0, 4 * sizeof(uint32_t), quads_.size());
+    rtcSetSharedGeometryBuffer(geometry_, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                               scene.triangles.data(), 0, 3 * sizeof(uint32_t),
+                               scene.num_triangles());
     rtcCommitGeometry(geometry_);
     rtcAttachGeometryByID(scene_, geometry_, 0);
     rtcCommitScene(scene_);
@@ -202,7 +82,6 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   RTCScene get() const { return scene_; }
-  const QuadList& quads() const { return quads_; }
   void Refit() {
     rtcUpdateGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0);
     rtcCommitGeometry(geometry_);
@@ -210,7 +89,6 @@ class EmbreeScene {
   }
 
  private:
-  QuadList quads_;  // Before scene_: Embree reads its index array.
   RTCScene scene_ = nullptr;
   RTCGeometry geometry_ = nullptr;
 };
@@ -276,8 +154,7 @@ class EmbreeRenderer final : public Renderer {
   }
 
   std::string Describe() const override {
-    return core::StrCat("Embree ", RTC_VERSION_STRING,
-                        ", rtcIntersect16 packets, triangle pairs as quads");
+    return core::StrCat("Embree ", RTC_VERSION_STRING, ", rtcIntersect16 packets");
   }
 
  protected:
@@ -289,29 +166,20 @@ class EmbreeRenderer final : public Renderer {
     embree_scene_->Refit();
   }
   void RenderVisibility(const core::Camera& camera, Resolver& resolver) override {
-    const QuadList& quads = embree_scene_->quads();
+    const int width = resolver.width();
+    const int height = resolver.height();
     TracePackets(embree_scene_->get(), camera, [&](int tx, int ty, const RTCRayHit16& packet) {
-      alignas(64) std::array<float, 16> depth_m;
-      alignas(64) std::array<uint32_t, 16> triangle_plus_1;
-      alignas(64) std::array<uint32_t, 16> nearest_vertex;
-      alignas(64) std::array<float, 16> b1;
-      alignas(64) std::array<float, 16> b2;
-      for (size_t lane = 0; lane < 16; ++lane) {
+      for (int lane = 0; lane < 16; ++lane) {
+        const int x = tx * kTile + lane % kTile;
+        const int y = ty * kTile + lane / kTile;
+        if (x >= width || y >= height) continue;
         if (packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
-          depth_m[lane] = 0.0f;
-          triangle_plus_1[lane] = 0;
-          nearest_vertex[lane] = kNoVertex;
-          b1[lane] = b2[lane] = 0.0f;
+          resolver.Miss(x, y);
         } else {
-          uint32_t triangle = 0;
-          quads.Resolve(packet.hit.primID[lane], packet.hit.u[lane], packet.hit.v[lane], &triangle,
-                        &b1[lane], &b2[lane], &nearest_vertex[lane]);
-          depth_m[lane] = packet.ray.tfar[lane];
-          triangle_plus_1[lane] = triangle + 1;
+          resolver.Hit(x, y, packet.ray.tfar[lane], packet.hit.primID[lane], packet.hit.u[lane],
+                       packet.hit.v[lane]);
         }
       }
-      resolver.HitTile4x4(tx * kTile, ty * kTile, depth_m.data(), triangle_plus_1.data(), b1.data(),
-                          b2.data(), nearest_vertex.data());
     });
   }
 

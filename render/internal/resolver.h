@@ -6,9 +6,7 @@
 // writes only its own pixel.
 #pragma once
 
-#include <algorithm>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
 #include "core/camera.h"
@@ -41,51 +39,6 @@ class Resolver {
       nearest_vertex_[i] = triangles_[3 * static_cast<size_t>(triangle) + corner];
     }
     if (needs_shading_) Shade(i, x, y, triangle, b1, b2);
-  }
-  // The same with the nearest vertex already known (it must be the triangle corner with the
-  // largest barycentric weight, ties to the lower corner, as Hit computes it).
-  void HitWithNearestVertex(int x, int y, float depth_m, uint32_t triangle, float b1, float b2,
-                            uint32_t nearest_vertex) {
-    const size_t i = static_cast<size_t>(y) * width_ + x;
-    if (depth_ != nullptr) depth_[i] = depth_m;
-    if (triangle_id_ != nullptr) triangle_id_[i] = triangle + 1;
-    if (nearest_vertex_ != nullptr) nearest_vertex_[i] = nearest_vertex;
-    if (needs_shading_) Shade(i, x, y, triangle, b1, b2);
-  }
-  // A 4x4 tile at (x0, y0) at once, from per-lane arrays in row-major order (lane = 4 row + col):
-  // triangle_plus_1 is 0 for a miss. Lanes outside the image are ignored. Rows of depth, triangle
-  // id and nearest vertex are copied four pixels at a time.
-  void HitTile4x4(int x0, int y0, const float* depth_m, const uint32_t* triangle_plus_1,
-                  const float* b1, const float* b2, const uint32_t* nearest_vertex) {
-    const int columns = std::min(4, width_ - x0);
-    const int rows = std::min(4, height_ - y0);
-    for (int r = 0; r < rows; ++r) {
-      const size_t i = static_cast<size_t>(y0 + r) * width_ + x0;
-      const int lane = 4 * r;
-      if (columns == 4) {
-        if (depth_ != nullptr) std::memcpy(depth_ + i, depth_m + lane, 4 * sizeof(float));
-        if (triangle_id_ != nullptr)
-          std::memcpy(triangle_id_ + i, triangle_plus_1 + lane, 4 * sizeof(uint32_t));
-        if (nearest_vertex_ != nullptr)
-          std::memcpy(nearest_vertex_ + i, nearest_vertex + lane, 4 * sizeof(uint32_t));
-      } else {
-        for (int c = 0; c < columns; ++c) {
-          if (depth_ != nullptr) depth_[i + c] = depth_m[lane + c];
-          if (triangle_id_ != nullptr) triangle_id_[i + c] = triangle_plus_1[lane + c];
-          if (nearest_vertex_ != nullptr) nearest_vertex_[i + c] = nearest_vertex[lane + c];
-        }
-      }
-      if (needs_shading_) {
-        for (int c = 0; c < columns; ++c) {
-          const int l = lane + c;
-          if (triangle_plus_1[l] == 0) {
-            ShadeMiss(i + c);
-          } else {
-            Shade(i + c, x0 + c, y0 + r, triangle_plus_1[l] - 1, b1[l], b2[l]);
-          }
-        }
-      }
-    }
   }
   // The same for backends that only know depth and triangle: the barycentrics come from the
   // intersection of the pixel's ray with the triangle's plane.
