@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/error.h"
 #include "core/json.h"
@@ -46,6 +48,16 @@ double Number(const core::Json& value, const fs::path& file, std::string_view pa
   return value.get<double>();
 }
 
+// An integer that fits an int (BOP ids, pixel sizes and boxes): a JSON number with no fractional
+// part within [INT_MIN, INT_MAX]; casting a larger double to int is undefined behaviour.
+int Integer(double value, const fs::path& file, std::string_view path) {
+  if (!(value >= static_cast<double>(std::numeric_limits<int>::min()) &&
+        value <= static_cast<double>(std::numeric_limits<int>::max()) &&
+        value == std::floor(value)))
+    throw core::Error::BadInput(Where(file, path), core::StrCat("must be an integer, got ", value));
+  return static_cast<int>(value);
+}
+
 std::vector<double> Numbers(const core::Json& value, size_t count, const fs::path& file,
                             std::string_view path) {
   if (!value.is_array() || value.size() != count) {
@@ -72,8 +84,8 @@ Eigen::Vector3d Vector3(const core::Json& value, const fs::path& file, std::stri
 
 std::array<int, 4> Box(const core::Json& value, const fs::path& file, std::string_view path) {
   const std::vector<double> v = Numbers(value, 4, file, path);
-  return {static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
-          static_cast<int>(v[3])};
+  return {Integer(v[0], file, path), Integer(v[1], file, path), Integer(v[2], file, path),
+          Integer(v[3], file, path)};
 }
 
 // {"<im_id>": value, ...} as a map from id to value, each value checked to be a list when
@@ -197,8 +209,8 @@ BopDataset BopDataset::Open(const fs::path& dir) {
     k.fy = get("fy");
     k.cx = get("cx");
     k.cy = get("cy");
-    k.width = static_cast<int>(get("width"));
-    k.height = static_cast<int>(get("height"));
+    k.width = Integer(get("width"), camera_path, "width");
+    k.height = Integer(get("height"), camera_path, "height");
     if (j.contains("depth_scale")) d.camera_.depth_scale = get("depth_scale");
   }
   const fs::path info_path = dir / "models" / "models_info.json";
@@ -328,8 +340,9 @@ BopScene BopDataset::OpenScene(const std::string& split, int scene_id) const {
         const std::string key = core::StrCat(im_id, "[", i, "]");
         const core::Json& item = (*list)[i];
         BopGtPose pose;
-        pose.obj_id = static_cast<int>(
-            Number(Member(item, "obj_id", gt_path, key), gt_path, key + ".obj_id"));
+        pose.obj_id =
+            Integer(Number(Member(item, "obj_id", gt_path, key), gt_path, key + ".obj_id"), gt_path,
+                    key + ".obj_id");
         pose.R_m2c =
             RowMajor3(Member(item, "cam_R_m2c", gt_path, key), gt_path, key + ".cam_R_m2c");
         pose.t_m2c_mm =

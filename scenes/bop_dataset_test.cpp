@@ -148,6 +148,15 @@ TEST(BopDataset, MalformedFilesAreRejectedNamingFileAndKey) {
                             R"({"0": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0], "cam_t_m2c": [0,)"
                             R"( 0, 1], "obj_id": 1}]})");
   ExpectBadInput([&] { bop.OpenScene("test", 2); }, "scene_gt.json: 0[0].cam_R_m2c");
+  // Ids beyond int (casting them was undefined behaviour, found by bop_json_fuzz) and fractions.
+  core::WriteFileAtomically(tmp / "test" / "000002" / "scene_gt.json",
+                            R"({"0": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0,)"
+                            R"( 0, 1], "obj_id": 1333333333330}]})");
+  ExpectBadInput([&] { bop.OpenScene("test", 2); }, "scene_gt.json: 0[0].obj_id");
+  core::WriteFileAtomically(tmp / "test" / "000002" / "scene_gt.json",
+                            R"({"0": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0,)"
+                            R"( 0, 1], "obj_id": 1.5}]})");
+  ExpectBadInput([&] { bop.OpenScene("test", 2); }, "scene_gt.json: 0[0].obj_id");
   core::WriteFileAtomically(tmp / "test" / "000002" / "scene_gt.json", R"({"zero": []})");
   ExpectBadInput([&] { bop.OpenScene("test", 2); }, "scene_gt.json: zero");
   core::WriteFileAtomically(tmp / "models" / "models_info.json", R"({"1": {"min_x": 1}})");
