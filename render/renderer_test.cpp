@@ -186,7 +186,8 @@ TEST_P(BackendTest, EveryCornerOrderAndPairingResolvesToTheSeenTriangle) {
   mesh.vertex_float_attributes["xy"] = {2, xy};
   renderer->SetScene({&mesh, 1});
   RenderRequest request;
-  request.buffers = {.barycentrics = true, .float_attributes = {"xy"}};
+  request.buffers.barycentrics = true;
+  request.buffers.float_attributes = {"xy"};
   const core::PinholeIntrinsics k = Intrinsics(97, 41, 40.0);
   GBuffer g;
   renderer->Render(AxisCamera(k), request, g);
