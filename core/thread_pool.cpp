@@ -183,6 +183,15 @@ void SetDefaultThreadCount(int num_threads) {
   if (g_default_pool && g_default_pool->num_threads() != num_threads) g_default_pool.reset();
 }
 
+void ShutdownDefaultThreadPool() {
+  std::unique_ptr<ThreadPool> pool;
+  {
+    std::lock_guard lock(g_default_pool_mutex);
+    pool = std::move(g_default_pool);
+  }
+  pool.reset();  // Joins the workers outside the lock.
+}
+
 ThreadPool& DefaultThreadPool() {
   std::lock_guard lock(g_default_pool_mutex);
   if (!g_default_pool) {

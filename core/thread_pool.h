@@ -66,6 +66,13 @@ int DefaultThreadCount();
 // respect to concurrently running ParallelFor calls.
 void SetDefaultThreadCount(int num_threads);
 
+// Joins and destroys the default pool (a later ParallelFor creates a new one). Call it at the end
+// of main: libraries with per-thread state (OpenSSL's error queue, which every thread that hashes
+// gets) free it when a thread exits, but only until their atexit cleanup has run, and that runs
+// before the static pool's destructor would join the workers; LeakSanitizer then reports the
+// workers' state as leaked.
+void ShutdownDefaultThreadPool();
+
 // fn(b, e) for every chunk of [begin, end) on the default pool.
 void ParallelFor(int64_t begin, int64_t end, int64_t chunk_size,
                  const std::function<void(int64_t, int64_t)>& fn);

@@ -95,3 +95,23 @@ TEST(ParallelReduce, FloatingPointSumIsIdenticalForAnyThreadCount) {
 
 }  // namespace
 }  // namespace posebench::core
+
+namespace posebench::core {
+namespace {
+
+TEST(DefaultThreadPool, ShutdownJoinsAndALaterParallelForStartsAFreshPool) {
+  std::atomic<int64_t> sum = 0;
+  ParallelFor(0, 100, 7, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) sum += i;
+  });
+  ShutdownDefaultThreadPool();
+  ShutdownDefaultThreadPool();  // Twice is fine.
+  ParallelFor(0, 100, 7, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) sum += i;
+  });
+  EXPECT_EQ(sum.load(), 2 * 4950);
+  EXPECT_EQ(DefaultThreadPool().num_threads(), DefaultThreadCount());
+}
+
+}  // namespace
+}  // namespace posebench::core
