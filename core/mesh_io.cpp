@@ -393,6 +393,18 @@ class ColladaCheck {
 
   static bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
+  // `digits` as a decimal number of at most 10 digits, nothing else; false otherwise.
+  static bool ParseDecimal(std::string_view digits, uint64_t* value) {
+    bool ok = !digits.empty() && digits.size() <= 10;
+    uint64_t result = 0;
+    for (const char c : digits) {
+      ok = ok && c >= '0' && c <= '9';
+      if (ok) result = result * 10 + static_cast<uint64_t>(c - '0');
+    }
+    *value = result;
+    return ok;
+  }
+
   // Handles the markup starting at text_[lt] == '<'; returns the position after it.
   size_t Markup(size_t lt) {
     auto skip_to = [&](std::string_view end) {
@@ -472,11 +484,7 @@ class ColladaCheck {
     while (!value.empty() && IsSpace(value.front())) value.remove_prefix(1);
     while (!value.empty() && IsSpace(value.back())) value.remove_suffix(1);
     uint64_t result = 0;
-    bool ok = !value.empty() && value.size() <= 10;
-    for (const char c : value) {
-      ok = ok && c >= '0' && c <= '9';
-      if (ok) result = result * 10 + static_cast<uint64_t>(c - '0');
-    }
+    const bool ok = ParseDecimal(value, &result);
     if (!ok || result > kMaxValue) {
       Fail(pos, StrCat("attribute ", key, " of <", element, "> is '",
                        internal::OneLine(it->second.substr(0, 40)),
@@ -580,11 +588,7 @@ class ColladaCheck {
         const std::string_view digits =
             token[0] == '-' || token[0] == '+' ? token.substr(1) : token;
         uint64_t value = 0;
-        bool ok = !digits.empty() && digits.size() <= 10;
-        for (const char c : digits) {
-          ok = ok && c >= '0' && c <= '9';
-          if (ok) value = value * 10 + static_cast<uint64_t>(c - '0');
-        }
+        const bool ok = ParseDecimal(digits, &value);
         if (!ok || value > kMaxValue) {
           Fail(begin + i, StrCat("<", name, "> holds '", internal::OneLine(token.substr(0, 40)),
                                  "', not an index"));
