@@ -129,6 +129,14 @@ int RunBenchRender(const BenchRenderArgs& args) {
                               "MakeHuman base mesh (28,796 triangles), re-posed every frame, "
                               "filling about a third of the frame; buffers: depth, triangle id, "
                               "nearest vertex"},
+                             {"parallelism",
+                              {{"frame_parallel",
+                                "each thread renders whole frames with a renderer (scene, BVH, "
+                                "refits) of its own, frames in parallel: how posebench generate "
+                                "renders datasets; raw rays likewise, whole images per thread"},
+                               {"image_split",
+                                "all threads on one image (rows of tiles in parallel), one image "
+                                "after another: the latency of one frame, as posebench render"}}},
                              {"cases", cases}});
   return 0;
 }

@@ -77,18 +77,25 @@ TEST(RenderCommand, BadInputExitsWithStatusTwo) {
 TEST(BenchRenderCommand, WritesTheContractFields) {
   core::ScopedTempDir dir;
   const std::string json = (dir.path() / "bench.json").string();
-  ASSERT_EQ(
-      RunQuietly("bench render --backends embree --threads-list 1 --min-time 0.01 --json " + json),
-      0);
+  ASSERT_EQ(RunQuietly("bench render --backends embree --threads-list 1 2 --min-time 0.01 --json " +
+                       json),
+            0);
   const core::Json results = core::ReadJsonFile(json);
-  ASSERT_EQ(results["cases"].size(), 2u);  // 320x240 and 640x480.
+  // 320x240 and 640x480; one thread: image_split only; two: frame_parallel and image_split.
+  ASSERT_EQ(results["cases"].size(), 6u);
+  int frame_parallel = 0;
   for (const auto& c : results["cases"]) {
+    const auto parallelism = c["parallelism"].get<std::string>();
+    frame_parallel += parallelism == "frame_parallel";
+    EXPECT_TRUE(parallelism == "image_split" || parallelism == "frame_parallel") << parallelism;
+    if (c["threads"].get<int>() == 1) EXPECT_EQ(parallelism, "image_split");
     for (const char* key :
          {"backend", "width", "height", "threads", "images_per_s", "raw_raycast_images_per_s"})
       EXPECT_TRUE(c.contains(key)) << key;
     EXPECT_GT(c["images_per_s"].get<double>(), 0);
     EXPECT_NEAR(c["coverage"].get<double>(), 1.0 / 3.0, 0.05);
   }
+  EXPECT_EQ(frame_parallel, 2);
   EXPECT_TRUE(results.contains("machine"));
   EXPECT_EQ(RunQuietly("bench"), 2);  // A suite is required.
 }

@@ -75,55 +75,106 @@ std::vector<RenderBenchmarkCase> RunRenderBenchmark(const core::TriangleMesh& bo
   // Raw ray casting and the backend alternate in short batches, so that a machine whose load
   // changes during the run (other jobs) slows both alike and their ratio stays meaningful.
   internal::RawRaycaster raw({&body, 1});
+  const int threads = core::DefaultThreadCount();
   std::vector<RenderBenchmarkCase> results;
   for (const auto& [width, height] : options.sizes) {
     const core::Camera camera =
         OrbitCamera(BenchIntrinsics(width, height), target_point, distance_m, 0.0);
     for (const std::string& backend : options.backends) {
-      auto renderer = CreateRenderer(backend);
-      renderer->SetScene({&body, 1});
-      GBuffer g;
-      renderer->Render(camera, request, g);  // Warm-up: builds the BVH, compiles shaders.
-      raw.TimeFrames(camera, 1);
-      RenderBenchmarkCase result;
-      result.backend = backend;
-      result.backend_description = renderer->Describe();
-      result.width = width;
-      result.height = height;
-      result.threads = core::DefaultThreadCount();
-      result.coverage = Coverage(g);
-      result.distance_m = distance_m;
-      // Batch size: about a tenth of the measurement time per batch.
-      const auto batch_start = Clock::now();
-      renderer->UpdatePositions(0, poses[1]);
-      renderer->Render(camera, request, g);
-      const double one_frame_s = std::chrono::duration<double>(Clock::now() - batch_start).count();
-      const int batch = std::max(1, static_cast<int>(0.05 * options.min_time_s / one_frame_s));
-      double backend_s = 0;
-      double raw_s = 0;
-      double update_s = 0;
-      double render_s = 0;
-      int frames = 0;
-      while (frames < options.min_frames || backend_s < options.min_time_s) {
-        raw_s += raw.TimeFrames(camera, batch);
-        const auto start = Clock::now();
-        for (int i = 0; i < batch; ++i, ++frames) {
-          renderer->UpdatePositions(0, poses[frames % kPoses]);
-          renderer->Render(camera, request, g);
-          update_s += renderer->last_timings().update_s;
-          render_s += renderer->last_timings().render_s;
+      for (const RenderParallelism parallelism : options.parallelism) {
+        const bool frame_parallel = parallelism == RenderParallelism::kFrameParallel;
+        // With one thread both modes are the same; GL contexts are not shared between threads.
+        if (frame_parallel && (threads == 1 || backend != "embree")) continue;
+        // One renderer per thread in the frame-parallel mode (as the dataset generators hold one
+        // per pool thread), one in all in the image-split mode.
+        const int num_renderers = frame_parallel ? threads : 1;
+        std::vector<std::unique_ptr<Renderer>> renderers;
+        std::vector<GBuffer> gbuffers(num_renderers);
+        for (int r = 0; r < num_renderers; ++r) {
+          renderers.push_back(CreateRenderer(backend));
+          renderers.back()->SetScene({&body, 1});
+          // Warm-up: builds the BVH, compiles shaders.
+          renderers.back()->Render(camera, request, gbuffers[r]);
         }
-        backend_s += std::chrono::duration<double>(Clock::now() - start).count();
+        raw.TimeFrames(camera, 1);
+        RenderBenchmarkCase result;
+        result.backend = backend;
+        result.backend_description = renderers[0]->Describe();
+        result.width = width;
+        result.height = height;
+        result.threads = threads;
+        result.parallelism =
+            frame_parallel ? RenderParallelism::kFrameParallel : RenderParallelism::kImageSplit;
+        result.coverage = Coverage(gbuffers[0]);
+        result.distance_m = distance_m;
+        // Batch size: about a twentieth of the measurement time per batch; in the frame-parallel
+        // mode that many frames per renderer.
+        const auto batch_start = Clock::now();
+        renderers[0]->UpdatePositions(0, poses[1]);
+        renderers[0]->Render(camera, request, gbuffers[0]);
+        const double one_frame_s =
+            std::chrono::duration<double>(Clock::now() - batch_start).count();
+        const int batch =
+            num_renderers * std::max(1, static_cast<int>(0.05 * options.min_time_s / one_frame_s));
+        double backend_s = 0;
+        double raw_s = 0;
+        // Per renderer (each used by one thread at a time), summed at the end.
+        std::vector<double> update_s(num_renderers, 0.0);
+        std::vector<double> render_s(num_renderers, 0.0);
+        int frames = 0;
+        while (frames < options.min_frames || backend_s < options.min_time_s) {
+          if (frame_parallel) {
+            raw_s += raw.TimeFramesInParallel(camera, batch);
+            const auto backend_start = Clock::now();
+            core::ParallelFor(0, batch, 1, [&](int64_t begin, int64_t end) {
+              const int r = core::ThreadPool::CurrentThreadIndex();
+              for (int64_t i = begin; i < end; ++i) {
+                renderers[r]->UpdatePositions(0, poses[(frames + i) % kPoses]);
+                renderers[r]->Render(camera, request, gbuffers[r]);
+                update_s[r] += renderers[r]->last_timings().update_s;
+                render_s[r] += renderers[r]->last_timings().render_s;
+              }
+            });
+            backend_s += std::chrono::duration<double>(Clock::now() - backend_start).count();
+          } else {
+            raw_s += raw.TimeFrames(camera, batch);
+            const auto backend_start = Clock::now();
+            for (int i = 0; i < batch; ++i) {
+              renderers[0]->UpdatePositions(0, poses[(frames + i) % kPoses]);
+              renderers[0]->Render(camera, request, gbuffers[0]);
+              update_s[0] += renderers[0]->last_timings().update_s;
+              render_s[0] += renderers[0]->last_timings().render_s;
+            }
+            backend_s += std::chrono::duration<double>(Clock::now() - backend_start).count();
+          }
+          frames += batch;
+        }
+        result.frames = frames;
+        result.images_per_s = frames / backend_s;
+        result.raw_raycast_images_per_s = frames / raw_s;
+        double update_sum_s = 0;
+        double render_sum_s = 0;
+        for (int r = 0; r < num_renderers; ++r) {
+          update_sum_s += update_s[r];
+          render_sum_s += render_s[r];
+        }
+        result.update_ms = 1e3 * update_sum_s / frames;
+        result.render_ms = 1e3 * render_sum_s / frames;
+        results.push_back(result);
       }
-      result.frames = frames;
-      result.images_per_s = frames / backend_s;
-      result.raw_raycast_images_per_s = frames / raw_s;
-      result.update_ms = 1e3 * update_s / frames;
-      result.render_ms = 1e3 * render_s / frames;
-      results.push_back(result);
     }
   }
   return results;
+}
+
+const char* ToString(RenderParallelism parallelism) {
+  switch (parallelism) {
+    case RenderParallelism::kImageSplit:
+      return "image_split";
+    case RenderParallelism::kFrameParallel:
+      return "frame_parallel";
+  }
+  return "unknown";
 }
 
 core::Json ToJson(const RenderBenchmarkCase& r) {
@@ -132,6 +183,7 @@ core::Json ToJson(const RenderBenchmarkCase& r) {
           {"width", r.width},
           {"height", r.height},
           {"threads", r.threads},
+          {"parallelism", ToString(r.parallelism)},
           {"images_per_s", r.images_per_s},
           {"raw_raycast_images_per_s", r.raw_raycast_images_per_s},
           {"ratio_to_raw", r.images_per_s / r.raw_raycast_images_per_s},

@@ -12,8 +12,25 @@
 
 namespace posebench::render {
 
+// How the threads share the work of a case.
+enum class RenderParallelism {
+  // Every thread works on the same image (rows of tiles in parallel), one image after another:
+  // the latency of one frame, as `posebench render` renders.
+  kImageSplit,
+  // Each thread renders whole frames of its own with a renderer of its own (its own scene, BVH and
+  // refits), frames in parallel: how `posebench generate` renders datasets (one renderer per pool
+  // thread). The raw reference is measured the same way (each thread casting whole frames).
+  kFrameParallel,
+};
+
+const char* ToString(RenderParallelism parallelism);
+
 struct RenderBenchmarkOptions {
   std::vector<std::string> backends = {"embree"};
+  // Modes to measure; kFrameParallel is measured only with more than one thread (with one thread
+  // it is kImageSplit) and only for backends that allow a renderer per thread (Embree).
+  std::vector<RenderParallelism> parallelism = {RenderParallelism::kFrameParallel,
+                                                RenderParallelism::kImageSplit};
   std::vector<std::pair<int, int>> sizes = {{320, 240}, {640, 480}};
   double min_time_s = 1.0;  // Per measurement.
   int min_frames = 10;
@@ -26,6 +43,7 @@ struct RenderBenchmarkCase {
   int width = 0;
   int height = 0;
   int threads = 0;
+  RenderParallelism parallelism = RenderParallelism::kImageSplit;
   double images_per_s = 0;
   double raw_raycast_images_per_s = 0;
   double coverage = 0;    // Fraction of pixels on the body.

@@ -213,23 +213,45 @@ RawRaycaster::RawRaycaster(std::span<const core::TriangleMesh> meshes)
     : impl_(std::make_unique<Impl>(meshes)) {}
 RawRaycaster::~RawRaycaster() = default;
 
-double RawRaycaster::TimeFrames(const core::Camera& camera, int frames) {
+namespace {
+
+// Writes every ray's hit distance of one image into t (width x height).
+void CastImage(RTCScene scene, const core::Camera& camera, float* t) {
   const int width = camera.intrinsics.width;
   const int height = camera.intrinsics.height;
-  impl_->t.resize(static_cast<size_t>(width) * height);
-  float* t = impl_->t.data();
+  TracePackets(scene, camera, [&](int tx, int ty, const RTCRayHit16& packet) {
+    for (int lane = 0; lane < 16; ++lane) {
+      const int x = tx * kTile + lane % kTile;
+      const int y = ty * kTile + lane / kTile;
+      if (x < width && y < height) t[static_cast<size_t>(y) * width + x] = packet.ray.tfar[lane];
+    }
+  });
+}
+
+}  // namespace
+
+double RawRaycaster::TimeFrames(const core::Camera& camera, int frames) {
+  const size_t pixels = static_cast<size_t>(camera.intrinsics.width) * camera.intrinsics.height;
+  impl_->t.resize(pixels);
   const auto start = std::chrono::steady_clock::now();
   for (int frame = 0; frame < frames; ++frame) {
-    TracePackets(impl_->embree_scene->get(), camera,
-                 [&](int tx, int ty, const RTCRayHit16& packet) {
-                   for (int lane = 0; lane < 16; ++lane) {
-                     const int x = tx * kTile + lane % kTile;
-                     const int y = ty * kTile + lane / kTile;
-                     if (x < width && y < height)
-                       t[static_cast<size_t>(y) * width + x] = packet.ray.tfar[lane];
-                   }
-                 });
+    CastImage(impl_->embree_scene->get(), camera, impl_->t.data());
   }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double RawRaycaster::TimeFramesInParallel(const core::Camera& camera, int frames) {
+  const size_t pixels = static_cast<size_t>(camera.intrinsics.width) * camera.intrinsics.height;
+  impl_->t.resize(pixels * static_cast<size_t>(core::DefaultThreadCount()));
+  const auto start = std::chrono::steady_clock::now();
+  // One image per chunk; the TracePackets inside runs inline on the thread that took it.
+  core::ParallelFor(0, frames, 1, [&](int64_t begin, int64_t end) {
+    float* t =
+        impl_->t.data() + pixels * static_cast<size_t>(core::ThreadPool::CurrentThreadIndex());
+    for (int64_t frame = begin; frame < end; ++frame) {
+      CastImage(impl_->embree_scene->get(), camera, t);
+    }
+  });
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

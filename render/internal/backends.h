@@ -27,8 +27,12 @@ class RawRaycaster {
   ~RawRaycaster();
   RawRaycaster(const RawRaycaster&) = delete;
   RawRaycaster& operator=(const RawRaycaster&) = delete;
-  // Casts `frames` images from `camera`; returns the seconds taken.
+  // Casts `frames` images from `camera`, one after another, each image's rows of tiles in
+  // parallel; returns the seconds taken.
   double TimeFrames(const core::Camera& camera, int frames);
+  // The same, but whole images in parallel: each pool thread casts every ray of the images it
+  // takes (the frame-parallel mode of the benchmark).
+  double TimeFramesInParallel(const core::Camera& camera, int frames);
 
  private:
   struct Impl;
