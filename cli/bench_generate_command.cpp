@@ -2,6 +2,7 @@
 // the current thread count. Each kind runs its benchmark config (scenes/configs/bench/<kind>.yaml,
 // at the resolutions of the issue's targets) for --frames frames into a temporary folder; the time
 // to load the generator (body, rig, meshes) is reported apart from the frames.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -36,8 +37,10 @@ struct BenchGenerateArgs {
   bool quick = false;
 };
 
-// Images/s targets of issue #5 on 2 cores (0: report only).
-double TargetFramesPerS(const std::string& kind) {
+// Targets of issue #5 on 2 cores, in camera images per second (0: report only). The issue's
+// "object_rgbd at 640x480 >= 30 frames/s" counts camera frames, i.e. 640x480 RGB-D images (one
+// view: RGB, depth and masks); a dataset frame of object_rgbd is a BOP scene of several views.
+double TargetImagesPerS(const std::string& kind) {
   if (kind == "human_depth") return 150.0;
   if (kind == "object_rgbd") return 30.0;
   return 0.0;
@@ -77,12 +80,15 @@ core::Json BenchKind(const std::string& kind, const fs::path& config, int64_t fr
       {"generate_s", summary.elapsed_s},
       {"frames_per_s", summary.frames_per_s},
       {"bytes_per_frame", static_cast<double>(bytes) / static_cast<double>(frames)}};
-  // What the targets count: images (a BOP scene frame holds several).
-  const double images_per_s = bop_images > 0 && summary.elapsed_s > 0
-                                  ? static_cast<double>(bop_images) / summary.elapsed_s
-                                  : summary.frames_per_s;
+  // What the targets count: camera images (a BOP scene frame holds several).
+  const int64_t images = bop_images > 0 ? bop_images : summary.frames_generated;
+  const double images_per_s =
+      summary.elapsed_s > 0 ? static_cast<double>(images) / summary.elapsed_s : 0.0;
+  result["images"] = images;
+  result["images_per_frame"] =
+      static_cast<double>(images) / static_cast<double>(std::max<int64_t>(1, frames));
   result["images_per_s"] = images_per_s;
-  const double target = TargetFramesPerS(kind);
+  const double target = TargetImagesPerS(kind);
   if (target > 0.0) {
     result["target_images_per_s"] = target;
     result["meets_target"] = images_per_s >= target;
@@ -132,6 +138,16 @@ void AddBenchGenerateCommand(CLI::App& app, CommandRegistry& registry,
       per_kind[kind] = BenchKind(kind, config, frames, work_dir);
     }
     results["kinds"] = per_kind;
+    results["units"] = {
+        {"frames_per_s",
+         "dataset frames (what generate --frames counts) per second of generate_s; an object_rgbd "
+         "frame is one BOP scene of camera.views_per_scene images"},
+        {"images_per_s",
+         "camera images per second of generate_s: one view with all its files (object_rgbd: "
+         "RGB, depth and masks); the issue's frames/s targets count these"},
+        {"generate_s",
+         "wall time of writing the dataset (render, encode, hash, write, final flush); load_s "
+         "(meshes, body, rig) is apart"}};
     results["blender_reference"] =
         "Blender-based generators: seconds to a minute per image in their users' reports "
         "(reference.md section 8; not measured here)";

@@ -1,10 +1,13 @@
 #include "core/png.h"
 
+#include <algorithm>
 #include <csetjmp>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include <libdeflate.h>
 #include <png.h>
 #include <zlib.h>
 
@@ -89,6 +92,108 @@ bool EncodeRows(png_bytep const* rows, int width, int height, int channels, int 
   return true;
 }
 
+// One libdeflate compressor per thread and level, kept for the thread's lifetime (allocating one
+// per image costs more than compressing a mask).
+libdeflate_compressor* ThreadCompressor(int level) {
+  struct Compressors {
+    std::unique_ptr<libdeflate_compressor, void (*)(libdeflate_compressor*)> by_level[10] = {
+        {nullptr, libdeflate_free_compressor}, {nullptr, libdeflate_free_compressor},
+        {nullptr, libdeflate_free_compressor}, {nullptr, libdeflate_free_compressor},
+        {nullptr, libdeflate_free_compressor}, {nullptr, libdeflate_free_compressor},
+        {nullptr, libdeflate_free_compressor}, {nullptr, libdeflate_free_compressor},
+        {nullptr, libdeflate_free_compressor}, {nullptr, libdeflate_free_compressor}};
+  };
+  thread_local Compressors compressors;
+  auto& slot = compressors.by_level[level];
+  if (slot == nullptr) slot.reset(libdeflate_alloc_compressor(level));
+  if (slot == nullptr) throw Error::Internal(StrCat("libdeflate: no compressor for level ", level));
+  return slot.get();
+}
+
+void AppendU32BigEndian(std::string& out, uint32_t v) {
+  const char bytes[4] = {static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                         static_cast<char>(v >> 8), static_cast<char>(v)};
+  out.append(bytes, 4);
+}
+
+// A PNG chunk (PNG spec section 5.3): length, type, data, CRC-32 of type and data.
+void AppendChunk(std::string& out, const char type[4], const uint8_t* data, size_t size) {
+  AppendU32BigEndian(out, static_cast<uint32_t>(size));
+  const size_t type_at = out.size();
+  out.append(type, 4);
+  out.append(reinterpret_cast<const char*>(data), size);
+  const uint32_t crc =
+      libdeflate_crc32(0, reinterpret_cast<const uint8_t*>(out.data()) + type_at, 4 + size);
+  AppendU32BigEndian(out, crc);
+}
+
+// The PNG byte stream written directly: signature, IHDR, the filtered rows (filter None or Sub,
+// PNG spec section 9.2; 16-bit samples big-endian) deflated by libdeflate into a zlib stream in
+// IDAT chunks, IEND.
+template <typename T>
+std::string EncodeWithLibdeflate(ImageView<const T> image, const PngWriteOptions& options) {
+  if (options.run_length || (options.row_filters && !options.sub_filter_only)) {
+    throw Error::Internal(
+        "EncodePng: libdeflate takes no row filters or the Sub filter, without run_length");
+  }
+  if (options.compression_level < 1) {
+    throw Error::Internal("EncodePng: libdeflate needs compression_level 1..9");
+  }
+  const bool sub = options.row_filters;
+  const int width = image.width(), height = image.height(), channels = image.channels();
+  const size_t row_bytes = static_cast<size_t>(width) * channels * sizeof(T);
+  const size_t filtered_bytes = (row_bytes + 1) * static_cast<size_t>(height);
+  thread_local std::vector<uint8_t> filtered;
+  filtered.resize(filtered_bytes);
+  for (int y = 0; y < height; ++y) {
+    uint8_t* out = filtered.data() + static_cast<size_t>(y) * (row_bytes + 1);
+    const T* in = image.Row(y);
+    *out++ = sub ? 1 : 0;
+    const int samples = width * channels;
+    if constexpr (sizeof(T) == 1) {
+      if (!sub) {
+        std::memcpy(out, in, row_bytes);
+      } else {
+        for (int i = 0; i < channels; ++i) out[i] = in[i];
+        for (int i = channels; i < samples; ++i)
+          out[i] = static_cast<uint8_t>(in[i] - in[i - channels]);
+      }
+    } else {
+      // Sub on the big-endian byte stream: each byte minus the byte one pixel to its left.
+      for (int i = 0; i < samples; ++i) {
+        const unsigned cur = in[i], left = (sub && i >= channels) ? in[i - channels] : 0u;
+        out[2 * i] = static_cast<uint8_t>((cur >> 8) - (left >> 8));
+        out[2 * i + 1] = static_cast<uint8_t>((cur & 0xFFu) - (left & 0xFFu));
+      }
+    }
+  }
+  libdeflate_compressor* compressor = ThreadCompressor(options.compression_level);
+  thread_local std::vector<uint8_t> compressed;
+  compressed.resize(libdeflate_zlib_compress_bound(compressor, filtered_bytes));
+  const size_t compressed_bytes = libdeflate_zlib_compress(
+      compressor, filtered.data(), filtered_bytes, compressed.data(), compressed.size());
+  if (compressed_bytes == 0) throw Error::Internal("EncodePng: libdeflate failed");
+
+  std::string png;
+  constexpr size_t kMaxIdatBytes = size_t{1} << 30;  // Chunks hold at most 2^31 - 1 bytes.
+  png.reserve(compressed_bytes + 64 + 12 * (compressed_bytes / kMaxIdatBytes));
+  png.append("\x89PNG\r\n\x1a\n", 8);
+  uint8_t header[13];
+  for (int i = 0; i < 4; ++i) {
+    header[i] = static_cast<uint8_t>(static_cast<uint32_t>(width) >> (24 - 8 * i));
+    header[4 + i] = static_cast<uint8_t>(static_cast<uint32_t>(height) >> (24 - 8 * i));
+  }
+  header[8] = static_cast<uint8_t>(8 * sizeof(T));
+  header[9] = static_cast<uint8_t>(ColorTypeFor(channels));
+  header[10] = header[11] = header[12] = 0;  // Deflate, adaptive filtering, no interlace.
+  AppendChunk(png, "IHDR", header, sizeof(header));
+  for (size_t at = 0; at < compressed_bytes; at += kMaxIdatBytes)
+    AppendChunk(png, "IDAT", compressed.data() + at,
+                std::min(kMaxIdatBytes, compressed_bytes - at));
+  AppendChunk(png, "IEND", nullptr, 0);
+  return png;
+}
+
 template <typename T>
 std::string Encode(ImageView<const T> image, const PngWriteOptions& options) {
   static_assert(std::is_same_v<T, uint8_t> || std::is_same_v<T, uint16_t>);
@@ -99,6 +204,7 @@ std::string Encode(ImageView<const T> image, const PngWriteOptions& options) {
   if (options.compression_level < 0 || options.compression_level > 9) {
     throw Error::Internal("EncodePng: compression_level must be 0..9");
   }
+  if (options.libdeflate) return EncodeWithLibdeflate(image, options);
   std::vector<png_bytep> rows(static_cast<size_t>(image.height()));
   for (int y = 0; y < image.height(); ++y) {
     rows[static_cast<size_t>(y)] = reinterpret_cast<png_bytep>(const_cast<T*>(image.Row(y)));

@@ -22,6 +22,11 @@ struct PngWriteOptions {
   // zlib's run-length strategy (Z_RLE) instead of its default: for masks and label images it is
   // both faster and smaller (a 320x240 part image: 1.6 KB vs 1.9 KB unfiltered).
   bool run_length = false;
+  // Compress with libdeflate (one whole-buffer deflate at compression_level 1..9, written as one
+  // IDAT chunk) instead of libpng and zlib: on object_rgbd's 640x480 RGB and depth about 2.5x
+  // faster at level 1 and 10% smaller (measured, docs/datasets.md), but other bytes than zlib's.
+  // Takes row_filters off (no filter) or sub_filter_only (Sub on every row); not run_length.
+  bool libdeflate = false;
 };
 
 void WritePng(const std::filesystem::path& path, ImageView<const uint8_t> image,

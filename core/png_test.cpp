@@ -72,6 +72,47 @@ TEST(Png, EveryFilterAndStrategyChoiceRoundTripsBitExactly) {
   EXPECT_NE(EncodePng(noisy.view(), choices[0]), EncodePng(noisy.view(), choices[2]));
 }
 
+TEST(Png, LibdeflateFilesRoundTripBitExactlyAndAreDeterministic) {
+  ScopedTempDir dir;
+  const PngWriteOptions choices[] = {
+      {.compression_level = 1, .sub_filter_only = true, .libdeflate = true},
+      {.compression_level = 1, .row_filters = false, .libdeflate = true},
+      {.compression_level = 9, .sub_filter_only = true, .libdeflate = true},
+  };
+  for (int channels = 1; channels <= 4; ++channels) {
+    const Image<uint8_t> u8 = RandomImage<uint8_t>(37, 23, channels, 20 + channels);
+    const Image<uint16_t> u16 = RandomImage<uint16_t>(37, 23, channels, 30 + channels);
+    for (size_t i = 0; i < std::size(choices); ++i) {
+      WritePng(dir / "u8.png", u8.view(), choices[i]);
+      EXPECT_TRUE(SameContents<uint8_t>(ReadPng8(dir / "u8.png").view(), u8.view()))
+          << channels << " channels, choice " << i;
+      WritePng(dir / "u16.png", u16.view(), choices[i]);
+      EXPECT_TRUE(SameContents<uint16_t>(ReadPng16(dir / "u16.png").view(), u16.view()))
+          << channels << " channels, choice " << i;
+      EXPECT_EQ(EncodePng(u16.view(), choices[i]), ReadFileToString(dir / "u16.png"));
+    }
+    // A strided crop (rows not contiguous) encodes its own pixels only.
+    const ImageView<const uint8_t> crop = u8.view().Crop(3, 2, 20, 11);
+    WritePng(dir / "crop.png", crop, choices[0]);
+    EXPECT_TRUE(SameContents<uint8_t>(ReadPng8(dir / "crop.png").view(), crop));
+  }
+  // The filter choice reaches the encoder, and libdeflate writes other bytes than zlib.
+  const Image<uint16_t> noisy = RandomImage<uint16_t>(64, 48, 1, 7);
+  EXPECT_NE(EncodePng(noisy.view(), choices[0]), EncodePng(noisy.view(), choices[1]));
+  EXPECT_NE(EncodePng(noisy.view(), choices[0]),
+            EncodePng(noisy.view(), {.compression_level = 1, .sub_filter_only = true}));
+  // What it cannot do is refused.
+  EXPECT_THROW(EncodePng(noisy.view(), {.compression_level = 1, .libdeflate = true}), Error);
+  EXPECT_THROW(
+      EncodePng(noisy.view(), {.compression_level = 0, .row_filters = false, .libdeflate = true}),
+      Error);
+  EXPECT_THROW(
+      EncodePng(
+          noisy.view(),
+          {.compression_level = 1, .row_filters = false, .run_length = true, .libdeflate = true}),
+      Error);
+}
+
 TEST(Png, EncodesStridedViews) {
   const Image<uint8_t> image = RandomImage<uint8_t>(10, 10, 3, 9);
   ScopedTempDir dir;

@@ -77,6 +77,56 @@ inline float LookUp(const core::Image<float>& image, int x, int y, double dx, do
   return image(sx, sy);
 }
 
+// Nguyen et al. 2012's sigma_z and sigma_L (KinectAxialSigma, KinectLateralSigmaPx), inline for
+// the per-pixel loop.
+inline double AxialSigma(double depth_m, double theta_rad) {
+  const double a = std::numbers::pi / 2 - theta_rad;
+  const double angle_term =
+      a > 1e-6 ? (0.0001 / std::sqrt(depth_m)) * theta_rad * theta_rad / (a * a) : 1e6;
+  return 0.0012 + 0.0019 * (depth_m - 0.4) * (depth_m - 0.4) + angle_term;
+}
+inline double LateralSigmaPx(double theta_rad) {
+  const double a = std::max(std::numbers::pi / 2 - theta_rad, 1e-6);
+  return 0.8 + 0.035 * theta_rad / a;
+}
+
+// The first n values of rng.Normal() on a fresh stream, bit for bit (Marsaglia's polar method as
+// core/rng.cpp computes it: value 2i is u_i s_i, value 2i + 1 is v_i s_i for the i-th accepted
+// pair), drawn for a whole row at once: the rejection loop without a branch per candidate, and
+// the logarithm and square root only for the pairs whose values are used.
+class RowNormals {
+ public:
+  explicit RowNormals(int n)
+      : n_(n), pairs_((n + 1) / 2), u_(pairs_ + 1), v_(pairs_ + 1), s_(pairs_ + 1), value_(n) {}
+
+  // Draws the values from `rng`; used(i) says whether value i will be read (the others are
+  // consumed from the stream all the same but left undefined).
+  template <typename Used>
+  void Draw(core::Rng& rng, const Used& used) {
+    for (size_t count = 0; count < pairs_;) {
+      const double u = 2.0 * rng.Uniform() - 1.0;
+      const double v = 2.0 * rng.Uniform() - 1.0;
+      const double s = u * u + v * v;
+      u_[count] = u, v_[count] = v, s_[count] = s;
+      count += (s < 1.0 && s != 0.0) ? 1 : 0;
+    }
+    for (size_t i = 0; i < pairs_; ++i) {
+      const int first = static_cast<int>(2 * i);
+      if (!used(first) && !(first + 1 < n_ && used(first + 1))) continue;
+      const double s = s_[i];
+      const double scale = std::sqrt(-2.0 * std::log(s) / s);
+      value_[2 * i] = u_[i] * scale;
+      if (first + 1 < n_) value_[2 * i + 1] = v_[i] * scale;
+    }
+  }
+  double operator[](int i) const { return value_[static_cast<size_t>(i)]; }
+
+ private:
+  int n_;
+  size_t pairs_;
+  std::vector<double> u_, v_, s_, value_;
+};
+
 class IdealSensor final : public Sensor {
  public:
   std::string name() const override { return "ideal"; }
@@ -181,31 +231,43 @@ class KinectV1Sensor final : public Sensor {
     std::vector<double> ray_x(static_cast<size_t>(k.width));
     for (int x = 0; x < k.width; ++x) ray_x[static_cast<size_t>(x)] = (x - k.cx) / k.fx;
     core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
+      // Per row: which pixels the pattern reaches (and their incidence angles), then the row's
+      // normal draws, then the noisy samples. Pixel x takes draws 3x, 3x+1, 3x+2 (lateral x, y,
+      // axial) of the row's stream, valid or not, so that one pixel's validity never shifts
+      // another's noise.
+      const int w = k.width;
+      RowNormals normals(3 * w);
+      std::vector<double> theta(static_cast<size_t>(w));
+      std::vector<uint8_t> lit(static_cast<size_t>(w));
       for (auto y = static_cast<int>(begin); y < end; ++y) {
-        core::Rng rng = RowRng(seed, frame, 1, y);
         const double ray_y = (y - k.cy) / k.fy;
-        for (int x = 0; x < k.width; ++x) {
-          // Draw the same numbers for every pixel, valid or not, so that one pixel's validity
-          // never shifts another's noise.
-          const double n_dx = rng.Normal();
-          const double n_dy = rng.Normal();
-          const double n_z = rng.Normal();
-          depth(x, y) = 0.0f;
+        for (int x = 0; x < w; ++x) {
+          lit[static_cast<size_t>(x)] = 0;
           if (ideal_depth_m(x, y) <= 0.0f) continue;
           const Eigen::Vector3d ray(ray_x[static_cast<size_t>(x)], ray_y, 1.0);
-          const double theta = IncidenceAngle(ray, normal_camera, x, y);
-          if (theta > max_theta) continue;  // Grazing angle: the pattern is not seen.
-          double z = ideal_depth_m(x, y);
+          const double t = IncidenceAngle(ray, normal_camera, x, y);
+          if (t > max_theta) continue;  // Grazing angle: the pattern is not seen.
           // Whether the pattern reaches the surface is decided at the true surface point; the
           // lateral jitter then moves where the sensor samples it.
-          if (o_.projector_shadow && Shadowed(ray, projector.intrinsics, projector_depth, z))
+          if (o_.projector_shadow &&
+              Shadowed(ray, projector.intrinsics, projector_depth, ideal_depth_m(x, y)))
             continue;
+          theta[static_cast<size_t>(x)] = t;
+          lit[static_cast<size_t>(x)] = 1;
+        }
+        core::Rng rng = RowRng(seed, frame, 1, y);
+        normals.Draw(rng, [&](int i) { return lit[static_cast<size_t>(i / 3)] != 0; });
+        for (int x = 0; x < w; ++x) {
+          depth(x, y) = 0.0f;
+          if (!lit[static_cast<size_t>(x)]) continue;
+          const double t = theta[static_cast<size_t>(x)];
+          double z = ideal_depth_m(x, y);
           if (o_.lateral_noise) {
-            const double sigma_l = KinectLateralSigmaPx(theta);
-            z = LookUp(ideal_depth_m, x, y, sigma_l * n_dx, sigma_l * n_dy);
+            const double sigma_l = LateralSigmaPx(t);
+            z = LookUp(ideal_depth_m, x, y, sigma_l * normals[3 * x], sigma_l * normals[3 * x + 1]);
             if (z <= 0.0) continue;
           }
-          if (o_.axial_noise) z += KinectAxialSigma(z, theta) * n_z;
+          if (o_.axial_noise) z += AxialSigma(z, t) * normals[3 * x + 2];
           if (z > 0) depth(x, y) = static_cast<float>(z);
         }
       }
@@ -522,15 +584,11 @@ SensorFrame Sensor::CaptureFrom(Renderer& renderer, const core::Camera& camera,
 }
 
 double KinectAxialSigma(double depth_m, double theta_rad) {
-  const double a = std::numbers::pi / 2 - theta_rad;
-  const double angle_term =
-      a > 1e-6 ? (0.0001 / std::sqrt(depth_m)) * theta_rad * theta_rad / (a * a) : 1e6;
-  return 0.0012 + 0.0019 * (depth_m - 0.4) * (depth_m - 0.4) + angle_term;
+  return AxialSigma(depth_m, theta_rad);
 }
 
 double KinectLateralSigmaPx(double theta_rad) {
-  const double a = std::max(std::numbers::pi / 2 - theta_rad, 1e-6);
-  return 0.8 + 0.035 * theta_rad / a;
+  return LateralSigmaPx(theta_rad);
 }
 
 std::vector<std::string> KnownSensors() {

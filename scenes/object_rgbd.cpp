@@ -65,6 +65,7 @@ struct Options {
   std::string split = "train";
   double depth_scale_mm = 0.1;
   int png_compression = 1;
+  std::string png_encoder = "libdeflate";  // RGB and depth; masks always go through zlib.
   std::string backend = "embree";
 };
 
@@ -133,7 +134,9 @@ Options ReadOptions(GeneratorConfig& c) {
                                 "must be a folder name of letters, digits, '_' or '-'");
   }
   o.depth_scale_mm = c.GetInRange("output.depth_scale_mm", o.depth_scale_mm, 0.001, 10.0);
-  o.png_compression = c.GetInRange("output.png_compression_level", o.png_compression, 0, 9);
+  o.png_encoder = c.GetChoice("output.png_encoder", o.png_encoder, {"libdeflate", "zlib"});
+  o.png_compression = c.GetInRange("output.png_compression_level", o.png_compression,
+                                   o.png_encoder == "libdeflate" ? 1 : 0, 9);
   o.backend = c.GetChoice("render.backend", o.backend, render::KnownBackends());
   return o;
 }
@@ -256,19 +259,19 @@ core::TriangleMesh MakeTable(double size_m, double period_m,
 // beyond the image border (BOP's bbox_obj includes the truncated part), searched within the image
 // enlarged by its size on each side.
 struct Silhouette {
-  core::Image<uint8_t> mask;  // 255 inside.
   int64_t px_count = 0;
   std::array<int, 4> bbox = {-1, -1, -1, -1};  // x, y, w, h as bop_toolkit (w = x_max - x_min).
-  // The pixels of `mask` that can be set lie in rows [row_begin, row_end) and columns
-  // [col_begin, col_end) (empty when none is).
+  // The pixels of the mask that were set lie in rows [row_begin, row_end) and columns
+  // [col_begin, col_end) (empty when none was).
   int row_begin = 0, row_end = 0, col_begin = 0, col_end = 0;
 };
 
+// Sets the silhouette's pixels of `mask` (k's size, all 0 on entry) to 255; callers reuse one
+// mask for every instance, clearing the returned rows and columns after use.
 Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
                      const std::vector<core::TriangleMesh::Triangle>& triangles,
-                     const core::PinholeIntrinsics& k) {
+                     const core::PinholeIntrinsics& k, core::Image<uint8_t>& mask) {
   Silhouette s;
-  s.mask = core::Image<uint8_t>(k.width, k.height, 1, 0);
   std::vector<Vector2d> uv(p_camera.size());
   for (size_t i = 0; i < p_camera.size(); ++i) uv[i] = k.Project(p_camera[i]);
   const int x_lo = -k.width, x_hi = 2 * k.width - 1, y_lo = -k.height, y_hi = 2 * k.height - 1;
@@ -295,7 +298,7 @@ Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
         if (edge(a, b) < 0 || edge(b, c) < 0 || edge(c, a) < 0) continue;
         bx0 = std::min(bx0, x), bx1 = std::max(bx1, x), by0 = std::min(by0, y),
         by1 = std::max(by1, y);
-        if (x >= 0 && x < k.width && y >= 0 && y < k.height) s.mask(x, y) = 255;
+        if (x >= 0 && x < k.width && y >= 0 && y < k.height) mask(x, y) = 255;
       }
     }
   }
@@ -305,8 +308,14 @@ Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
     s.row_begin = std::clamp(by0, 0, k.height), s.row_end = std::clamp(by1 + 1, 0, k.height);
   }
   for (int y = s.row_begin; y < s.row_end; ++y)
-    for (int x = s.col_begin; x < s.col_end; ++x) s.px_count += s.mask(x, y) != 0;
+    for (int x = s.col_begin; x < s.col_end; ++x) s.px_count += mask(x, y) != 0;
   return s;
+}
+
+// Zeroes rows [row_begin, row_end) x columns [col_begin, col_end) of `mask`.
+void ClearBox(core::Image<uint8_t>& mask, int row_begin, int row_end, int col_begin, int col_end) {
+  for (int y = row_begin; y < row_end; ++y)
+    for (int x = col_begin; x < col_end; ++x) mask(x, y) = 0;
 }
 
 // Bounding box of a set of pixels, grown pixel by pixel; x, y, w, h as bop_toolkit
@@ -525,9 +534,11 @@ class ObjectRgbdGenerator final : public KindGenerator {
 
     const std::string dir = SceneDir(o_, frame);
     // Sub filter for RGB and depth, run-length zlib for masks: smaller and cheaper than libpng's
-    // adaptive filters on these images (measured, core/png.h).
+    // adaptive filters on these images; libdeflate compresses RGB and depth 2.5x faster than
+    // zlib at level 1, and smaller (measured, docs/datasets.md).
     const core::PngWriteOptions png{.compression_level = o_.png_compression,
-                                    .sub_filter_only = true};
+                                    .sub_filter_only = true,
+                                    .libdeflate = o_.png_encoder == "libdeflate"};
     // Masks are runs of 0 and 255: unfiltered rows compress as well and encode 5x faster.
     const core::PngWriteOptions mask_png{
         .compression_level = o_.png_compression, .row_filters = false, .run_length = true};
@@ -536,7 +547,10 @@ class ObjectRgbdGenerator final : public KindGenerator {
     int num_annotated = 0;
     for (const Instance& instance : layout.instances) num_annotated += instance.obj_id > 0;
 
-    render::GBuffer g;  // Reused by every view.
+    render::GBuffer g;  // Reused by every view, as are the depth PNG and the two masks.
+    core::Image<uint16_t> depth_png(o_.width, o_.height, 1, 0);
+    core::Image<uint8_t> full_mask(o_.width, o_.height, 1, 0);
+    core::Image<uint8_t> visible_mask(o_.width, o_.height, 1, 0);
     const render::BufferSet ideal_buffers = sensor_->IdealBuffers();
     for (int im = 0; im < static_cast<int>(layout.views.size()); ++im) {
       const View& view = layout.views[static_cast<size_t>(im)];
@@ -553,7 +567,6 @@ class ObjectRgbdGenerator final : public KindGenerator {
           renderer, camera, g, seed_, static_cast<uint64_t>(frame) * o_.views_per_scene + im);
 
       // Depth PNG: depth_m * 1000 / depth_scale, 0 where invalid or beyond 16 bits.
-      core::Image<uint16_t> depth_png(o_.width, o_.height, 1, 0);
       int64_t idx = 0;
       for (const float d : sensed.depth_m.pixels()) {
         const double units = d * 1000.0 / o_.depth_scale_mm;
@@ -561,11 +574,10 @@ class ObjectRgbdGenerator final : public KindGenerator {
             (d > 0 && units < 65535.5) ? static_cast<uint16_t>(RoundNonNegative(units)) : 0;
       }
       // Visible masks: the pixels whose nearest surface belongs to the instance (from the triangle
-      // ids; distractors and the table come after the annotated instances).
-      std::vector<core::Image<uint8_t>> visible;
+      // ids; distractors and the table come after the annotated instances). Counted and boxed
+      // here; each mask is drawn within its box when it is written.
       std::vector<int64_t> visib(static_cast<size_t>(num_annotated), 0);
       std::vector<PixelBox> visible_box(static_cast<size_t>(num_annotated));
-      for (int i = 0; i < num_annotated; ++i) visible.emplace_back(o_.width, o_.height, 1, 0);
       const uint32_t last_annotated_id =
           num_annotated == 0 ? 0 : triangle_end[static_cast<size_t>(num_annotated) - 1];
       for (int y = 0; y < o_.height; ++y) {
@@ -576,7 +588,6 @@ class ObjectRgbdGenerator final : public KindGenerator {
           const auto instance = static_cast<size_t>(
               std::upper_bound(triangle_end.begin(), triangle_end.end(), id - 1) -
               triangle_end.begin());
-          visible[instance](x, y) = 255;
           ++visib[instance];
           visible_box[instance].Add(x, y);
         }
@@ -597,13 +608,21 @@ class ObjectRgbdGenerator final : public KindGenerator {
         p_camera.reserve(model.num_vertices());
         for (const auto& p : model.positions)
           p_camera.push_back(T_camera_from_model * p.cast<double>());
-        const Silhouette full = Rasterize(p_camera, model.triangles, intrinsics_);
+        const Silhouette full = Rasterize(p_camera, model.triangles, intrinsics_, full_mask);
         int64_t valid = 0;
         for (int y = full.row_begin; y < full.row_end; ++y)
           for (int x = full.col_begin; x < full.col_end; ++x)
-            valid += full.mask(x, y) != 0 && sensed.depth_m(x, y) > 0;
+            valid += full_mask(x, y) != 0 && sensed.depth_m(x, y) > 0;
         const int64_t visib_px = visib[static_cast<size_t>(gt_id)];
-        const core::Image<uint8_t>& visible_mask = visible[static_cast<size_t>(gt_id)];
+        const PixelBox& box = visible_box[static_cast<size_t>(gt_id)];
+        // This instance's triangle ids are (first_id, last_id].
+        const uint32_t first_id = gt_id == 0 ? 0 : triangle_end[static_cast<size_t>(gt_id) - 1];
+        const uint32_t last_id = triangle_end[static_cast<size_t>(gt_id)];
+        for (int y = box.y0; y <= box.y1; ++y) {
+          const uint32_t* ids = &g.triangle_id(0, y);
+          for (int x = box.x0; x <= box.x1; ++x)
+            if (ids[x] > first_id && ids[x] <= last_id) visible_mask(x, y) = 255;
+        }
         gt.push_back({{"cam_R_m2c", RowMajor(T_camera_from_model.linear())},
                       {"cam_t_m2c", Vector(T_camera_from_model.translation() * 1000.0)},
                       {"obj_id", instance.obj_id}});
@@ -620,9 +639,11 @@ class ObjectRgbdGenerator final : public KindGenerator {
               full.px_count > 0 ? static_cast<double>(visib_px) / static_cast<double>(full.px_count)
                                 : 0.0}});
         files.push_back({core::StrCat(dir, "/mask/", MaskName(im, gt_id)),
-                         core::EncodePng(full.mask, mask_png)});
+                         core::EncodePng(full_mask, mask_png)});
         files.push_back({core::StrCat(dir, "/mask_visib/", MaskName(im, gt_id)),
                          core::EncodePng(visible_mask, mask_png)});
+        ClearBox(full_mask, full.row_begin, full.row_end, full.col_begin, full.col_end);
+        ClearBox(visible_mask, box.y0, box.y1 + 1, box.x0, box.x1 + 1);
       }
       const Eigen::Isometry3d& T_cw = T_camera_from_world;
       scene_camera.emplace_back(im, OrderedJson{{"cam_K", RowMajor(intrinsics_.K())},
