@@ -16,7 +16,7 @@ packages=(
   # Rendering: Embree 3 ray casting, OSMesa and EGL/GL rasterisation.
   libembree-dev libosmesa6-dev libegl-dev libgl-dev libopengl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   # Mesh and image I/O, stereo matching.
-  libassimp-dev libtinygltf-dev libopenexr-dev libpng-dev libopencv-dev
+  libassimp-dev libtinygltf-dev libopenexr-dev libpng-dev libdeflate-dev libopencv-dev
   # Hashes in dataset manifests (SHA-256).
   libssl-dev
   # Configs, CLI, JSON.
