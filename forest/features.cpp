@@ -43,32 +43,101 @@ DepthComparisonFeature::DepthComparisonFeature(const DepthImageSamples& samples,
     const PixelSample& px = samples.pixels[i];
     records_[i] = {static_cast<float>(px.x), static_cast<float>(px.y), inv_depth_[i], px.image};
   }
-  for (const core::ImageView<const float>& image : samples.depth_m)
-    images_.push_back({image.data(), image.width(), image.height(), image.row_stride()});
+  const float background = options.background_depth_m;
+  auto surface = [background](float d) { return d > 0.0f && d < background; };
+  std::vector<std::array<int, 4>> boxes;  // x0, y0, width, height per image.
+  size_t crop_size = 0;
+  for (const core::ImageView<const float>& image : samples.depth_m) {
+    int x0 = image.width(), y0 = image.height(), x1 = -1, y1 = -1;
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x)
+        if (surface(image(x, y))) {
+          x0 = std::min(x0, x);
+          x1 = std::max(x1, x);
+          y0 = std::min(y0, y);
+          y1 = std::max(y1, y);
+        }
+    if (x1 < 0) {  // No surface: an empty box.
+      x0 = y0 = 0;
+      x1 = y1 = -1;
+    }
+    boxes.push_back({x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+    crop_size += static_cast<size_t>(x1 - x0 + 1) * static_cast<size_t>(y1 - y0 + 1);
+  }
+  crops_.resize(crop_size + 1, background);  // The last cell: background for every probe outside.
+  size_t offset = 0;
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const auto [x0, y0, w, h] = boxes[i];
+    const core::ImageView<const float>& image = samples.depth_m[i];
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        crops_[offset + static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x)] =
+            surface(image(x0 + x, y0 + y)) ? image(x0 + x, y0 + y) : background;
+    images_.push_back({offset, x0, y0, w, h});
+    offset += static_cast<size_t>(w) * static_cast<size_t>(h);
+  }
 }
+
+namespace {
+
+// The probe of Responses and ResponsesBlock: the same float operations as Probe, so the responses
+// are bit-identical to Response. No branch depends on the data: a probe outside the surface box
+// reads the background cell at the end of the crops, and the crops hold what Probe returns for
+// each pixel, so every probe is one load and the loads of many samples overlap (mispredicted
+// bounds and background branches used to serialise them).
+template <typename ImageRecord>
+inline float CropProbe(const float* crops, size_t background_cell, const ImageRecord& image,
+                       float px, float py, float dx, float dy) {
+  // std::clamp written as max then min (the same values), which compile to minss / maxss.
+  const float fx = std::min(std::max(px + dx, -1.0f), 65536.0f);
+  const float fy = std::min(std::max(py + dy, -1.0f), 65536.0f);
+  // x, y as Probe computes them, then relative to the surface box: every pixel outside it is
+  // background, so the box test replaces Probe's image bounds test.
+  const int x = static_cast<int>(fx + 0.5f) - image.x0;
+  const int y = static_cast<int>(fy + 0.5f) - image.y0;
+  const bool inside = !(fx < -0.5f) & !(fy < -0.5f) &
+                      (static_cast<unsigned>(x) < static_cast<unsigned>(image.width)) &
+                      (static_cast<unsigned>(y) < static_cast<unsigned>(image.height));
+  const size_t cell =
+      image.offset +
+      static_cast<size_t>(static_cast<unsigned>(y)) * static_cast<size_t>(image.width) +
+      static_cast<size_t>(static_cast<unsigned>(x));
+  const size_t keep = size_t{0} - static_cast<size_t>(inside);  // All ones when inside.
+  return crops[(cell & keep) | (background_cell & ~keep)];
+}
+
+}  // namespace
 
 void DepthComparisonFeature::Responses(const Params& p, std::span<const uint32_t> samples,
                                        float* out) const {
-  const float background = options_.background_depth_m;
-  // The same float operations as Probe, so the responses are bit-identical to Response. (A
-  // branch-free variant that always loads was measured slower: most probes leave the image or
-  // land on background, and those branches predict well.)
-  auto probe = [background](const ImageRecord& image, float px, float py, float dx, float dy) {
-    const float fx = std::clamp(px + dx, -1.0f, 65536.0f);
-    const float fy = std::clamp(py + dy, -1.0f, 65536.0f);
-    const int x = static_cast<int>(fx + 0.5f);
-    const int y = static_cast<int>(fy + 0.5f);
-    if (fx < -0.5f || fy < -0.5f || x >= image.width || y >= image.height) return background;
-    const float d = image.data[y * image.row_stride + x];
-    return d > 0.0f && d < background ? d : background;
-  };
+  const float* crops = crops_.data();
+  const size_t background_cell = crops_.size() - 1;
   const SampleRecord* records = records_.data();
   const ImageRecord* images = images_.data();
   for (size_t i = 0; i < samples.size(); ++i) {
     const SampleRecord& r = records[samples[i]];
     const ImageRecord& image = images[r.image];
-    out[i] = probe(image, r.x, r.y, p.u_x * r.inv_d, p.u_y * r.inv_d) -
-             probe(image, r.x, r.y, p.v_x * r.inv_d, p.v_y * r.inv_d);
+    out[i] = CropProbe(crops, background_cell, image, r.x, r.y, p.u_x * r.inv_d, p.u_y * r.inv_d) -
+             CropProbe(crops, background_cell, image, r.x, r.y, p.v_x * r.inv_d, p.v_y * r.inv_d);
+  }
+}
+
+void DepthComparisonFeature::ResponsesBlock(std::span<const Params> params,
+                                            std::span<const uint32_t> samples, float* out) const {
+  const float* crops = crops_.data();
+  const size_t background_cell = crops_.size() - 1;
+  const SampleRecord* records = records_.data();
+  const ImageRecord* images = images_.data();
+  const size_t n = samples.size();
+  for (size_t i = 0; i < n; ++i) {
+    const SampleRecord& r = records[samples[i]];
+    const ImageRecord& image = images[r.image];
+    for (size_t q = 0; q < params.size(); ++q) {
+      const Params& p = params[q];
+      out[q * n + i] =
+          CropProbe(crops, background_cell, image, r.x, r.y, p.u_x * r.inv_d, p.u_y * r.inv_d) -
+          CropProbe(crops, background_cell, image, r.x, r.y, p.v_x * r.inv_d, p.v_y * r.inv_d);
+    }
   }
 }
 

@@ -93,6 +93,10 @@ class DepthComparisonFeature {
   // out[i] = Response(p, samples[i]), bit for bit, from per-sample records laid out for one pass
   // (the trainer's hot loop).
   void Responses(const Params& p, std::span<const uint32_t> samples, float* out) const;
+  // out[q * samples.size() + i] = Response(params[q], samples[i]), bit for bit, sample by
+  // sample: one sample's probes of all the candidates fall near it, in cache lines they share.
+  void ResponsesBlock(std::span<const Params> params, std::span<const uint32_t> samples,
+                      float* out) const;
 
  private:
   float Probe(const core::ImageView<const float>& image, const PixelSample& px, float dx,
@@ -113,10 +117,14 @@ class DepthComparisonFeature {
     float x, y, inv_d;
     uint32_t image;
   };
+  // Responses reads each image's surface box only (the smallest box holding every pixel that is
+  // not background), copied contiguously into crops_ as the values Probe returns (background for
+  // no surface), followed by one background cell that every probe outside a box reads: the boxes
+  // of all images are a fraction of the images' memory.
   struct ImageRecord {
-    const float* data;
-    int width, height;
-    std::ptrdiff_t row_stride;
+    size_t offset;      // The box's top-left pixel in crops_.
+    int x0, y0;         // The box's top-left corner in the image.
+    int width, height;  // The box's size (0 x 0 for an image without surface).
   };
 
   const DepthImageSamples* samples_;
@@ -124,6 +132,7 @@ class DepthComparisonFeature {
   std::vector<float> inv_depth_;  // 1 / d(x) per sample (background: 1 / background_depth_m).
   std::vector<SampleRecord> records_;
   std::vector<ImageRecord> images_;
+  std::vector<float> crops_;
 };
 
 // Per-channel integral images (summed-area tables, doubles) of multi-channel float images.

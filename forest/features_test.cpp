@@ -1,5 +1,8 @@
 #include "forest/features.h"
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -29,6 +32,50 @@ TEST(DepthComparisonFeature, ProbesScaleWithDepthAndReadBackgroundOffImage) {
   EXPECT_FLOAT_EQ(feature.Response({0.0f, -100.0f, 0.0f, 0.0f}, 0), 100.0f - 2.0f);
   EXPECT_FLOAT_EQ(feature.Response({-4.0f, 0.0f, 0.0f, 0.0f}, 0), 100.0f - 2.0f);
   EXPECT_FLOAT_EQ(feature.Response({1e30f, 1e30f, -1e30f, -1e30f}, 0), 0.0f);
+}
+
+// The trainer's passes (Responses, ResponsesBlock: surface boxes, no data-dependent branches)
+// give exactly Response's values, at image edges, on holes, NaN and far-away depths, for offsets
+// that leave the image or overflow, and on an image without any surface.
+TEST(DepthComparisonFeature, BatchResponsesEqualResponseBitForBit) {
+  core::Rng rng = core::Rng::ForItem(3, core::RngStream::kTest, 0);
+  std::vector<core::Image<float>> images;
+  images.emplace_back(40, 30, 1, 0.0f);
+  for (int y = 5; y < 25; ++y)
+    for (int x = 8; x < 33; ++x)
+      images[0](x, y) = rng.Bernoulli(0.2) ? 0.0f : static_cast<float>(rng.Uniform(0.5, 5.0));
+  images[0](8, 5) = std::nanf("");
+  images[0](9, 5) = -1.0f;
+  images[0](10, 5) = 5000.0f;            // Beyond background_depth_m: background.
+  images.emplace_back(40, 30, 1, 0.0f);  // No surface at all.
+  images.emplace_back(17, 9, 1, 2.0f);   // Surface up to every edge.
+  DepthImageSamples samples;
+  for (const auto& image : images) samples.depth_m.push_back(image.view());
+  for (uint32_t i = 0; i < images.size(); ++i)
+    for (int k = 0; k < 60; ++k)
+      samples.pixels.push_back(
+          {i, static_cast<uint16_t>(rng.UniformInt(static_cast<uint32_t>(images[i].width()))),
+           static_cast<uint16_t>(rng.UniformInt(static_cast<uint32_t>(images[i].height())))});
+  DepthComparisonFeature::Options options;
+  options.max_offset_px_m = 60.0f;
+  const DepthComparisonFeature feature(samples, options);
+  std::vector<DepthComparisonFeature::Params> params;
+  for (int k = 0; k < 40; ++k) params.push_back(feature.Draw(rng));
+  params.push_back({1e30f, -1e30f, 3e38f, 3e38f});
+  params.push_back({0.0f, 0.0f, 0.0f, 0.0f});
+  std::vector<uint32_t> order;
+  for (uint32_t s = 0; s < samples.pixels.size(); s += 1 + s % 3) order.push_back(s);
+  std::vector<float> one(order.size()), block(order.size() * params.size());
+  feature.ResponsesBlock(params, order, block.data());
+  for (size_t q = 0; q < params.size(); ++q) {
+    feature.Responses(params[q], order, one.data());
+    for (size_t i = 0; i < order.size(); ++i) {
+      const float want = feature.Response(params[q], order[i]);
+      ASSERT_EQ(std::bit_cast<uint32_t>(one[i]), std::bit_cast<uint32_t>(want)) << q << " " << i;
+      ASSERT_EQ(std::bit_cast<uint32_t>(block[q * order.size() + i]), std::bit_cast<uint32_t>(want))
+          << q << " " << i;
+    }
+  }
 }
 
 TEST(IntegralChannels, RectMeanMatchesBruteForce) {

@@ -82,6 +82,8 @@ void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode
     if (pool.size() < 2) return;
     // Threshold v sends responses < v left; the smallest distinct value is never a threshold.
     const size_t distinct = pool.size() - 1;
+    // Either way the thresholds come out strictly increasing (distinct > count makes the
+    // picked indices strictly increasing), so they need no sort.
     if (distinct <= static_cast<size_t>(count)) {
       thresholds.assign(pool.begin() + 1, pool.end());
     } else {
@@ -90,6 +92,7 @@ void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode
         thresholds.push_back(
             pool[1 + (static_cast<size_t>(k) * distinct) / static_cast<size_t>(count)]);
     }
+    return;
   }
   std::sort(thresholds.begin(), thresholds.end());
   thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());

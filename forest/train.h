@@ -17,11 +17,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <concepts>
 #include <cstdint>
 #include <limits>
 #include <span>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -104,18 +109,33 @@ struct SplitChoice {
   float threshold = 0.0f;
 };
 
-// Scores every threshold of one candidate feature in one pass: each sample's statistics go into
-// the bin of thresholds <= its response (binary search, O(n log T)), then prefix sums over the
-// T + 1 bins give every left/right split (O(T * stat)). gains[k] is the impurity reduction per
-// sample for "left if response < thresholds[k]" (paper eqs: MSIG Eq. 5, stereo Eq. 2), or -inf
-// when one side has fewer than min_samples_leaf samples.
-// Sorted thresholds padded with +inf to 2^k - 1 entries, so that "how many thresholds are <= r"
-// is a fixed number of branch-free steps (the comparisons are data-dependent and mispredict as
-// branches). Equal to a binary search over the thresholds for every r, NaN included (0).
+// "How many of the sorted thresholds are <= r" for many responses r: the bin of r. Up to
+// kMaxBlockedThresholds thresholds (without NaN) use two levels of SIMD comparisons: blocks of 8
+// thresholds, first against the last threshold of every block (which full blocks lie <= r), then
+// against the 8 thresholds of the block r falls in; sorted thresholds make each comparison mask a
+// prefix of ones, so a count is one bit scan. More thresholds use a fixed-depth branch-free search
+// over the thresholds padded with +inf to 2^k - 1 entries. Both equal a binary search over the
+// thresholds for every r, NaN included (0).
 class ThresholdBins {
  public:
+  static constexpr size_t kBlock = 8;
+  static constexpr size_t kMaxBlockedThresholds = 16 * kBlock;
+
   void Build(std::span<const float> thresholds) {
     t_ = thresholds.size();
+    blocked_ = t_ <= kMaxBlockedThresholds && std::none_of(thresholds.begin(), thresholds.end(),
+                                                           [](float v) { return std::isnan(v); });
+    if (blocked_) {
+      // Blocks 0..num_blocks-1 hold thresholds; block num_blocks is all +inf, for r above them.
+      const size_t num_blocks = (t_ + kBlock - 1) / kBlock;
+      coarse_groups_ = (num_blocks + 3) / 4;
+      padded_.assign((num_blocks + 1) * kBlock, std::numeric_limits<float>::infinity());
+      std::copy(thresholds.begin(), thresholds.end(), padded_.begin());
+      // Unused coarse lanes are NaN, which is never <= r.
+      coarse_.assign(coarse_groups_ * 4, std::numeric_limits<float>::quiet_NaN());
+      for (size_t b = 0; b < num_blocks; ++b) coarse_[b] = padded_[b * kBlock + kBlock - 1];
+      return;
+    }
     size_t size = 1;
     while (size - 1 < t_) size *= 2;
     top_ = size / 2;
@@ -123,6 +143,7 @@ class ThresholdBins {
     std::copy(thresholds.begin(), thresholds.end(), padded_.begin());
   }
   size_t Bin(float r) const {
+    if (blocked_) return BlockedBin(r);
     const float* p = padded_.data();
     size_t lo = 0;
     for (size_t step = top_; step > 0; step >>= 1)
@@ -131,6 +152,10 @@ class ThresholdBins {
   }
   // Bin of four responses at once: four independent search chains keep the loads overlapped.
   void Bin4(const float* r, size_t* out) const {
+    if (blocked_) {
+      for (int q = 0; q < 4; ++q) out[q] = BlockedBin(r[q]);
+      return;
+    }
     const float* p = padded_.data();
     size_t a = 0, b = 0, c = 0, d = 0;
     for (size_t step = top_; step > 0; step >>= 1) {
@@ -147,8 +172,30 @@ class ThresholdBins {
   }
 
  private:
+  // Bit i set when v[i] <= r, for four floats.
+  static unsigned LessEqualMask4(const float* v, float r) {
+#if defined(__SSE2__)
+    return static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(v), _mm_set1_ps(r))));
+#else
+    return static_cast<unsigned>(v[0] <= r) | static_cast<unsigned>(v[1] <= r) << 1 |
+           static_cast<unsigned>(v[2] <= r) << 2 | static_cast<unsigned>(v[3] <= r) << 3;
+#endif
+  }
+  size_t BlockedBin(float r) const {
+    unsigned full = 0;  // Bit b: block b lies entirely <= r.
+    for (size_t g = 0; g < coarse_groups_; ++g)
+      full |= LessEqualMask4(coarse_.data() + 4 * g, r) << (4 * g);
+    const auto block = static_cast<size_t>(__builtin_ctz(~full));
+    const float* f = padded_.data() + block * kBlock;
+    const unsigned in_block = LessEqualMask4(f, r) | LessEqualMask4(f + 4, r) << 4;
+    const size_t bin = block * kBlock + static_cast<size_t>(__builtin_ctz(~in_block));
+    return bin < t_ ? bin : t_;  // r = +inf counts the padding too.
+  }
+
   std::vector<float> padded_;
-  size_t top_ = 0, t_ = 0;
+  std::vector<float> coarse_;
+  size_t top_ = 0, t_ = 0, coarse_groups_ = 0;
+  bool blocked_ = false;
 };
 
 // Scores every threshold of one candidate feature in one pass: each sample's statistics go into
@@ -393,37 +440,87 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
         Params params{};
         internal::SplitChoice choice;
       };
-      const int64_t num_tasks = static_cast<int64_t>(splittable.size()) * num_candidates;
-      std::vector<TaskResult> results(static_cast<size_t>(num_tasks));
-      core::ParallelFor(0, num_tasks, 1, [&](int64_t b, int64_t e) {
+      const int64_t num_results = static_cast<int64_t>(splittable.size()) * num_candidates;
+      std::vector<TaskResult> results(static_cast<size_t>(num_results));
+      // Tasks: blocks of consecutive candidates of one node. A feature with a block response
+      // pass (ResponsesBlock) computes a whole block sample by sample, so each sample's probes
+      // of all the block's candidates share its cache lines; the block holds up to
+      // kBlockResponses responses. Other features take one candidate per task. The blocks only
+      // group work: every candidate's parameters, thresholds and gains are what they would be
+      // alone, so the forest does not depend on them.
+      constexpr bool kBlockFeature =
+          requires(std::span<const Params> ps, std::span<const uint32_t> ss, float* out) {
+        feature.ResponsesBlock(ps, ss, out);
+      };
+      constexpr int64_t kBlockResponses = int64_t{1} << 20;
+      struct Block {
+        int32_t node;  // Index into splittable.
+        int32_t first, count;
+      };
+      std::vector<Block> blocks;
+      for (size_t j = 0; j < splittable.size(); ++j) {
+        const Open& o = level[static_cast<size_t>(splittable[j])];
+        const int64_t per_block =
+            kBlockFeature
+                ? std::clamp<int64_t>(kBlockResponses / (o.end - o.begin), 1, num_candidates)
+                : 1;
+        for (int c = 0; c < num_candidates; c += static_cast<int>(per_block))
+          blocks.push_back(
+              {static_cast<int32_t>(j), c,
+               static_cast<int32_t>(std::min<int64_t>(per_block, num_candidates - c))});
+      }
+      core::ParallelFor(0, static_cast<int64_t>(blocks.size()), 1, [&](int64_t b, int64_t e) {
         thread_local std::vector<float> responses;
         thread_local std::vector<double> bins;
         thread_local std::vector<int64_t> counts;
         thread_local std::vector<double> gains;
         thread_local std::vector<float> thresholds, pool;
-        for (int64_t task = b; task < e; ++task) {
-          const size_t j = static_cast<size_t>(task / num_candidates);
-          const int c = static_cast<int>(task % num_candidates);
+        thread_local std::vector<core::Rng> rngs;
+        thread_local std::vector<Params> params;
+        for (int64_t k = b; k < e; ++k) {
+          const Block& block = blocks[static_cast<size_t>(k)];
+          const auto j = static_cast<size_t>(block.node);
           const Open& o = level[static_cast<size_t>(splittable[j])];
-          core::Rng rng = internal::CandidateRng(options.seed, t, o.node, c);
-          TaskResult& r = results[static_cast<size_t>(task)];
-          r.params = feature.Draw(rng);
           const std::span<const uint32_t> node_samples(samples.data() + o.begin,
                                                        static_cast<size_t>(o.end - o.begin));
-          responses.resize(node_samples.size());
-          if constexpr (requires { feature.Responses(r.params, node_samples, responses.data()); })
-            feature.Responses(r.params, node_samples, responses.data());
-          else
-            for (size_t i = 0; i < node_samples.size(); ++i)
-              responses[i] = feature.Response(r.params, node_samples[i]);
-          internal::ChooseThresholds(responses, options.candidate_thresholds,
-                                     options.threshold_mode, rng, thresholds, pool);
-          if (thresholds.empty()) continue;
-          gains.resize(thresholds.size());
-          internal::EvaluateThresholds(objective, node_samples, responses, thresholds, modes[j],
-                                       options.min_samples_leaf, bins, counts, gains);
-          for (size_t k = 0; k < thresholds.size(); ++k) {
-            if (gains[k] > r.choice.gain) r.choice = {gains[k], thresholds[k]};
+          const size_t n = node_samples.size();
+          rngs.clear();
+          params.clear();
+          for (int q = 0; q < block.count; ++q) {
+            rngs.push_back(internal::CandidateRng(options.seed, t, o.node, block.first + q));
+            params.push_back(feature.Draw(rngs.back()));
+          }
+          responses.resize(n * static_cast<size_t>(block.count));
+          if constexpr (kBlockFeature) {
+            feature.ResponsesBlock(params, node_samples, responses.data());
+          } else if constexpr (requires {
+                                 feature.Responses(params[0], node_samples, responses.data());
+                               }) {
+            for (int q = 0; q < block.count; ++q)
+              feature.Responses(params[static_cast<size_t>(q)], node_samples,
+                                responses.data() + static_cast<size_t>(q) * n);
+          } else {
+            for (int q = 0; q < block.count; ++q)
+              for (size_t i = 0; i < n; ++i)
+                responses[static_cast<size_t>(q) * n + i] =
+                    feature.Response(params[static_cast<size_t>(q)], node_samples[i]);
+          }
+          for (int q = 0; q < block.count; ++q) {
+            TaskResult& r = results[j * static_cast<size_t>(num_candidates) +
+                                    static_cast<size_t>(block.first + q)];
+            r.params = params[static_cast<size_t>(q)];
+            const std::span<const float> candidate(responses.data() + static_cast<size_t>(q) * n,
+                                                   n);
+            internal::ChooseThresholds(candidate, options.candidate_thresholds,
+                                       options.threshold_mode, rngs[static_cast<size_t>(q)],
+                                       thresholds, pool);
+            if (thresholds.empty()) continue;
+            gains.resize(thresholds.size());
+            internal::EvaluateThresholds(objective, node_samples, candidate, thresholds, modes[j],
+                                         options.min_samples_leaf, bins, counts, gains);
+            for (size_t i = 0; i < thresholds.size(); ++i) {
+              if (gains[i] > r.choice.gain) r.choice = {gains[i], thresholds[i]};
+            }
           }
         }
       });

@@ -1,6 +1,8 @@
 #include "forest/train.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -57,6 +59,45 @@ Forest<AxisAlignedFeature::Params> TrainDense(const Dense& train, int classes,
   const ShannonObjective objective(train.labels, classes);
   const ClassHistogramLeaf leaf(train.labels, classes);
   return Train(feature, objective, leaf, train.n, options, summary);
+}
+
+// The bin of r is the number of thresholds <= r (what std::upper_bound counts), for both the
+// blocked SIMD path (<= 128 thresholds) and the padded search (more), at block edges, for
+// infinities, signed zeros and NaN responses.
+TEST(ThresholdBins, EqualsUpperBoundForEveryThresholdCount) {
+  core::Rng rng = core::Rng::ForItem(7, core::RngStream::kTest, 1);
+  const float inf = std::numeric_limits<float>::infinity();
+  for (size_t t = 1; t <= 140; ++t) {
+    std::vector<float> thresholds;
+    while (thresholds.size() < t) thresholds.push_back(static_cast<float>(rng.Uniform(-4, 4)));
+    if (t % 5 == 0) thresholds.back() = inf;
+    if (t % 7 == 0) thresholds.front() = -inf;
+    if (t % 3 == 0) thresholds[t / 2] = 0.0f;
+    std::sort(thresholds.begin(), thresholds.end());
+    thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());
+    internal::ThresholdBins bins;
+    bins.Build(thresholds);
+    std::vector<float> queries = {inf, -inf, 0.0f, -0.0f, std::nanf("")};
+    for (float v : thresholds) {
+      queries.push_back(v);
+      queries.push_back(std::nextafter(v, inf));
+      queries.push_back(std::nextafter(v, -inf));
+    }
+    for (int k = 0; k < 200; ++k) queries.push_back(static_cast<float>(rng.Uniform(-5, 5)));
+    while (queries.size() % 4 != 0) queries.push_back(1.0f);
+    for (size_t i = 0; i < queries.size(); i += 4) {
+      size_t four[4];
+      bins.Bin4(queries.data() + i, four);
+      for (size_t q = 0; q < 4; ++q) {
+        const float r = queries[i + q];
+        const auto expected = static_cast<size_t>(
+            std::upper_bound(thresholds.begin(), thresholds.end(), r) - thresholds.begin());
+        const size_t want = std::isnan(r) ? 0 : expected;
+        ASSERT_EQ(bins.Bin(r), want) << "t=" << thresholds.size() << " r=" << r;
+        ASSERT_EQ(four[q], want) << "t=" << thresholds.size() << " r=" << r;
+      }
+    }
+  }
 }
 
 TEST(Train, LearnsASeparableProblemToOver99Percent) {
