@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "core/file.h"
 #include "core/internal/one_line.h"
+#include "core/json.h"
 #include "core/log.h"
 #include "core/png.h"
 
@@ -959,6 +960,135 @@ void CheckGlbHeader(const std::filesystem::path& path, const std::string& where)
   }
 }
 
+// assimp 5.2.5's glTF importers (glTF 1 and 2) take the file extension of an embedded image
+// (one in a bufferView, a binary glTF's KHR_binary_glTF extension or a data URI) as
+// `strchr(mimeType, '/') + 1` without checking for null, so a mimeType or data-URI media type
+// without a '/' made them strcmp address 0x1 (SEGV, found by fuzzing, docs/fuzzing.md, finding
+// 18). Their data-URI parser also stores the header's offsets in a (signed) char, so a header of
+// 128 or more characters makes it read before the string. CheckGltfJson parses the JSON that
+// assimp will parse (the file itself for a .gltf or a file starting with '{' that is not a .glb;
+// a .glb's JSON chunk; up to the first NUL byte, where assimp's in-place parse stops), keeping the
+// first of duplicate keys as assimp's JSON reader does, and refuses, naming the key:
+//  - JSON that does not parse (glTF is UTF-8 JSON; assimp's reader does not check the UTF-8, so
+//    without this a file could hide a key from this check);
+//  - an image's `mimeType` (glTF 1: `extensions.KHR_binary_glTF.mimeType`) that is not empty and
+//    has no '/' before its first NUL;
+//  - an image's data URI whose media type is not empty and has no '/';
+//  - a data URI (images and buffers) whose header, up to and with its ',', is 128 or more
+//    characters long.
+// Images and buffers are arrays in glTF 2 and objects keyed by id in glTF 1. Every glTF model of
+// assimp-testmodels passes (core/mesh_io_test.cpp).
+void CheckGltfJson(const std::filesystem::path& path, const std::string& where) {
+  const std::string extension = Lowercase(path.extension().string());
+  std::string text;
+  {
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (file == nullptr) return;  // assimp reports it.
+    char chunk[1 << 16];
+    if (extension == ".glb") {
+      // Magic, version, total length, JSON length, chunk type (glTF 2) or format (glTF 1), JSON.
+      std::string head(20, '\0');
+      head.resize(std::fread(head.data(), 1, head.size(), file));
+      if (head.size() < 20 || head.compare(0, 4, "glTF") != 0) {
+        std::fclose(file);
+        return;  // assimp refuses it.
+      }
+      const uint64_t json_length = ReadLe(head, 12, 4);  // At most the file: CheckGlbHeader.
+      size_t n = 0;
+      while (text.size() < json_length &&
+             (n = std::fread(chunk, 1, std::min<uint64_t>(sizeof(chunk), json_length - text.size()),
+                             file)) > 0)
+        text.append(chunk, n);
+    } else {
+      size_t n = std::fread(chunk, 1, sizeof(chunk), file);
+      text.assign(chunk, n);
+      const size_t first = text.find_first_not_of(" \t\r\n");
+      if (extension != ".gltf" && (first == std::string::npos || text[first] != '{')) {
+        std::fclose(file);
+        return;
+      }
+      while ((n = std::fread(chunk, 1, sizeof(chunk), file)) > 0) text.append(chunk, n);
+    }
+    std::fclose(file);
+  }
+  text.resize(std::min(text.size(), text.find('\0')));
+  // The keys seen so far of the object open at each depth (the parser reports an object's start
+  // at the depth of its parent and its keys one deeper); a repeated key's value is dropped.
+  std::vector<std::set<std::string, std::less<>>> keys;
+  Json document;
+  try {
+    document = Json::parse(text, [&](int depth, Json::parse_event_t event, Json& parsed) {
+      const auto level = static_cast<size_t>(depth);
+      if (event == Json::parse_event_t::object_start) {
+        if (keys.size() < level + 2) keys.resize(level + 2);
+        keys[level + 1].clear();
+      } else if (event == Json::parse_event_t::key) {
+        if (keys.size() < level + 1) keys.resize(level + 1);
+        return keys[level].insert(parsed.get<std::string>()).second;
+      }
+      return true;
+    });
+  } catch (const Json::exception& e) {
+    std::string message = internal::OneLine(e.what());
+    const size_t bracket = message.find("] ");
+    if (bracket != std::string::npos) message.erase(0, bracket + 2);
+    throw Error::BadInput(where, StrCat("bad glTF: ", message));
+  }
+  if (!document.is_object()) return;  // assimp refuses it.
+  auto bad = [&](const std::string& key, std::string_view what) {
+    return Error::BadInput(where, StrCat("bad glTF: ", key, ": ", what));
+  };
+  auto quoted = [](std::string_view value) {
+    return StrCat("'", internal::OneLine(std::string(value.substr(0, 60))), "'");
+  };
+  auto check_mime_type = [&](const Json& object, const std::string& key) {
+    const auto it = object.find("mimeType");
+    if (it == object.end() || !it->is_string()) return;
+    const std::string& value = it->get_ref<const std::string&>();
+    const std::string_view type(value.c_str());  // assimp reads it up to the first NUL.
+    if (!type.empty() && type.find('/') == std::string_view::npos)
+      throw bad(key + ".mimeType", StrCat(quoted(type), " is no MIME type (no '/')"));
+  };
+  auto check_uri = [&](const Json& object, const std::string& key, bool image) {
+    const auto it = object.find("uri");
+    if (it == object.end() || !it->is_string()) return;
+    const std::string_view uri(it->get_ref<const std::string&>().c_str());
+    if (uri.substr(0, 5) != "data:") return;
+    const size_t comma = uri.find(',', 5);
+    if (comma == std::string_view::npos) return;  // assimp takes it as text/plain without data.
+    if (comma + 1 > 127)
+      throw bad(key + ".uri",
+                StrCat("data URI header of ", comma + 1, " characters (at most 127)"));
+    const std::string_view type = uri.substr(5, std::min(uri.find(';', 5), comma) - 5);
+    if (image && !type.empty() && type.find('/') == std::string_view::npos)
+      throw bad(key + ".uri", StrCat("data URI media type ", quoted(type), " has no '/'"));
+  };
+  auto for_each = [&](const char* name, auto&& check) {
+    const auto it = document.find(name);
+    if (it == document.end()) return;
+    if (it->is_array()) {
+      for (size_t i = 0; i < it->size(); ++i) {
+        if ((*it)[i].is_object()) check((*it)[i], StrCat(name, "[", i, "]"));
+      }
+    } else if (it->is_object()) {
+      for (const auto& [id, value] : it->items()) {
+        if (value.is_object()) check(value, StrCat(name, ".", internal::OneLine(id)));
+      }
+    }
+  };
+  for_each("images", [&](const Json& image, const std::string& key) {
+    check_mime_type(image, key);
+    check_uri(image, key, true);
+    const auto extensions = image.find("extensions");
+    if (extensions == image.end() || !extensions->is_object()) return;
+    const auto binary = extensions->find("KHR_binary_glTF");
+    if (binary != extensions->end() && binary->is_object())
+      check_mime_type(*binary, key + ".extensions.KHR_binary_glTF");
+  });
+  for_each("buffers",
+           [&](const Json& buffer, const std::string& key) { check_uri(buffer, key, false); });
+}
+
 }  // namespace
 
 TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
@@ -972,6 +1102,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   CheckCollada(path, where);
   Check3dsTracks(path, where);
   CheckGlbHeader(path, where);
+  CheckGltfJson(path, where);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);

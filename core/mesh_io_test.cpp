@@ -241,6 +241,95 @@ TEST(LoadMesh, ColladaCountsBeyondTheDataAreBadInput) {
   }
 }
 
+// One textured triangle in glTF 2: positions and 4 image bytes in one embedded buffer, the image
+// in a bufferView with `image` as its JSON (so that assimp imports it as an embedded texture).
+std::string GltfTriangle(
+    const std::string& image = R"({"bufferView":1,"mimeType":"image/png"})",
+    const std::string& buffer_header = "data:application/octet-stream;base64") {
+  return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+         R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"material":0}]}],)"
+         R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],)"
+         R"("textures":[{"source":0}],"images":[)" +
+         image +
+         R"(],"accessors":[{"bufferView":0,"componentType":5126,"count":3,)"
+         R"("type":"VEC3","min":[0,0,0],"max":[1,1,0]}],)"
+         R"("bufferViews":[{"buffer":0,"byteLength":36},)"
+         R"({"buffer":0,"byteOffset":36,"byteLength":4}],"buffers":[{"byteLength":40,"uri":")" +
+         buffer_header + R"(,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAA=="}]})";
+}
+
+// assimp's glTF importers take an embedded image's extension as strchr(mimeType, '/') + 1 without
+// a check: a mimeType without '/' made them read address 0x1 (fuzzing, finding 18).
+TEST(LoadMesh, GltfImageTypeWithoutASlashIsBadInputNamingTheKey) {
+  EXPECT_EQ(LoadError("tri.gltf", GltfTriangle()), "");
+  EXPECT_NE(LoadError("tri.gltf", GltfTriangle(R"({"bufferView":1,"mimeType":"image`png"})"))
+                .find("bad glTF: images[0].mimeType: 'image`png' is no MIME type"),
+            std::string::npos);
+  // assimp reads the mimeType up to its first NUL, and the first of duplicate keys.
+  EXPECT_NE(LoadError("tri.gltf", GltfTriangle(R"({"bufferView":1,"mimeType":"image\u0000/png"})"))
+                .find("images[0].mimeType"),
+            std::string::npos);
+  EXPECT_NE(LoadError("tri.gltf", GltfTriangle(R"({"bufferView":1,"mimeType":"imagepng",)"
+                                               R"("mimeType":"image/png"})"))
+                .find("images[0].mimeType"),
+            std::string::npos);
+  EXPECT_EQ(LoadError("tri.gltf", GltfTriangle(R"({"bufferView":1,"mimeType":"image/png",)"
+                                               R"("mimeType":"imagepng"})")),
+            "");
+  // A data URI's media type is the mimeType of the image it holds.
+  EXPECT_NE(LoadError("tri.gltf", GltfTriangle(R"({"uri":"data:imagepng;base64,AAAAAA=="})"))
+                .find("bad glTF: images[0].uri: data URI media type 'imagepng' has no '/'"),
+            std::string::npos);
+  EXPECT_EQ(LoadError("tri.gltf", GltfTriangle(R"({"uri":"data:image/png;base64,AAAAAA=="})")), "");
+  // The same in a binary glTF: the JSON chunk is checked.
+  std::string json = GltfTriangle(R"({"bufferView":1,"mimeType":"image`png"})");
+  json.resize((json.size() + 3) / 4 * 4, ' ');
+  auto le = [](uint32_t value) {
+    std::string out;
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
+    return out;
+  };
+  const std::string glb = "glTF" + le(2) + le(static_cast<uint32_t>(20 + json.size())) +
+                          le(static_cast<uint32_t>(json.size())) + "JSON" + json;
+  EXPECT_NE(LoadError("tri.glb", glb).find("images[0].mimeType"), std::string::npos);
+}
+
+// assimp's data-URI parser keeps the header's offsets in a signed char; JSON that does not parse
+// (assimp's reader takes invalid UTF-8, which could hide a key from the check) is refused.
+TEST(LoadMesh, GltfLongDataUriHeaderAndBadJsonAreBadInput) {
+  const std::string header = "data:application/octet-stream;x=";
+  EXPECT_EQ(LoadError("tri.gltf",
+                      GltfTriangle(R"({"bufferView":1,"mimeType":"image/png"})",
+                                   header + std::string(127 - 8 - header.size(), 'y') + ";base64")),
+            "");
+  EXPECT_NE(LoadError("tri.gltf",
+                      GltfTriangle(R"({"bufferView":1,"mimeType":"image/png"})",
+                                   header + std::string(127 - 7 - header.size(), 'y') + ";base64"))
+                .find("bad glTF: buffers[0].uri: data URI header of 128 characters"),
+            std::string::npos);
+  EXPECT_NE(LoadError("tri.gltf", GltfTriangle(R"({"bufferView":1,"mimeType":"image/png","name":")"
+                                               "\xff"
+                                               R"("})"))
+                .find("bad glTF: "),
+            std::string::npos);
+}
+
+// The glTF check refuses none of the glTF 1 and 2 models of assimp-testmodels.
+TEST(LoadMesh, GltfCheckPassesEveryGltfTestModel) {
+  const auto models = RequireDataFile("duck").parent_path().parent_path();
+  int checked = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(models)) {
+    if (entry.path().extension() != ".gltf" && entry.path().extension() != ".glb") continue;
+    ++checked;
+    try {
+      LoadMesh(entry.path());
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).find("bad glTF"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(checked, 50);  // 53 in assimp-testmodels 5.2.5.
+}
+
 TEST(LoadMesh, AppliesTheScale) {
   const TriangleMesh bunny = LoadMesh(RequireDataFile("bunny"), {.scale = 0.1});
   EXPECT_NEAR(bunny.Bounds().max().x(), 0.1f, 1e-4f);
