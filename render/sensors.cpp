@@ -67,6 +67,14 @@ inline int RoundHalfAway(double v) {
   return t + (fraction >= 0.5) - (fraction <= -0.5);
 }
 
+// std::round for 0 <= v < 2^63 (or +inf, which it returns), without the libm call: v - trunc(v) is
+// exact.
+inline double RoundPositive(double v) {
+  if (!(v < 0x1p63)) return v;
+  const double t = static_cast<double>(static_cast<int64_t>(v));
+  return t + (v - t >= 0.5 ? 1.0 : 0.0);
+}
+
 // Nearest pixel to (x + dx, y + dy), clamped onto the image (dx, dy are noise of a few pixels;
 // larger offsets are clamped before rounding, which lands on the same border pixel).
 inline float LookUp(const core::Image<float>& image, int x, int y, double dx, double dy) {
@@ -213,7 +221,10 @@ class KinectV1Sensor final : public Sensor {
     // The projector view: the camera moved baseline_m along +x, its image widened on the left by
     // the largest disparity in range, so it covers every point the camera can measure (a real
     // projector's field of view is wider than the camera's).
-    core::Image<float> projector_depth;
+    // The projector's render goes into a buffer kept per thread (a 750 x 480 depth image per
+    // view otherwise allocated and faulted in anew).
+    thread_local GBuffer projector_render;
+    const core::Image<float>& projector_depth = projector_render.depth_m;
     core::Camera projector = camera;
     if (o_.projector_shadow) {
       Eigen::Isometry3d T_camera_from_projector = Eigen::Isometry3d::Identity();
@@ -222,7 +233,9 @@ class KinectV1Sensor final : public Sensor {
       const int pad = static_cast<int>(std::ceil(k.fx * o_.baseline_m / o_.min_depth_m)) + 2;
       projector.intrinsics.width += pad;
       projector.intrinsics.cx += pad;
-      projector_depth = std::move(RenderIdeal(renderer, projector, false).depth_m);
+      RenderRequest request;
+      request.buffers.triangle_id = false;
+      renderer.Render(projector, request, projector_render);
     }
     const double fb = k.fx * o_.baseline_m;
     const double max_theta = o_.max_incidence_deg * std::numbers::pi / 180.0;
@@ -230,6 +243,9 @@ class KinectV1Sensor final : public Sensor {
     // x of each column's viewing ray at z = 1, as PinholeIntrinsics::RayDirection computes it.
     std::vector<double> ray_x(static_cast<size_t>(k.width));
     for (int x = 0; x < k.width; ++x) ray_x[static_cast<size_t>(x)] = (x - k.cx) / k.fx;
+    // Without the dot window the disparity quantisation and range cut are applied as each
+    // sample is made (the same arithmetic as the separate pass after the window).
+    const bool quantise_here = o_.dot_window_px <= 1;
     core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
       // Per row: which pixels the pattern reaches (and their incidence angles), then the row's
       // normal draws, then the noisy samples. Pixel x takes draws 3x, 3x+1, 3x+2 (lateral x, y,
@@ -270,25 +286,38 @@ class KinectV1Sensor final : public Sensor {
           if (o_.axial_noise) z += AxialSigma(z, t) * normals[3 * x + 2];
           if (z > 0) depth(x, y) = static_cast<float>(z);
         }
-      }
-    });
-    if (o_.dot_window_px > 1) ApplyDotWindow(fb, depth);
-    core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
-      for (auto y = static_cast<int>(begin); y < end; ++y) {
-        for (int x = 0; x < k.width; ++x) {
-          double z = depth(x, y);
-          if (z <= 0.0) continue;
-          if (o_.disparity_step_px > 0) {
-            const double d = std::round(fb / z / o_.disparity_step_px) * o_.disparity_step_px;
-            z = d > 0 ? fb / d : 0.0;
+        // Separate loops, so that the pixels' division chains overlap.
+        if (quantise_here) {
+          for (int x = 0; x < w; ++x) {
+            if (depth(x, y) > 0.0f) depth(x, y) = Quantise(fb, depth(x, y));
           }
-          depth(x, y) = (z < o_.min_depth_m || z > o_.max_depth_m) ? 0.0f : static_cast<float>(z);
         }
       }
     });
+    if (!quantise_here) {
+      ApplyDotWindow(fb, depth);
+      core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
+        for (auto y = static_cast<int>(begin); y < end; ++y) {
+          for (int x = 0; x < k.width; ++x) {
+            if (depth(x, y) > 0.0f) depth(x, y) = Quantise(fb, depth(x, y));
+          }
+        }
+      });
+    }
     SensorFrame out;
     out.depth_m = std::move(depth);
     return out;
+  }
+
+  // A measured depth (> 0) as the sensor reports it: d = f b / z quantised to disparity_step_px,
+  // back to depth, 0 outside [min_depth_m, max_depth_m].
+  float Quantise(double fb, float depth_m) const {
+    double z = depth_m;
+    if (o_.disparity_step_px > 0) {
+      const double d = RoundPositive(fb / z / o_.disparity_step_px) * o_.disparity_step_px;
+      z = d > 0 ? fb / d : 0.0;
+    }
+    return (z < o_.min_depth_m || z > o_.max_depth_m) ? 0.0f : static_cast<float>(z);
   }
 
   // True when the projector (intrinsics kp, baseline_m along +x) cannot see the surface point at

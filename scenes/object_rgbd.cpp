@@ -285,17 +285,21 @@ Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
     const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
     if (area == 0.0 || !std::isfinite(area)) continue;
     const double sign = area > 0 ? 1.0 : -1.0;
+    const Vector2d ab = b - a, bc = c - b, ca = a - c;
     const int x0 = std::max(x_lo, static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()}))));
     const int x1 = std::min(x_hi, static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}))));
     const int y0 = std::max(y_lo, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
     const int y1 = std::min(y_hi, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
     for (int y = y0; y <= y1; ++y) {
+      // Edge functions sign ((e1 - e0).x (p - e0).y - (e1 - e0).y (p - e0).x) with the row's
+      // product taken out of the loop (the same arithmetic per pixel).
+      const double row_ab = ab.x() * (y - a.y()), row_bc = bc.x() * (y - b.y()),
+                   row_ca = ca.x() * (y - c.y());
       for (int x = x0; x <= x1; ++x) {
-        const Vector2d p(x, y);
-        auto edge = [&](const Vector2d& e0, const Vector2d& e1) {
-          return sign * ((e1 - e0).x() * (p - e0).y() - (e1 - e0).y() * (p - e0).x());
-        };
-        if (edge(a, b) < 0 || edge(b, c) < 0 || edge(c, a) < 0) continue;
+        if (sign * (row_ab - ab.y() * (x - a.x())) < 0 ||
+            sign * (row_bc - bc.y() * (x - b.x())) < 0 ||
+            sign * (row_ca - ca.y() * (x - c.x())) < 0)
+          continue;
         bx0 = std::min(bx0, x), bx1 = std::max(bx1, x), by0 = std::min(by0, y),
         by1 = std::max(by1, y);
         if (x >= 0 && x < k.width && y >= 0 && y < k.height) mask(x, y) = 255;
