@@ -207,7 +207,8 @@ template <typename Objective>
 void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> samples,
                         std::span<const float> responses, std::span<const float> thresholds,
                         int mode, int min_samples_leaf, std::vector<double>& bins,
-                        std::vector<int64_t>& counts, std::span<double> gains) {
+                        std::vector<int64_t>& counts, std::span<double> gains,
+                        const int32_t* node_labels = nullptr) {
   const size_t num_bins = thresholds.size() + 1;
   const size_t t = thresholds.size();
   thread_local ThresholdBins search;
@@ -216,6 +217,13 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
   // below, bit for bit (WeightedCountEntropy), at a fraction of the cost.
   if constexpr (requires { objective.UnitWeightLabels(); }) {
     if (const int32_t* labels = objective.UnitWeightLabels()) {
+      // labels[samples[i]], gathered once per node when the caller passes them.
+      thread_local std::vector<int32_t> own_labels;
+      if (node_labels == nullptr) {
+        own_labels.resize(samples.size());
+        for (size_t i = 0; i < samples.size(); ++i) own_labels[i] = labels[samples[i]];
+        node_labels = own_labels.data();
+      }
       const auto c = static_cast<size_t>(objective.num_classes());
       thread_local std::vector<int32_t> hist;
       thread_local std::vector<int32_t> right;
@@ -226,11 +234,10 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
       for (; i + 4 <= samples.size(); i += 4) {
         size_t bin[4];
         search.Bin4(responses.data() + i, bin);
-        for (size_t q = 0; q < 4; ++q)
-          ++h[bin[q] * c + static_cast<size_t>(labels[samples[i + q]])];
+        for (size_t q = 0; q < 4; ++q) ++h[bin[q] * c + static_cast<size_t>(node_labels[i + q])];
       }
       for (; i < samples.size(); ++i)
-        ++h[search.Bin(responses[i]) * c + static_cast<size_t>(labels[samples[i]])];
+        ++h[search.Bin(responses[i]) * c + static_cast<size_t>(node_labels[i])];
       for (size_t b = 1; b < num_bins; ++b)
         for (size_t k = 0; k < c; ++k) h[b * c + k] += h[(b - 1) * c + k];
       const double* table = XLogXIntegerTable();
@@ -442,12 +449,12 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
       };
       const int64_t num_results = static_cast<int64_t>(splittable.size()) * num_candidates;
       std::vector<TaskResult> results(static_cast<size_t>(num_results));
-      // Tasks: blocks of consecutive candidates of one node. A feature with a block response
-      // pass (ResponsesBlock) computes a whole block sample by sample, so each sample's probes
-      // of all the block's candidates share its cache lines; the block holds up to
-      // kBlockResponses responses. Other features take one candidate per task. The blocks only
-      // group work: every candidate's parameters, thresholds and gains are what they would be
-      // alone, so the forest does not depend on them.
+      // Tasks: blocks of consecutive candidates of one node, up to kBlockResponses responses. A
+      // feature with a block response pass (ResponsesBlock) computes a whole block sample by
+      // sample, so each sample's probes of all the block's candidates share its cache lines;
+      // plain Shannon gathers the node's labels once per block. The blocks only group work:
+      // every candidate's parameters, thresholds and gains are what they would be alone, so the
+      // forest depends neither on them nor on the thread count.
       constexpr bool kBlockFeature =
           requires(std::span<const Params> ps, std::span<const uint32_t> ss, float* out) {
         feature.ResponsesBlock(ps, ss, out);
@@ -458,12 +465,14 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
         int32_t first, count;
       };
       std::vector<Block> blocks;
+      // Enough blocks for every thread, several each, where a level has few nodes.
+      const int64_t parallel_block = std::max<int64_t>(
+          1, num_results / (4 * static_cast<int64_t>(core::DefaultThreadCount())));
       for (size_t j = 0; j < splittable.size(); ++j) {
         const Open& o = level[static_cast<size_t>(splittable[j])];
         const int64_t per_block =
-            kBlockFeature
-                ? std::clamp<int64_t>(kBlockResponses / (o.end - o.begin), 1, num_candidates)
-                : 1;
+            std::min(parallel_block,
+                     std::clamp<int64_t>(kBlockResponses / (o.end - o.begin), 1, num_candidates));
         for (int c = 0; c < num_candidates; c += static_cast<int>(per_block))
           blocks.push_back(
               {static_cast<int32_t>(j), c,
@@ -491,6 +500,15 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
             params.push_back(feature.Draw(rngs.back()));
           }
           responses.resize(n * static_cast<size_t>(block.count));
+          const int32_t* node_labels = nullptr;
+          if constexpr (requires { objective.UnitWeightLabels(); }) {
+            if (const int32_t* labels = objective.UnitWeightLabels()) {
+              thread_local std::vector<int32_t> gathered;
+              gathered.resize(n);
+              for (size_t i = 0; i < n; ++i) gathered[i] = labels[node_samples[i]];
+              node_labels = gathered.data();
+            }
+          }
           if constexpr (kBlockFeature) {
             feature.ResponsesBlock(params, node_samples, responses.data());
           } else if constexpr (requires {
@@ -517,7 +535,8 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
             if (thresholds.empty()) continue;
             gains.resize(thresholds.size());
             internal::EvaluateThresholds(objective, node_samples, candidate, thresholds, modes[j],
-                                         options.min_samples_leaf, bins, counts, gains);
+                                         options.min_samples_leaf, bins, counts, gains,
+                                         node_labels);
             for (size_t i = 0; i < thresholds.size(); ++i) {
               if (gains[i] > r.choice.gain) r.choice = {gains[i], thresholds[i]};
             }
