@@ -242,8 +242,8 @@ __attribute__((format(printf, 2, 3))) void AppendFormatted(std::string& out, con
 // Debian's assimp 5.2.5 loops forever on PLY files with a malformed header (one that never ends,
 // or an unreadable element or property line: found by fuzzing, docs/fuzzing.md). assimp picks the
 // PLY importer by extension or by a leading "ply" line, so such files get their header checked
-// first: printable ASCII, format / element / property lines as the PLY grammar has them, and an
-// end_header within 1 MiB.
+// first: printable ASCII, format / element / property lines as the PLY grammar has them, at most
+// one vertex element and one face or tristrips element, and an end_header within 1 MiB.
 void CheckPlyHeader(const std::filesystem::path& path, const std::string& where) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) return;  // assimp reports it.
@@ -272,6 +272,7 @@ void CheckPlyHeader(const std::filesystem::path& path, const std::string& where)
     return Error::BadInput(StrCat(where, ":", line), StrCat("bad PLY header: ", what));
   };
   size_t pos = 0;
+  int vertex_elements = 0, face_elements = 0;
   for (size_t line = 1;; ++line) {
     const size_t end = head.find('\n', pos);
     if (end == std::string::npos) throw bad(line, "no end_header line in the first MiB");
@@ -304,7 +305,18 @@ void CheckPlyHeader(const std::filesystem::path& path, const std::string& where)
     if (word == "format" && t.size() == 3 &&
         (t[1] == "ascii" || t[1] == "binary_little_endian" || t[1] == "binary_big_endian"))
       continue;
-    if (word == "element" && digits && t[2].size() <= 10) continue;
+    if (word == "element" && digits && t[2].size() <= 10) {
+      // assimp sizes the mesh's vertices by the first vertex element and its faces by the first
+      // face or tristrips element, and stores a later element of the same kind into those arrays
+      // at its own indices: past their end when it has more entries (heap corruption, found by
+      // fuzzing, docs/fuzzing.md, finding 19).
+      const std::string kind = Lowercase(t[1]);
+      if (kind == "vertex" && ++vertex_elements > 1)
+        throw bad(line, "a second vertex element (assimp reads one)");
+      if ((kind == "face" || kind == "tristrips") && ++face_elements > 1)
+        throw bad(line, "a second face or tristrips element (assimp reads one)");
+      continue;
+    }
     if (word == "property" && t.size() == 3 && kTypes.contains(t[1])) continue;
     if (word == "property" && t.size() == 5 && t[1] == "list" && kTypes.contains(t[2]) &&
         kTypes.contains(t[3]))

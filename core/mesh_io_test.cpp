@@ -330,6 +330,46 @@ TEST(LoadMesh, GltfCheckPassesEveryGltfTestModel) {
   EXPECT_GE(checked, 50);  // 53 in assimp-testmodels 5.2.5.
 }
 
+// assimp sizes a PLY mesh by its first vertex and first face element and writes later ones past
+// the arrays (fuzzing, finding 19: heap corruption).
+TEST(LoadMesh, PlyWithASecondVertexOrFaceElementIsBadInput) {
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const std::string list = "property list uchar int vertex_indices\n";
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz;
+  const std::string data = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(LoadError("tri.ply", head + "element face 1\n" + list + "end_header\n" + data), "");
+  EXPECT_NE(LoadError("tri.ply", head + "element vertex 5\n" + xyz + "element face 1\n" + list +
+                                     "end_header\n" + data + std::string("0 0 0\n") + "0 0 0\n")
+                .find("tri.ply:7: bad PLY header: a second vertex element"),
+            std::string::npos);
+  for (const char* second : {"face", "tristrips"}) {
+    EXPECT_NE(LoadError("tri.ply", head + "element face 1\n" + list + "element " + second + " 2\n" +
+                                       list + "end_header\n" + data + "3 0 1 2\n3 0 1 2\n")
+                  .find("tri.ply:9: bad PLY header: a second face or tristrips element"),
+              std::string::npos)
+        << second;
+  }
+}
+
+// The PLY header check refuses none of the (valid) PLY models of assimp-testmodels.
+TEST(LoadMesh, PlyHeaderCheckPassesEveryPlyTestModel) {
+  const auto models = RequireDataFile("duck").parent_path().parent_path();
+  int checked = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(models)) {
+    std::string extension = entry.path().extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    // assimp-testmodels' invalid/empty.ply is empty: refused for that, rightly.
+    if (extension != ".ply" || entry.path().parent_path().filename() == "invalid") continue;
+    ++checked;
+    try {
+      LoadMesh(entry.path());
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).find("bad PLY header"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(checked, 5);
+}
+
 TEST(LoadMesh, AppliesTheScale) {
   const TriangleMesh bunny = LoadMesh(RequireDataFile("bunny"), {.scale = 0.1});
   EXPECT_NEAR(bunny.Bounds().max().x(), 0.1f, 1e-4f);
