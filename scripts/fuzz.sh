@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs posebench's libFuzzer targets (docs/fuzzing.md), built in the `fuzz` preset (clang-14,
-# libFuzzer + ASan + UBSan) into build/fuzz/bin/.
+# libFuzzer + ASan + UBSan) into build/fuzz/bin/. The `fuzz-ubsan` preset (no ASan; ~20x faster
+# for mesh_io_fuzz) builds into build/fuzz-ubsan/bin/: run it with POSEBENCH_FUZZ_BIN=that dir.
 #
 #   scripts/fuzz.sh                      lists the targets
 #   scripts/fuzz.sh TARGET SECONDS [libFuzzer flags...]
