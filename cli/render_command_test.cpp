@@ -88,7 +88,9 @@ TEST(BenchRenderCommand, WritesTheContractFields) {
     const auto parallelism = c["parallelism"].get<std::string>();
     frame_parallel += parallelism == "frame_parallel";
     EXPECT_TRUE(parallelism == "image_split" || parallelism == "frame_parallel") << parallelism;
-    if (c["threads"].get<int>() == 1) EXPECT_EQ(parallelism, "image_split");
+    if (c["threads"].get<int>() == 1) {
+      EXPECT_EQ(parallelism, "image_split");
+    }
     for (const char* key :
          {"backend", "width", "height", "threads", "images_per_s", "raw_raycast_images_per_s"})
       EXPECT_TRUE(c.contains(key)) << key;
