@@ -166,20 +166,10 @@ class EmbreeRenderer final : public Renderer {
     embree_scene_->Refit();
   }
   void RenderVisibility(const core::Camera& camera, Resolver& resolver) override {
-    const int width = resolver.width();
-    const int height = resolver.height();
+    static_assert(kTile == 4, "Resolver::Tile4x4 takes 4x4 packets");
     TracePackets(embree_scene_->get(), camera, [&](int tx, int ty, const RTCRayHit16& packet) {
-      for (int lane = 0; lane < 16; ++lane) {
-        const int x = tx * kTile + lane % kTile;
-        const int y = ty * kTile + lane / kTile;
-        if (x >= width || y >= height) continue;
-        if (packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
-          resolver.Miss(x, y);
-        } else {
-          resolver.Hit(x, y, packet.ray.tfar[lane], packet.hit.primID[lane], packet.hit.u[lane],
-                       packet.hit.v[lane]);
-        }
-      }
+      resolver.Tile4x4(tx * kTile, ty * kTile, packet.ray.tfar, packet.hit.geomID,
+                       RTC_INVALID_GEOMETRY_ID, packet.hit.primID, packet.hit.u, packet.hit.v);
     });
   }
 

@@ -269,6 +269,35 @@ TEST_P(BackendTest, OneAndTwoThreadsGiveIdenticalBytes) {
   EXPECT_TRUE(same(a.rgb, b.rgb));
 }
 
+// Depth, triangle id and nearest vertex alone take the Resolver's whole-tile path (Tile4x4) for
+// tiles inside the image; with a shaded buffer requested too, every pixel goes through Hit / Miss.
+// Both must write the same bytes, on an image whose sides are not multiples of the 4x4 tile.
+TEST_P(BackendTest, UnshadedBuffersAreTheSameWithAndWithoutShading) {
+  const core::TriangleMesh sphere = MakeUvSphere(Eigen::Vector3d(0.1, 0, 2), 0.6, 32, 64);
+  const core::TriangleMesh cube = MakeCube(Eigen::Vector3d(-0.3, 0.2, 1.5), 0.3);
+  const std::vector<core::TriangleMesh> meshes = {sphere, cube};
+  auto renderer = Make();
+  renderer->SetScene(meshes);
+  const core::Camera camera = AxisCamera(Intrinsics(97, 61, 70.0));
+  RenderRequest plain;
+  plain.buffers.nearest_vertex = true;
+  RenderRequest shaded = plain;
+  shaded.buffers.barycentrics = true;
+  GBuffer a, b;
+  renderer->Render(camera, plain, a);
+  renderer->Render(camera, shaded, b);
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && x.size() > 0 &&
+           std::memcmp(x.data(), y.data(), x.size() * sizeof(*x.data())) == 0;
+  };
+  EXPECT_TRUE(same(a.depth_m, b.depth_m));
+  EXPECT_TRUE(same(a.triangle_id, b.triangle_id));
+  EXPECT_TRUE(same(a.nearest_vertex, b.nearest_vertex));
+  int hits = 0;
+  for (uint32_t id : a.triangle_id.pixels()) hits += id != 0;
+  EXPECT_GT(hits, 500);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllBackends, BackendTest, ::testing::Values("embree", "osmesa", "egl"),
                          [](const ::testing::TestParamInfo<std::string>& param) {
                            return param.param;

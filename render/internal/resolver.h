@@ -40,6 +40,58 @@ class Resolver {
     }
     if (needs_shading_) Shade(i, x, y, triangle, b1, b2);
   }
+  // A whole 4x4 tile at (x0, y0) from a ray packet (lane = 4 * row + column): lane l hit scene
+  // triangle prim[l] at depth t[l] and barycentrics (u[l], v[l]) if geom[l] != miss_geom, else
+  // nothing. Writes exactly what Hit / Miss write for each pixel. Tiles that lie wholly inside the
+  // image and need no shading (depth, triangle id, nearest vertex: the benchmark's buffers) take a
+  // path with one loop per buffer and no per-pixel checks; the others go pixel by pixel.
+  void Tile4x4(int x0, int y0, const float* t, const uint32_t* geom, uint32_t miss_geom,
+               const uint32_t* prim, const float* u, const float* v) {
+    if (needs_shading_ || x0 + 4 > width_ || y0 + 4 > height_) {
+      for (int lane = 0; lane < 16; ++lane) {
+        const int x = x0 + (lane & 3);
+        const int y = y0 + (lane >> 2);
+        if (x >= width_ || y >= height_) continue;
+        if (geom[lane] == miss_geom) {
+          Miss(x, y);
+        } else {
+          Hit(x, y, t[lane], prim[lane], u[lane], v[lane]);
+        }
+      }
+      return;
+    }
+    // Locals, so that the stores below cannot make the compiler reload the members.
+    const size_t width = static_cast<size_t>(width_);
+    const size_t base = static_cast<size_t>(y0) * width + static_cast<size_t>(x0);
+    if (float* depth = depth_; depth != nullptr) {
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c)
+          depth[base + r * width + c] = geom[4 * r + c] != miss_geom ? t[4 * r + c] : 0.0f;
+    }
+    if (uint32_t* ids = triangle_id_; ids != nullptr) {
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c)
+          ids[base + r * width + c] = geom[4 * r + c] != miss_geom ? prim[4 * r + c] + 1 : 0u;
+    }
+    if (uint32_t* nearest = nearest_vertex_; nearest != nullptr) {
+      const uint32_t* triangles = triangles_;
+      for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) {
+          const int lane = 4 * r + c;
+          uint32_t vertex = kNoVertex;
+          if (geom[lane] != miss_geom) {
+            // As in Hit: the largest barycentric weight, ties to the lower corner.
+            const float b1 = u[lane];
+            const float b2 = v[lane];
+            const float b0 = 1.0f - b1 - b2;
+            const int corner = b0 >= b1 ? (b0 >= b2 ? 0 : 2) : (b1 >= b2 ? 1 : 2);
+            vertex = triangles[3 * static_cast<size_t>(prim[lane]) + static_cast<size_t>(corner)];
+          }
+          nearest[base + r * width + c] = vertex;
+        }
+      }
+    }
+  }
   // The same for backends that only know depth and triangle: the barycentrics come from the
   // intersection of the pixel's ray with the triangle's plane.
   void HitWithoutBarycentrics(int x, int y, float depth_m, uint32_t triangle);
