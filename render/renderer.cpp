@@ -35,11 +35,16 @@ Eigen::Vector3f SampleTexture(const core::Image<uint8_t>& texture, float u, floa
   const float fy = std::floor(y);
   const float ax = x - fx;
   const float ay = y - fy;
-  auto wrap = [](int64_t i, int n) { return static_cast<int>(((i % n) + n) % n); };
+  // i mod n in [0, n); no division for the usual 0 <= i < n (this runs for every textured pixel).
+  auto wrap = [](int64_t i, int n) {
+    if (static_cast<uint64_t>(i) < static_cast<uint64_t>(n)) return static_cast<int>(i);
+    const int64_t r = i % n;
+    return static_cast<int>(r < 0 ? r + n : r);
+  };
   const int x0 = wrap(static_cast<int64_t>(fx), w);
-  const int x1 = wrap(static_cast<int64_t>(fx) + 1, w);
+  const int x1 = x0 + 1 == w ? 0 : x0 + 1;
   const int y0 = wrap(static_cast<int64_t>(fy), h);
-  const int y1 = wrap(static_cast<int64_t>(fy) + 1, h);
+  const int y1 = y0 + 1 == h ? 0 : y0 + 1;
   const int channels = texture.channels();
   Eigen::Vector3f rgb;
   for (int c = 0; c < 3; ++c) {
@@ -49,6 +54,14 @@ Eigen::Vector3f SampleTexture(const core::Image<uint8_t>& texture, float u, floa
     rgb[c] = ((1 - ay) * top + ay * bottom) / 255.0f;
   }
   return rgb;
+}
+
+// std::lround(255 * clamp(value, 0, 1)) as a byte, inline: for v in [0, 255], double(v) + 0.5 is
+// exact where it matters (next to an integer), so truncating it rounds halves away from zero as
+// lround does; NaN gives 0 like lround's out-of-range result cast to a byte.
+uint8_t UnitToByte(float value) {
+  const float v = 255.0f * std::clamp(value, 0.0f, 1.0f);
+  return v > 0.0f ? static_cast<uint8_t>(static_cast<int>(static_cast<double>(v) + 0.5)) : 0;
 }
 
 }  // namespace
@@ -251,8 +264,7 @@ void Resolver::ShadeMiss(size_t i) {
   if (normal_ != nullptr) std::fill_n(normal_ + 3 * i, 3, 0.0f);
   if (rgb_ != nullptr) {
     for (int c = 0; c < 3; ++c) {
-      rgb_[3 * i + c] = static_cast<uint8_t>(
-          std::lround(255.0f * std::clamp(request_.background_rgb[c], 0.0f, 1.0f)));
+      rgb_[3 * i + c] = UnitToByte(request_.background_rgb[c]);
     }
   }
   for (const FloatOutput& out : float_outputs_) {
@@ -313,8 +325,7 @@ void Resolver::Shade(size_t i, int x, int y, uint32_t triangle, float b1, float 
   const auto ambient = static_cast<float>(request_.light.ambient);
   const float lit = ambient + (1.0f - ambient) * std::max(0.0f, facing.dot(light_camera_));
   for (int c = 0; c < 3; ++c) {
-    rgb_[3 * i + c] =
-        static_cast<uint8_t>(std::lround(255.0f * std::clamp(albedo[c] * lit, 0.0f, 1.0f)));
+    rgb_[3 * i + c] = UnitToByte(albedo[c] * lit);
   }
 }
 
