@@ -23,6 +23,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
   # Tests and benchmarks.
   libgtest-dev libgmock-dev libbenchmark-dev
+  # Forest benchmark: scikit-learn, its second reference (run by Debian's /usr/bin/python3).
+  python3-sklearn
   # Leaderboard test: renders results/<suite>/leaderboard.html headless.
   chromium
   # Fuzzing (the fuzz preset): clang with libFuzzer and its sanitizer runtimes.
