@@ -127,6 +127,29 @@ void AppendChunk(std::string& out, const char type[4], const uint8_t* data, size
   AppendU32BigEndian(out, crc);
 }
 
+// The PNG byte stream around a zlib stream of the filtered rows: signature, IHDR, IDAT chunks,
+// IEND.
+std::string PngFromZlibStream(int width, int height, int channels, int bit_depth,
+                              const uint8_t* zlib_stream, size_t zlib_bytes) {
+  std::string png;
+  constexpr size_t kMaxIdatBytes = size_t{1} << 30;  // Chunks hold at most 2^31 - 1 bytes.
+  png.reserve(zlib_bytes + 64 + 12 * (zlib_bytes / kMaxIdatBytes));
+  png.append("\x89PNG\r\n\x1a\n", 8);
+  uint8_t header[13];
+  for (int i = 0; i < 4; ++i) {
+    header[i] = static_cast<uint8_t>(static_cast<uint32_t>(width) >> (24 - 8 * i));
+    header[4 + i] = static_cast<uint8_t>(static_cast<uint32_t>(height) >> (24 - 8 * i));
+  }
+  header[8] = static_cast<uint8_t>(bit_depth);
+  header[9] = static_cast<uint8_t>(ColorTypeFor(channels));
+  header[10] = header[11] = header[12] = 0;  // Deflate, adaptive filtering, no interlace.
+  AppendChunk(png, "IHDR", header, sizeof(header));
+  for (size_t at = 0; at < zlib_bytes; at += kMaxIdatBytes)
+    AppendChunk(png, "IDAT", zlib_stream + at, std::min(kMaxIdatBytes, zlib_bytes - at));
+  AppendChunk(png, "IEND", nullptr, 0);
+  return png;
+}
+
 // The PNG byte stream written directly: signature, IHDR, the filtered rows (filter None or Sub,
 // PNG spec section 9.2; 16-bit samples big-endian) deflated by libdeflate into a zlib stream in
 // IDAT chunks, IEND.
@@ -174,24 +197,120 @@ std::string EncodeWithLibdeflate(ImageView<const T> image, const PngWriteOptions
       compressor, filtered.data(), filtered_bytes, compressed.data(), compressed.size());
   if (compressed_bytes == 0) throw Error::Internal("EncodePng: libdeflate failed");
 
-  std::string png;
-  constexpr size_t kMaxIdatBytes = size_t{1} << 30;  // Chunks hold at most 2^31 - 1 bytes.
-  png.reserve(compressed_bytes + 64 + 12 * (compressed_bytes / kMaxIdatBytes));
-  png.append("\x89PNG\r\n\x1a\n", 8);
-  uint8_t header[13];
-  for (int i = 0; i < 4; ++i) {
-    header[i] = static_cast<uint8_t>(static_cast<uint32_t>(width) >> (24 - 8 * i));
-    header[4 + i] = static_cast<uint8_t>(static_cast<uint32_t>(height) >> (24 - 8 * i));
+  return PngFromZlibStream(width, height, channels, static_cast<int>(8 * sizeof(T)),
+                           compressed.data(), compressed_bytes);
+}
+
+// Deflate's bits, least significant first (RFC 1951 section 3.1.1); Huffman codes are given
+// here already bit-reversed.
+class BitWriter {
+ public:
+  explicit BitWriter(std::string& out) : out_(out) {}
+  void Put(uint64_t bits, int count) {  // count + 7 <= 64
+    acc_ |= bits << filled_;
+    filled_ += count;
+    while (filled_ >= 8) {
+      out_.push_back(static_cast<char>(acc_ & 0xFFu));
+      acc_ >>= 8;
+      filled_ -= 8;
+    }
   }
-  header[8] = static_cast<uint8_t>(8 * sizeof(T));
-  header[9] = static_cast<uint8_t>(ColorTypeFor(channels));
-  header[10] = header[11] = header[12] = 0;  // Deflate, adaptive filtering, no interlace.
-  AppendChunk(png, "IHDR", header, sizeof(header));
-  for (size_t at = 0; at < compressed_bytes; at += kMaxIdatBytes)
-    AppendChunk(png, "IDAT", compressed.data() + at,
-                std::min(kMaxIdatBytes, compressed_bytes - at));
-  AppendChunk(png, "IEND", nullptr, 0);
-  return png;
+  void Finish() {
+    if (filled_ > 0) out_.push_back(static_cast<char>(acc_ & 0xFFu));
+    acc_ = 0, filled_ = 0;
+  }
+
+ private:
+  std::string& out_;
+  uint64_t acc_ = 0;
+  int filled_ = 0;
+};
+
+uint32_t ReverseBits(uint32_t code, int length) {
+  uint32_t reversed = 0;
+  for (int i = 0; i < length; ++i) reversed |= ((code >> i) & 1u) << (length - 1 - i);
+  return reversed;
+}
+
+struct DeflateCode {
+  uint32_t bits = 0;  // In stream order.
+  int length = 0;
+};
+
+// The fixed Huffman codes of RFC 1951 section 3.2.6: literals (0..255), and for every match
+// length 3..258 its length symbol with the extra bits followed by distance code 0 (distance 1,
+// five bits, no extra bits).
+struct FixedHuffmanTables {
+  DeflateCode literal[256];
+  DeflateCode match[259];
+  FixedHuffmanTables() {
+    for (uint32_t b = 0; b < 256; ++b) {
+      literal[b] = b < 144 ? DeflateCode{ReverseBits(0x30u + b, 8), 8}
+                           : DeflateCode{ReverseBits(0x190u + b - 144u, 9), 9};
+    }
+    static constexpr int kBase[29] = {3,  4,  5,  6,   7,   8,   9,   10,  11, 13,
+                                      15, 17, 19, 23,  27,  31,  35,  43,  51, 59,
+                                      67, 83, 99, 115, 131, 163, 195, 227, 258};
+    static constexpr int kExtra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+                                       2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+    for (int length = 3; length <= 258; ++length) {
+      int i = 28;
+      while (kBase[i] > length) --i;
+      const uint32_t symbol = 257u + static_cast<uint32_t>(i);
+      const DeflateCode code = symbol <= 279
+                                   ? DeflateCode{ReverseBits(symbol - 256u, 7), 7}
+                                   : DeflateCode{ReverseBits(0xC0u + symbol - 280u, 8), 8};
+      const auto extra = static_cast<uint32_t>(length - kBase[i]);
+      match[length] = {code.bits | extra << code.length, code.length + kExtra[i] + 5};
+    }
+  }
+};
+
+// The zlib stream (RFC 1950: header, deflate, Adler-32) of `data` as one fixed-Huffman block of
+// literals and distance-1 copies, one per run of equal bytes.
+std::string DeflateRuns(const uint8_t* data, size_t size) {
+  static const FixedHuffmanTables tables;
+  std::string out = "\x78\x01";  // Deflate, 32 KiB window, no dictionary; (0x7801 % 31 == 0).
+  BitWriter bits(out);
+  bits.Put(0b011, 3);  // BFINAL = 1, BTYPE = 01 (fixed Huffman codes).
+  for (size_t i = 0; i < size;) {
+    const uint8_t b = data[i];
+    size_t end = i + 1;
+    const uint64_t pattern = 0x0101010101010101ull * b;
+    for (uint64_t word = 0; end + 8 <= size; end += 8) {
+      std::memcpy(&word, data + end, 8);
+      if (word != pattern) break;
+    }
+    while (end < size && data[end] == b) ++end;
+    bits.Put(tables.literal[b].bits, tables.literal[b].length);
+    size_t copies = end - i - 1;
+    for (; copies >= 258; copies -= 258) bits.Put(tables.match[258].bits, tables.match[258].length);
+    if (copies >= 3) {
+      bits.Put(tables.match[copies].bits, tables.match[copies].length);
+    } else {
+      for (; copies > 0; --copies) bits.Put(tables.literal[b].bits, tables.literal[b].length);
+    }
+    i = end;
+  }
+  bits.Put(0, 7);  // End of block, symbol 256.
+  bits.Finish();
+  AppendU32BigEndian(out, libdeflate_adler32(1, data, size));
+  return out;
+}
+
+std::string EncodeRuns(ImageView<const uint8_t> image) {
+  const int width = image.width(), height = image.height(), channels = image.channels();
+  const size_t row_bytes = static_cast<size_t>(width) * channels;
+  thread_local std::vector<uint8_t> filtered;
+  filtered.resize((row_bytes + 1) * static_cast<size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    uint8_t* out = filtered.data() + static_cast<size_t>(y) * (row_bytes + 1);
+    *out = 0;  // Filter type None.
+    std::memcpy(out + 1, image.Row(y), row_bytes);
+  }
+  const std::string stream = DeflateRuns(filtered.data(), filtered.size());
+  return PngFromZlibStream(width, height, channels, 8,
+                           reinterpret_cast<const uint8_t*>(stream.data()), stream.size());
 }
 
 template <typename T>
@@ -203,6 +322,13 @@ std::string Encode(ImageView<const T> image, const PngWriteOptions& options) {
   }
   if (options.compression_level < 0 || options.compression_level > 9) {
     throw Error::Internal("EncodePng: compression_level must be 0..9");
+  }
+  if (options.fixed_huffman_runs) {
+    if constexpr (sizeof(T) == 1) {
+      return EncodeRuns(image);
+    } else {
+      throw Error::Internal("EncodePng: fixed_huffman_runs takes 8-bit images");
+    }
   }
   if (options.libdeflate) return EncodeWithLibdeflate(image, options);
   std::vector<png_bytep> rows(static_cast<size_t>(image.height()));

@@ -27,6 +27,13 @@ struct PngWriteOptions {
   // faster at level 1 and 10% smaller (measured, docs/datasets.md), but other bytes than zlib's.
   // Takes row_filters off (no filter) or sub_filter_only (Sub on every row); not run_length.
   bool libdeflate = false;
+  // posebench's own run-length deflate for 8-bit images of few long runs (masks, labels): every
+  // run of equal bytes of the unfiltered rows becomes one literal and copies of the byte before
+  // (distance 1), in one block of deflate's fixed Huffman codes (RFC 1951 section 3.2.6), one
+  // IDAT chunk. On object_rgbd's 640x480 masks ~10x faster than zlib's Z_RLE and ~2 KB larger per
+  // file (docs/datasets.md). Ignores compression_level and the filter options; any pixels are
+  // valid (a run of one byte is a literal), but noise compresses to ~9 bits per byte.
+  bool fixed_huffman_runs = false;
 };
 
 void WritePng(const std::filesystem::path& path, ImageView<const uint8_t> image,

@@ -113,6 +113,42 @@ TEST(Png, LibdeflateFilesRoundTripBitExactlyAndAreDeterministic) {
       Error);
 }
 
+TEST(Png, FixedHuffmanRunsRoundTripEveryRunLengthAndAnyPixels) {
+  ScopedTempDir dir;
+  const PngWriteOptions runs{.row_filters = false, .fixed_huffman_runs = true};
+  // Runs of every length 1..600 (each length code, its extra bits, and the split into copies of
+  // 258 with 0, 1, 2 or more left over), crossing rows; a mask-like image; noise; 1 to 4 channels.
+  Image<uint8_t> lengths(601, 300, 1, 0);  // 1 + 2 + ... + 600 pixels.
+  size_t at = 0;
+  for (int length = 1; length <= 600 && at < lengths.size(); ++length) {
+    for (int i = 0; i < length && at < lengths.size(); ++i)
+      lengths.data()[at++] = static_cast<uint8_t>(length % 2 == 0 ? 255 : length % 200);
+  }
+  Image<uint8_t> mask(640, 48, 1, 0);
+  for (int y = 10; y < 30; ++y)
+    for (int x = 100 + y; x < 400 - y; ++x) mask(x, y) = 255;
+  for (const Image<uint8_t>* image : {&lengths, &mask}) {
+    WritePng(dir / "runs.png", image->view(), runs);
+    EXPECT_TRUE(SameContents<uint8_t>(ReadPng8(dir / "runs.png").view(), image->view()));
+  }
+  for (int channels = 1; channels <= 4; ++channels) {
+    const Image<uint8_t> noise = RandomImage<uint8_t>(31, 9, channels, 40 + channels);
+    WritePng(dir / "noise.png", noise.view(), runs);
+    EXPECT_TRUE(SameContents<uint8_t>(ReadPng8(dir / "noise.png").view(), noise.view()))
+        << channels << " channels";
+    const ImageView<const uint8_t> crop = noise.view().Crop(3, 2, 20, 5);
+    WritePng(dir / "crop.png", crop, runs);
+    EXPECT_TRUE(SameContents<uint8_t>(ReadPng8(dir / "crop.png").view(), crop));
+  }
+  // An all-zero 640x480 mask: 1,193 copies of 258 bytes at 13 bits each, ~2 KB.
+  const Image<uint8_t> empty(640, 480, 1, 0);
+  const std::string bytes = EncodePng(empty.view(), runs);
+  EXPECT_LT(bytes.size(), 2100u);
+  WriteFileAtomically(dir / "empty.png", bytes);
+  EXPECT_TRUE(SameContents<uint8_t>(ReadPng8(dir / "empty.png").view(), empty.view()));
+  EXPECT_THROW(EncodePng(Image<uint16_t>(4, 4, 1, 0).view(), runs), Error);  // 8-bit only.
+}
+
 TEST(Png, EncodesStridedViews) {
   const Image<uint8_t> image = RandomImage<uint8_t>(10, 10, 3, 9);
   ScopedTempDir dir;

@@ -2,9 +2,14 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -49,16 +54,6 @@ void CheckIdeal(const GBuffer& ideal, const core::Camera& camera, bool normals,
   }
 }
 
-// Angle between the viewing ray of pixel (x, y) (`ray_z1`, its direction scaled to z = 1) and the
-// surface normal, in [0, pi/2].
-inline double IncidenceAngle(const Eigen::Vector3d& ray_z1, const core::Image<float>& normals,
-                             int x, int y) {
-  const Eigen::Vector3d ray = ray_z1.normalized();
-  const Eigen::Vector3d n(normals(x, y, 0), normals(x, y, 1), normals(x, y, 2));
-  const double c = std::min(1.0, std::abs(n.dot(ray)));
-  return std::acos(c);
-}
-
 // std::lround (halves away from zero) for |v| < 2^31, without the libm call: v - trunc(v) is
 // exact in binary floating point, so the comparison with 0.5 decides as lround does.
 inline int RoundHalfAway(double v) {
@@ -74,6 +69,199 @@ inline double RoundPositive(double v) {
   const double t = static_cast<double>(static_cast<int64_t>(v));
   return t + (v - t >= 0.5 ? 1.0 : 0.0);
 }
+
+// Two doubles at once, for the kinect_v1 row loops: SSE2 (the x86-64 baseline; no -march flag
+// needed) where the compiler has it, else the same operations one element at a time. Addition,
+// subtraction, multiplication, division and square root are correctly rounded IEEE operations at
+// any vector width, and Min / Max / Select / the comparisons are defined lane by lane exactly as
+// the scalar expressions they replace, so every result is bit for bit that of the scalar code.
+struct D2 {
+#if defined(__SSE2__)
+  __m128d v;
+  static D2 Set(double a) {
+    return {_mm_set1_pd(a)};
+  }
+  static D2 Set(double lo, double hi) {
+    return {_mm_set_pd(hi, lo)};
+  }
+  static D2 Load(const double* p) {
+    return {_mm_loadu_pd(p)};
+  }
+  static D2 LoadFloats(const float* p) {  // (double) p[0], (double) p[1]
+    return {_mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))))};
+  }
+  void Store(double* p) const {
+    _mm_storeu_pd(p, v);
+  }
+  void StoreFloats(float* p) const {  // (float) of each lane, rounded to nearest as a cast is
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(p), _mm_castps_si128(_mm_cvtpd_ps(v)));
+  }
+  D2 RoundedToFloat() const {
+    return {_mm_cvtps_pd(_mm_cvtpd_ps(v))};
+  }  // (double) (float) a
+  double Lo() const {
+    return _mm_cvtsd_f64(v);
+  }
+  double Hi() const {
+    return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v));
+  }
+  friend D2 operator+(D2 a, D2 b) {
+    return {_mm_add_pd(a.v, b.v)};
+  }
+  friend D2 operator-(D2 a, D2 b) {
+    return {_mm_sub_pd(a.v, b.v)};
+  }
+  friend D2 operator*(D2 a, D2 b) {
+    return {_mm_mul_pd(a.v, b.v)};
+  }
+  friend D2 operator/(D2 a, D2 b) {
+    return {_mm_div_pd(a.v, b.v)};
+  }
+  friend D2 Sqrt(D2 a) {
+    return {_mm_sqrt_pd(a.v)};
+  }
+  friend D2 Abs(D2 a) {
+    return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)};
+  }
+  // a < b ? a : b and a > b ? a : b lane by lane (std::min(b, a) and std::max(b, a)).
+  friend D2 Min(D2 a, D2 b) {
+    return {_mm_min_pd(a.v, b.v)};
+  }
+  friend D2 Max(D2 a, D2 b) {
+    return {_mm_max_pd(a.v, b.v)};
+  }
+  // Comparisons give all-ones or all-zero lanes.
+  friend D2 operator<(D2 a, D2 b) {
+    return {_mm_cmplt_pd(a.v, b.v)};
+  }
+  friend D2 operator<=(D2 a, D2 b) {
+    return {_mm_cmple_pd(a.v, b.v)};
+  }
+  friend D2 operator>(D2 a, D2 b) {
+    return {_mm_cmpgt_pd(a.v, b.v)};
+  }
+  friend D2 operator>=(D2 a, D2 b) {
+    return {_mm_cmpge_pd(a.v, b.v)};
+  }
+  friend D2 operator&(D2 a, D2 b) {
+    return {_mm_and_pd(a.v, b.v)};
+  }
+  friend D2 operator|(D2 a, D2 b) {
+    return {_mm_or_pd(a.v, b.v)};
+  }
+  // mask ? a : b lane by lane.
+  friend D2 Select(D2 mask, D2 a, D2 b) {
+    return {_mm_or_pd(_mm_and_pd(mask.v, a.v), _mm_andnot_pd(mask.v, b.v))};
+  }
+  friend bool Any(D2 mask) {
+    return _mm_movemask_pd(mask.v) != 0;
+  }
+  // The integer part (truncation towards zero) of lanes with |a| < 2^31.
+  friend D2 Trunc31(D2 a) {
+    return {_mm_cvtepi32_pd(_mm_cvttpd_epi32(a.v))};
+  }
+  // Lanes holding integers in [-2^31, 2^31) as int.
+  void StoreInts(int* p) const {
+    const __m128i i = _mm_cvttpd_epi32(v);
+    p[0] = _mm_cvtsi128_si32(i);
+    p[1] = _mm_cvtsi128_si32(_mm_shuffle_epi32(i, 1));
+  }
+#else
+  double e[2];
+  static D2 Set(double a) {
+    return {{a, a}};
+  }
+  static D2 Set(double lo, double hi) {
+    return {{lo, hi}};
+  }
+  static D2 Load(const double* p) {
+    return {{p[0], p[1]}};
+  }
+  static D2 LoadFloats(const float* p) {
+    return {{p[0], p[1]}};
+  }
+  void Store(double* p) const {
+    p[0] = e[0], p[1] = e[1];
+  }
+  void StoreFloats(float* p) const {
+    p[0] = static_cast<float>(e[0]), p[1] = static_cast<float>(e[1]);
+  }
+  D2 RoundedToFloat() const {
+    return {{static_cast<float>(e[0]), static_cast<float>(e[1])}};
+  }
+  double Lo() const {
+    return e[0];
+  }
+  double Hi() const {
+    return e[1];
+  }
+  template <typename F>
+  static D2 Map(D2 a, D2 b, F f) {
+    return {{f(a.e[0], b.e[0]), f(a.e[1], b.e[1])}};
+  }
+  static double Mask(bool b) {
+    return std::bit_cast<double>(b ? ~uint64_t{0} : uint64_t{0});
+  }
+  static bool IsSet(double m) {
+    return std::bit_cast<uint64_t>(m) != 0;
+  }
+  friend D2 operator+(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return x + y; });
+  }
+  friend D2 operator-(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return x - y; });
+  }
+  friend D2 operator*(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return x * y; });
+  }
+  friend D2 operator/(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return x / y; });
+  }
+  friend D2 Sqrt(D2 a) {
+    return {{std::sqrt(a.e[0]), std::sqrt(a.e[1])}};
+  }
+  friend D2 Abs(D2 a) {
+    return {{std::abs(a.e[0]), std::abs(a.e[1])}};
+  }
+  friend D2 Min(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return x < y ? x : y; });
+  }
+  friend D2 Max(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return x > y ? x : y; });
+  }
+  friend D2 operator<(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return Mask(x < y); });
+  }
+  friend D2 operator<=(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return Mask(x <= y); });
+  }
+  friend D2 operator>(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return Mask(x > y); });
+  }
+  friend D2 operator>=(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return Mask(x >= y); });
+  }
+  friend D2 operator&(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return Mask(IsSet(x) && IsSet(y)); });
+  }
+  friend D2 operator|(D2 a, D2 b) {
+    return Map(a, b, [](double x, double y) { return Mask(IsSet(x) || IsSet(y)); });
+  }
+  friend D2 Select(D2 mask, D2 a, D2 b) {
+    return {{IsSet(mask.e[0]) ? a.e[0] : b.e[0], IsSet(mask.e[1]) ? a.e[1] : b.e[1]}};
+  }
+  friend bool Any(D2 mask) {
+    return IsSet(mask.e[0]) || IsSet(mask.e[1]);
+  }
+  friend D2 Trunc31(D2 a) {
+    return {{static_cast<double>(static_cast<int>(a.e[0])),
+             static_cast<double>(static_cast<int>(a.e[1]))}};
+  }
+  void StoreInts(int* p) const {
+    p[0] = static_cast<int>(e[0]), p[1] = static_cast<int>(e[1]);
+  }
+#endif
+};
 
 // Nearest pixel to (x + dx, y + dy), clamped onto the image (dx, dy are noise of a few pixels;
 // larger offsets are clamped before rounding, which lands on the same border pixel).
@@ -104,8 +292,9 @@ inline double LateralSigmaPx(double theta_rad) {
 // the logarithm and square root only for the pairs whose values are used.
 class RowNormals {
  public:
+  // Values n .. n + 5 exist (as 0), so that the row loops can read a padding pixel's three.
   explicit RowNormals(int n)
-      : n_(n), pairs_((n + 1) / 2), u_(pairs_ + 1), v_(pairs_ + 1), s_(pairs_ + 1), value_(n) {}
+      : n_(n), pairs_((n + 1) / 2), u_(pairs_ + 1), v_(pairs_ + 1), s_(pairs_ + 1), value_(n + 6) {}
 
   // Draws the values from `rng`; used(i) says whether value i will be read (the others are
   // consumed from the stream all the same but left undefined).
@@ -240,58 +429,104 @@ class KinectV1Sensor final : public Sensor {
     const double fb = k.fx * o_.baseline_m;
     const double max_theta = o_.max_incidence_deg * std::numbers::pi / 180.0;
     core::Image<float> depth(k.width, k.height);
+    // The row loops take pixels in pairs (D2); an odd width gets one padding pixel per row, with
+    // no surface.
+    const int w = k.width;
+    const auto padded = static_cast<size_t>((w + 1) / 2 * 2);
     // x of each column's viewing ray at z = 1, as PinholeIntrinsics::RayDirection computes it.
-    std::vector<double> ray_x(static_cast<size_t>(k.width));
-    for (int x = 0; x < k.width; ++x) ray_x[static_cast<size_t>(x)] = (x - k.cx) / k.fx;
+    std::vector<double> ray_x(padded, 0.0);
+    for (int x = 0; x < w; ++x) ray_x[static_cast<size_t>(x)] = (x - k.cx) / k.fx;
     // Without the dot window the disparity quantisation and range cut are applied as each
     // sample is made (the same arithmetic as the separate pass after the window).
     const bool quantise_here = o_.dot_window_px <= 1;
+    const core::PinholeIntrinsics& kp = projector.intrinsics;
     core::ParallelFor(0, k.height, 8, [&](int64_t begin, int64_t end) {
       // Per row: which pixels the pattern reaches (and their incidence angles), then the row's
       // normal draws, then the noisy samples. Pixel x takes draws 3x, 3x+1, 3x+2 (lateral x, y,
       // axial) of the row's stream, valid or not, so that one pixel's validity never shifts
-      // another's noise.
-      const int w = k.width;
+      // another's noise. The arithmetic is the scalar model's, operation for operation (so the
+      // bytes are too), arranged as branch-free passes over the row two pixels at a time; only
+      // acos, the shadow map's look-ups, the lateral look-ups and the draws stay one by one.
       RowNormals normals(3 * w);
-      std::vector<double> theta(static_cast<size_t>(w));
-      std::vector<uint8_t> lit(static_cast<size_t>(w));
+      std::vector<float> z_ideal(padded, 0.0f), normal_row(3 * padded, 0.0f), out(padded);
+      std::vector<double> cos_theta(padded), projector_u(padded), projector_v(padded),
+          theta(padded, 0.0);
+      std::vector<uint8_t> lit(padded, 0);
+      const D2 one = D2::Set(1.0), zero = D2::Set(0.0), half_pi = D2::Set(std::numbers::pi / 2);
       for (auto y = static_cast<int>(begin); y < end; ++y) {
+        std::copy_n(&ideal_depth_m(0, y), w, z_ideal.begin());
+        std::copy_n(&normal_camera(0, y, 0), 3 * w, normal_row.begin());
         const double ray_y = (y - k.cy) / k.fy;
+        const D2 ry = D2::Set(ray_y);
+        // The incidence angle's cosine |n . r / |r|| (clamped to 1) with r = (ray_x, ray_y, 1),
+        // and where the surface point z r falls in the projector's image (Project of
+        // core/camera.h).
+        for (size_t x = 0; x < padded; x += 2) {
+          const D2 rx = D2::Load(&ray_x[x]);
+          const D2 norm = Sqrt((rx * rx + ry * ry) + one);
+          const D2 ux = rx / norm, uy = ry / norm, uz = one / norm;
+          const float* n = &normal_row[3 * x];
+          const D2 nx = D2::Set(n[0], n[3]), ny = D2::Set(n[1], n[4]), nz = D2::Set(n[2], n[5]);
+          Min(Abs((nx * ux + ny * uy) + nz * uz), one).Store(&cos_theta[x]);
+          if (o_.projector_shadow) {
+            const D2 z = D2::LoadFloats(&z_ideal[x]);
+            const D2 px = rx * z - D2::Set(o_.baseline_m), py = ry * z;
+            ((D2::Set(kp.fx) * px) / z + D2::Set(kp.cx)).Store(&projector_u[x]);
+            ((D2::Set(kp.fy) * py) / z + D2::Set(kp.cy)).Store(&projector_v[x]);
+          }
+        }
         for (int x = 0; x < w; ++x) {
-          lit[static_cast<size_t>(x)] = 0;
-          if (ideal_depth_m(x, y) <= 0.0f) continue;
-          const Eigen::Vector3d ray(ray_x[static_cast<size_t>(x)], ray_y, 1.0);
-          const double t = IncidenceAngle(ray, normal_camera, x, y);
+          const auto i = static_cast<size_t>(x);
+          lit[i] = 0;
+          theta[i] = 0.0;
+          if (z_ideal[i] <= 0.0f) continue;
+          const double t = std::acos(cos_theta[i]);
           if (t > max_theta) continue;  // Grazing angle: the pattern is not seen.
           // Whether the pattern reaches the surface is decided at the true surface point; the
           // lateral jitter then moves where the sensor samples it.
           if (o_.projector_shadow &&
-              Shadowed(ray, projector.intrinsics, projector_depth, ideal_depth_m(x, y)))
+              Shadowed(projector_u[i], projector_v[i], z_ideal[i], kp, projector_depth))
             continue;
-          theta[static_cast<size_t>(x)] = t;
-          lit[static_cast<size_t>(x)] = 1;
+          theta[i] = t;
+          lit[i] = 1;
         }
         core::Rng rng = RowRng(seed, frame, 1, y);
         normals.Draw(rng, [&](int i) { return lit[static_cast<size_t>(i / 3)] != 0; });
-        for (int x = 0; x < w; ++x) {
-          depth(x, y) = 0.0f;
-          if (!lit[static_cast<size_t>(x)]) continue;
-          const double t = theta[static_cast<size_t>(x)];
-          double z = ideal_depth_m(x, y);
+        // The noisy samples (LateralSigmaPx, LookUp, AxialSigma and Quantise, pairwise).
+        for (size_t x = 0; x < padded; x += 2) {
+          const D2 valid = D2::Set(lit[x], lit[x + 1]) > zero;
+          const D2 t = D2::Load(&theta[x]);
+          const auto xi = static_cast<int>(x);
+          D2 z = D2::LoadFloats(&z_ideal[x]);
           if (o_.lateral_noise) {
-            const double sigma_l = LateralSigmaPx(t);
-            z = LookUp(ideal_depth_m, x, y, sigma_l * normals[3 * x], sigma_l * normals[3 * x + 1]);
-            if (z <= 0.0) continue;
+            const D2 sigma_l =
+                D2::Set(0.8) + (D2::Set(0.035) * t) / Max(half_pi - t, D2::Set(1e-6));
+            const D2 dx = sigma_l * D2::Set(normals[3 * xi], normals[3 * xi + 3]);
+            const D2 dy = sigma_l * D2::Set(normals[3 * xi + 1], normals[3 * xi + 4]);
+            int sx[2], sy[2];
+            NearestIndex(D2::Set(xi, xi + 1) + dx, w).StoreInts(sx);
+            NearestIndex(D2::Set(y) + dy, k.height).StoreInts(sy);
+            z = D2::Set(lit[x] ? ideal_depth_m(sx[0], sy[0]) : 0.0f,
+                        lit[x + 1] ? ideal_depth_m(sx[1], sy[1]) : 0.0f);
           }
-          if (o_.axial_noise) z += AxialSigma(z, t) * normals[3 * x + 2];
-          if (z > 0) depth(x, y) = static_cast<float>(z);
-        }
-        // Separate loops, so that the pixels' division chains overlap.
-        if (quantise_here) {
-          for (int x = 0; x < w; ++x) {
-            if (depth(x, y) > 0.0f) depth(x, y) = Quantise(fb, depth(x, y));
+          D2 keep = valid & (z > zero);
+          if (o_.axial_noise) {
+            const D2 a = half_pi - t, dz = z - D2::Set(0.4);
+            const D2 angle_term = Select(
+                a > D2::Set(1e-6), (((D2::Set(0.0001) / Sqrt(z)) * t) * t) / (a * a), D2::Set(1e6));
+            const D2 sigma_z = (D2::Set(0.0012) + (D2::Set(0.0019) * dz) * dz) + angle_term;
+            z = z + sigma_z * D2::Set(normals[3 * xi + 2], normals[3 * xi + 5]);
           }
+          keep = keep & (z > zero);
+          if (quantise_here) {
+            z = z.RoundedToFloat();  // The float that the scalar model stored, then quantised.
+            keep = keep & (z > zero);
+            z = Quantise(fb, Select(keep, z, one));
+            keep = keep & (z > zero);
+          }
+          Select(keep, z, zero).StoreFloats(&out[x]);
         }
+        std::copy_n(out.begin(), w, &depth(0, y));
       }
     });
     if (!quantise_here) {
@@ -320,30 +555,55 @@ class KinectV1Sensor final : public Sensor {
     return (z < o_.min_depth_m || z > o_.max_depth_m) ? 0.0f : static_cast<float>(z);
   }
 
+  // Quantise for two depths (> 0, and below 2^31 disparity steps unless handled one by one
+  // below), as doubles: the same operations, so the same values.
+  D2 Quantise(double fb, D2 z) const {
+    if (o_.disparity_step_px > 0) {
+      const D2 step = D2::Set(o_.disparity_step_px);
+      const D2 v = (D2::Set(fb) / z) / step;
+      D2 rounded;
+      if (Any(v >= D2::Set(0x1p31))) {  // A depth within 1e-8 m of 0: RoundPositive itself.
+        rounded = D2::Set(RoundPositive(v.Lo()), RoundPositive(v.Hi()));
+      } else {
+        const D2 t = Trunc31(v);
+        rounded = t + Select(v - t >= D2::Set(0.5), D2::Set(1.0), D2::Set(0.0));
+      }
+      const D2 d = rounded * step;
+      z = Select(d > D2::Set(0.0), D2::Set(fb) / d, D2::Set(0.0));
+    }
+    return Select((z < D2::Set(o_.min_depth_m)) | (z > D2::Set(o_.max_depth_m)), D2::Set(0.0), z);
+  }
+
+  // The pixel of an image `size` pixels long nearest to position p (LookUp's rounding and
+  // clamping), as integer-valued doubles.
+  static D2 NearestIndex(D2 p, int size) {
+    const D2 clamped = Min(Max(p, D2::Set(-1.0)), D2::Set(size));
+    const D2 t = Trunc31(clamped), fraction = clamped - t;
+    const D2 rounded = t + Select(fraction >= D2::Set(0.5), D2::Set(1.0), D2::Set(0.0)) -
+                       Select(fraction <= D2::Set(-0.5), D2::Set(1.0), D2::Set(0.0));
+    return Min(Max(rounded, D2::Set(0.0)), D2::Set(size - 1));
+  }
+
   // True when the projector (intrinsics kp, baseline_m along +x) cannot see the surface point at
-  // depth z on the camera ray `ray_z1` (scaled to z = 1): all four projector pixels around its
-  // image are nearer by more than the tolerance (an occluder), or it falls outside the
-  // projector's image. Taking the farthest of the four keeps steep but visible surfaces lit.
-  // Unproject, Project and InImage of core/camera.h written out, with the same arithmetic.
-  bool Shadowed(const Eigen::Vector3d& ray_z1, const core::PinholeIntrinsics& kp,
-                const core::Image<float>& projector_depth, double z) const {
-    const Eigen::Vector3d p_camera = ray_z1 * z;
-    const Eigen::Vector3d p_projector = p_camera - Eigen::Vector3d(o_.baseline_m, 0, 0);
-    const Eigen::Vector2d uv(kp.fx * p_projector.x() / p_projector.z() + kp.cx,
-                             kp.fy * p_projector.y() / p_projector.z() + kp.cy);
-    if (!(uv.x() >= -0.5 && uv.x() < kp.width - 0.5 && uv.y() >= -0.5 && uv.y() < kp.height - 0.5))
-      return true;
-    const int u0 = static_cast<int>(std::floor(uv.x()));
-    const int v0 = static_cast<int>(std::floor(uv.y()));
+  // depth z that falls on (u, v) of its image: all four projector pixels around (u, v) are
+  // nearer by more than the tolerance (an occluder), or (u, v) lies outside the projector's
+  // image. Taking the farthest of the four keeps steep but visible surfaces lit. InImage of
+  // core/camera.h written out, with the same arithmetic.
+  bool Shadowed(double u, double v, double z, const core::PinholeIntrinsics& kp,
+                const core::Image<float>& projector_depth) const {
+    if (!(u >= -0.5 && u < kp.width - 0.5 && v >= -0.5 && v < kp.height - 0.5)) return true;
+    // floor of u, v >= -0.5 without the libm call.
+    const int u0 = static_cast<int>(u) - (u < static_cast<int>(u) ? 1 : 0);
+    const int v0 = static_cast<int>(v) - (v < static_cast<int>(v) ? 1 : 0);
     float farthest = 0.0f;
     for (int dv = 0; dv <= 1; ++dv) {
       for (int du = 0; du <= 1; ++du) {
-        const int u = std::clamp(u0 + du, 0, kp.width - 1);
-        const int v = std::clamp(v0 + dv, 0, kp.height - 1);
-        farthest = std::max(farthest, projector_depth(u, v));
+        const int pu = std::clamp(u0 + du, 0, kp.width - 1);
+        const int pv = std::clamp(v0 + dv, 0, kp.height - 1);
+        farthest = std::max(farthest, projector_depth(pu, pv));
       }
     }
-    return farthest < p_projector.z() - o_.shadow_tolerance_m;
+    return farthest < z - o_.shadow_tolerance_m;
   }
 
   // The structured-light matcher's window (ICL-NUIM / simkinect model, reference.md section 6):

@@ -65,7 +65,9 @@ struct Options {
   std::string split = "train";
   double depth_scale_mm = 0.1;
   int png_compression = 1;
-  std::string png_encoder = "libdeflate";  // RGB and depth; masks always go through zlib.
+  // libdeflate: RGB and depth through libdeflate, masks through core/png's run-length deflate;
+  // zlib: all through libpng and zlib.
+  std::string png_encoder = "libdeflate";
   std::string backend = "embree";
 };
 
@@ -543,18 +545,32 @@ class ObjectRgbdGenerator final : public KindGenerator {
     const core::PngWriteOptions png{.compression_level = o_.png_compression,
                                     .sub_filter_only = true,
                                     .libdeflate = o_.png_encoder == "libdeflate"};
-    // Masks are runs of 0 and 255: unfiltered rows compress as well and encode 5x faster.
-    const core::PngWriteOptions mask_png{
-        .compression_level = o_.png_compression, .row_filters = false, .run_length = true};
+    // Masks are runs of 0 and 255: unfiltered rows compress as well and encode 5x faster, and
+    // posebench's run-length deflate (with png_encoder libdeflate) ~10x faster than zlib's.
+    const core::PngWriteOptions mask_png{.compression_level = o_.png_compression,
+                                         .row_filters = false,
+                                         .run_length = true,
+                                         .fixed_huffman_runs = o_.png_encoder == "libdeflate"};
     std::vector<OutputFile> files;
     std::vector<std::pair<int, OrderedJson>> scene_camera, scene_gt, scene_gt_info;
     int num_annotated = 0;
     for (const Instance& instance : layout.instances) num_annotated += instance.obj_id > 0;
 
-    render::GBuffer g;  // Reused by every view, as are the depth PNG and the two masks.
-    core::Image<uint16_t> depth_png(o_.width, o_.height, 1, 0);
-    core::Image<uint8_t> full_mask(o_.width, o_.height, 1, 0);
-    core::Image<uint8_t> visible_mask(o_.width, o_.height, 1, 0);
+    // Reused by every view, as are the depth PNG and the two masks, and kept per thread from
+    // frame to frame (the renderer refills what it is asked for; fresh 640x480 buffers cost a
+    // page fault per 4 KiB).
+    thread_local render::GBuffer g;
+    thread_local core::Image<uint16_t> depth_png;
+    thread_local core::Image<uint8_t> full_mask, visible_mask;
+    for (auto* mask : {&full_mask, &visible_mask}) {
+      if (mask->width() != o_.width || mask->height() != o_.height) {
+        *mask = core::Image<uint8_t>(o_.width, o_.height, 1, 0);
+      } else {
+        mask->Fill(0);  // Cleared after each use, but not if an earlier frame threw midway.
+      }
+    }
+    if (depth_png.width() != o_.width || depth_png.height() != o_.height)
+      depth_png = core::Image<uint16_t>(o_.width, o_.height, 1, 0);
     const render::BufferSet ideal_buffers = sensor_->IdealBuffers();
     for (int im = 0; im < static_cast<int>(layout.views.size()); ++im) {
       const View& view = layout.views[static_cast<size_t>(im)];
