@@ -198,17 +198,41 @@ class ThresholdBins {
   bool blocked_ = false;
 };
 
+// out[i] = the rank of labels[samples[i]] among the classes present in the samples (classes in
+// increasing order): a node's class counts over only the classes it holds. Returns how many there
+// are. The entropies of the counts are bit for bit those over all num_classes classes: an absent
+// class adds x ln x = +0.0 to a non-negative sum, which leaves it unchanged.
+inline int GatherPresentClasses(const int32_t* labels, std::span<const uint32_t> samples,
+                                int num_classes, int32_t* out) {
+  thread_local std::vector<int32_t> rank;
+  rank.assign(static_cast<size_t>(num_classes), 0);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const int32_t label = labels[samples[i]];
+    out[i] = label;
+    rank[static_cast<size_t>(label)] = 1;
+  }
+  int32_t present = 0;
+  for (int32_t& r : rank) {
+    const int32_t here = r;
+    r = present;
+    present += here;
+  }
+  for (size_t i = 0; i < samples.size(); ++i) out[i] = rank[static_cast<size_t>(out[i])];
+  return present;
+}
+
 // Scores every threshold of one candidate feature in one pass: each sample's statistics go into
 // the bin of thresholds <= its response (O(n log T)), then prefix sums over the T + 1 bins give
 // every left/right split (O(T * stat)). gains[k] is the impurity reduction per sample for "left if
 // response < thresholds[k]" (paper eqs: MSIG Eq. 5, stereo Eq. 2), or -inf when one side has fewer
-// than min_samples_leaf samples.
+// than min_samples_leaf samples. node_labels / node_classes: for plain Shannon, the samples'
+// labels as GatherPresentClasses gives them and its count, when the caller has them already.
 template <typename Objective>
 void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> samples,
                         std::span<const float> responses, std::span<const float> thresholds,
                         int mode, int min_samples_leaf, std::vector<double>& bins,
                         std::vector<int64_t>& counts, std::span<double> gains,
-                        const int32_t* node_labels = nullptr) {
+                        const int32_t* node_labels = nullptr, int node_classes = 0) {
   const size_t num_bins = thresholds.size() + 1;
   const size_t t = thresholds.size();
   thread_local ThresholdBins search;
@@ -217,14 +241,16 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
   // below, bit for bit (WeightedCountEntropy), at a fraction of the cost.
   if constexpr (requires { objective.UnitWeightLabels(); }) {
     if (const int32_t* labels = objective.UnitWeightLabels()) {
-      // labels[samples[i]], gathered once per node when the caller passes them.
+      // The node's labels over its present classes, gathered once per node when the caller
+      // passes them.
       thread_local std::vector<int32_t> own_labels;
       if (node_labels == nullptr) {
         own_labels.resize(samples.size());
-        for (size_t i = 0; i < samples.size(); ++i) own_labels[i] = labels[samples[i]];
+        node_classes =
+            GatherPresentClasses(labels, samples, objective.num_classes(), own_labels.data());
         node_labels = own_labels.data();
       }
-      const auto c = static_cast<size_t>(objective.num_classes());
+      const auto c = static_cast<size_t>(node_classes);
       thread_local std::vector<int32_t> hist;
       thread_local std::vector<int32_t> right;
       hist.assign(num_bins * c, 0);
@@ -263,67 +289,34 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
       return;
     }
   }
-  // Sweep objectives over a point set (MSIG) on a node small next to its (T + 1) x V cells: the
-  // occupied cells, sorted by (bin, point), are all the sweep reads.
-  if constexpr (requires(std::span<const MsigBinEntry> e, std::span<double> out) {
-                  objective.SweepEntries(e, num_bins, out, out);
-                  objective.TargetBin(uint32_t{0});
+  // Sweep objectives over a point set (MSIG): the objective scores every threshold from the
+  // samples' threshold bins (MsigObjective::SweepSamples, O(n + occupied cells * M)).
+  if constexpr (requires(std::span<const uint32_t> in, std::span<double> out) {
+                  objective.SweepSamples(in, in, num_bins, out, out);
                 }) {
-    const auto v = static_cast<size_t>(objective.stat_size());
-    if (samples.size() * 8 < num_bins * v) {
-      thread_local std::vector<uint32_t> keys;
-      thread_local std::vector<MsigBinEntry> entries;
-      counts.assign(num_bins, 0);
-      keys.resize(samples.size());
-      for (size_t i = 0; i < samples.size(); ++i) {
-        const size_t lo = search.Bin(responses[i]);
-        ++counts[lo];
-        keys[i] =
-            static_cast<uint32_t>(lo * v + static_cast<size_t>(objective.TargetBin(samples[i])));
+    thread_local std::vector<uint32_t> sample_bins;
+    sample_bins.resize(samples.size());
+    counts.assign(num_bins, 0);
+    size_t i = 0;
+    for (; i + 4 <= samples.size(); i += 4) {
+      size_t bin[4];
+      search.Bin4(responses.data() + i, bin);
+      for (size_t q = 0; q < 4; ++q) {
+        sample_bins[i + q] = static_cast<uint32_t>(bin[q]);
+        ++counts[bin[q]];
       }
-      std::sort(keys.begin(), keys.end());
-      entries.clear();
-      for (size_t i = 0; i < keys.size();) {
-        size_t e = i + 1;
-        while (e < keys.size() && keys[e] == keys[i]) ++e;
-        entries.push_back({static_cast<uint32_t>(keys[i] / v), static_cast<int32_t>(keys[i] % v),
-                           static_cast<double>(e - i)});
-        i = e;
-      }
-      for (size_t b = 1; b < num_bins; ++b) counts[b] += counts[b - 1];
-      const int64_t n_total = counts[t];
-      thread_local std::vector<double> left_wi, right_wi;
-      left_wi.resize(t + 1);
-      right_wi.resize(t + 1);
-      objective.SweepEntries(entries, num_bins, left_wi, right_wi);
-      const double parent_wi = right_wi[t];
-      for (size_t k = 0; k < t; ++k) {
-        const int64_t n_left = counts[k];
-        gains[k] = n_left < min_samples_leaf || n_total - n_left < min_samples_leaf
-                       ? -std::numeric_limits<double>::infinity()
-                       : (parent_wi - left_wi[k] - right_wi[k]) / static_cast<double>(n_total);
-      }
-      return;
     }
-  }
-  const int s = objective.stat_size();
-  bins.assign(num_bins * static_cast<size_t>(s), 0.0);
-  counts.assign(num_bins, 0);
-  for (size_t i = 0; i < samples.size(); ++i) {
-    const size_t lo = search.Bin(responses[i]);
-    objective.Add(samples[i], bins.data() + lo * static_cast<size_t>(s));
-    ++counts[lo];
-  }
-  // Objectives with a sweep (MSIG) update left and right incrementally from the raw bins.
-  if constexpr (requires(std::span<const double> raw, std::span<double> out) {
-                  objective.SweepWeightedImpurities(raw, out, out, mode);
-                }) {
+    for (; i < samples.size(); ++i) {
+      const size_t lo = search.Bin(responses[i]);
+      sample_bins[i] = static_cast<uint32_t>(lo);
+      ++counts[lo];
+    }
     for (size_t b = 1; b < num_bins; ++b) counts[b] += counts[b - 1];
     const int64_t n_total = counts[t];
     thread_local std::vector<double> left_wi, right_wi;
     left_wi.resize(t + 1);
     right_wi.resize(t + 1);
-    objective.SweepWeightedImpurities(bins, left_wi, right_wi, mode);
+    objective.SweepSamples(samples, sample_bins, num_bins, left_wi, right_wi);
     const double parent_wi = right_wi[t];  // Everything on one side: the node itself.
     for (size_t k = 0; k < t; ++k) {
       const int64_t n_left = counts[k];
@@ -332,6 +325,14 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
                      : (parent_wi - left_wi[k] - right_wi[k]) / static_cast<double>(n_total);
     }
     return;
+  }
+  const int s = objective.stat_size();
+  bins.assign(num_bins * static_cast<size_t>(s), 0.0);
+  counts.assign(num_bins, 0);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const size_t lo = search.Bin(responses[i]);
+    objective.Add(samples[i], bins.data() + lo * static_cast<size_t>(s));
+    ++counts[lo];
   }
   // Prefix sums: bin k becomes the statistics of all samples with response < thresholds[k].
   for (size_t b = 1; b < num_bins; ++b) {
@@ -416,6 +417,18 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
     std::vector<Open> level = {{0, 0, static_cast<int64_t>(samples.size()), 0}};
     tree.nodes.emplace_back();
     std::vector<Open> leaves_to_fit;  // In leaf-index order.
+    // Reused across levels: the tasks (blocks of candidates), each node's first block, results.
+    struct Block {
+      int32_t node;  // Index into splittable.
+      int32_t first, count;
+    };
+    struct BlockResult {
+      Params params{};
+      internal::SplitChoice choice;
+    };
+    std::vector<Block> blocks;
+    std::vector<int32_t> node_first_block;
+    std::vector<BlockResult> block_results;
 
     while (!level.empty()) {
       // Nodes that may split get candidate_features tasks each.
@@ -443,12 +456,7 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
           modes[static_cast<size_t>(j)] = objective.DrawMode(rng, stats.data());
         }
       });
-      struct TaskResult {
-        Params params{};
-        internal::SplitChoice choice;
-      };
       const int64_t num_results = static_cast<int64_t>(splittable.size()) * num_candidates;
-      std::vector<TaskResult> results(static_cast<size_t>(num_results));
       // Tasks: blocks of consecutive candidates of one node, up to kBlockResponses responses. A
       // feature with a block response pass (ResponsesBlock) computes a whole block sample by
       // sample, so each sample's probes of all the block's candidates share its cache lines;
@@ -460,11 +468,8 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
         feature.ResponsesBlock(ps, ss, out);
       };
       constexpr int64_t kBlockResponses = int64_t{1} << 20;
-      struct Block {
-        int32_t node;  // Index into splittable.
-        int32_t first, count;
-      };
-      std::vector<Block> blocks;
+      blocks.clear();
+      node_first_block.clear();
       // Enough blocks for every thread, several each, where a level has few nodes.
       const int64_t parallel_block = std::max<int64_t>(
           1, num_results / (4 * static_cast<int64_t>(core::DefaultThreadCount())));
@@ -473,11 +478,16 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
         const int64_t per_block =
             std::min(parallel_block,
                      std::clamp<int64_t>(kBlockResponses / (o.end - o.begin), 1, num_candidates));
+        node_first_block.push_back(static_cast<int32_t>(blocks.size()));
         for (int c = 0; c < num_candidates; c += static_cast<int>(per_block))
           blocks.push_back(
               {static_cast<int32_t>(j), c,
                static_cast<int32_t>(std::min<int64_t>(per_block, num_candidates - c))});
       }
+      node_first_block.push_back(static_cast<int32_t>(blocks.size()));
+      // Each block's best candidate (the first of its highest gain) only: a level's results per
+      // candidate took tens of MB, zeroed every level.
+      block_results.assign(blocks.size(), BlockResult{});
       core::ParallelFor(0, static_cast<int64_t>(blocks.size()), 1, [&](int64_t b, int64_t e) {
         thread_local std::vector<float> responses;
         thread_local std::vector<double> bins;
@@ -501,11 +511,13 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
           }
           responses.resize(n * static_cast<size_t>(block.count));
           const int32_t* node_labels = nullptr;
+          int node_classes = 0;
           if constexpr (requires { objective.UnitWeightLabels(); }) {
             if (const int32_t* labels = objective.UnitWeightLabels()) {
               thread_local std::vector<int32_t> gathered;
               gathered.resize(n);
-              for (size_t i = 0; i < n; ++i) gathered[i] = labels[node_samples[i]];
+              node_classes = internal::GatherPresentClasses(
+                  labels, node_samples, objective.num_classes(), gathered.data());
               node_labels = gathered.data();
             }
           }
@@ -523,10 +535,9 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
                 responses[static_cast<size_t>(q) * n + i] =
                     feature.Response(params[static_cast<size_t>(q)], node_samples[i]);
           }
+          BlockResult& best = block_results[static_cast<size_t>(k)];
           for (int q = 0; q < block.count; ++q) {
-            TaskResult& r = results[j * static_cast<size_t>(num_candidates) +
-                                    static_cast<size_t>(block.first + q)];
-            r.params = params[static_cast<size_t>(q)];
+            internal::SplitChoice choice;
             const std::span<const float> candidate(responses.data() + static_cast<size_t>(q) * n,
                                                    n);
             internal::ChooseThresholds(candidate, options.candidate_thresholds,
@@ -535,11 +546,12 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
             if (thresholds.empty()) continue;
             gains.resize(thresholds.size());
             internal::EvaluateThresholds(objective, node_samples, candidate, thresholds, modes[j],
-                                         options.min_samples_leaf, bins, counts, gains,
-                                         node_labels);
+                                         options.min_samples_leaf, bins, counts, gains, node_labels,
+                                         node_classes);
             for (size_t i = 0; i < thresholds.size(); ++i) {
-              if (gains[i] > r.choice.gain) r.choice = {gains[i], thresholds[i]};
+              if (gains[i] > choice.gain) choice = {gains[i], thresholds[i]};
             }
+            if (choice.gain > best.choice.gain) best = {params[static_cast<size_t>(q)], choice};
           }
         }
       });
@@ -548,22 +560,22 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
         sum.feature_evaluations += (o.end - o.begin) * num_candidates;
       }
 
-      // Best candidate per node (ties to the lowest candidate), then children in level order.
+      // Best candidate per node (ties to the lowest candidate: blocks hold consecutive
+      // candidates, and each block's best is its first of the highest gain), then children in
+      // level order.
       std::vector<Open> next;
       std::vector<int> best_of(level.size(), -1);
       for (size_t j = 0; j < splittable.size(); ++j) {
         int best = -1;
         double best_gain = options.min_gain;
-        for (int c = 0; c < num_candidates; ++c) {
-          const double g =
-              results[j * static_cast<size_t>(num_candidates) + static_cast<size_t>(c)].choice.gain;
+        for (int32_t k = node_first_block[j]; k < node_first_block[j + 1]; ++k) {
+          const double g = block_results[static_cast<size_t>(k)].choice.gain;
           if (g > best_gain) {
             best_gain = g;
-            best = c;
+            best = k;
           }
         }
-        best_of[static_cast<size_t>(splittable[j])] =
-            best < 0 ? -1 : static_cast<int>(j * static_cast<size_t>(num_candidates)) + best;
+        best_of[static_cast<size_t>(splittable[j])] = best;
       }
       struct SplitJob {
         int64_t begin, end;
@@ -581,7 +593,7 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
           leaves_to_fit.push_back(o);
           continue;
         }
-        const TaskResult& r = results[static_cast<size_t>(best_of[i])];
+        const BlockResult& r = block_results[static_cast<size_t>(best_of[i])];
         Node<Params>& node = tree.nodes[static_cast<size_t>(o.node)];
         node.params = r.params;
         node.threshold = r.choice.threshold;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -96,6 +97,63 @@ TEST(ThresholdBins, EqualsUpperBoundForEveryThresholdCount) {
         ASSERT_EQ(bins.Bin(r), want) << "t=" << thresholds.size() << " r=" << r;
         ASSERT_EQ(four[q], want) << "t=" << thresholds.size() << " r=" << r;
       }
+    }
+  }
+}
+
+// ShannonObjective seen only through its double statistics (no UnitWeightLabels): the reference
+// the integer class counts must equal bit for bit.
+struct DoubleShannon {
+  static constexpr uint32_t kTag = ShannonObjective::kTag;
+  const ShannonObjective& shannon;
+  int stat_size() const { return shannon.stat_size(); }
+  int DrawMode(core::Rng& rng, const double* stats) const { return shannon.DrawMode(rng, stats); }
+  void Add(uint32_t sample, double* stats) const { shannon.Add(sample, stats); }
+  double WeightedImpurity(const double* stats, int mode) const {
+    return shannon.WeightedImpurity(stats, mode);
+  }
+};
+
+// Plain Shannon counts classes in integers over the classes present in the node only
+// (GatherPresentClasses): the gains equal the double statistics over all classes bit for bit,
+// for nodes holding a few of many classes and all of them, and for sample subsets.
+TEST(EvaluateThresholds, PresentClassCountsEqualDoubleStatisticsBitForBit) {
+  core::Rng rng = core::Rng::ForItem(9, core::RngStream::kTest, 3);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int classes = 1 + trial % 31;
+    const int present = 1 + static_cast<int>(rng.UniformInt(static_cast<uint32_t>(classes)));
+    const size_t n = 2 + rng.UniformInt(300);
+    std::vector<int32_t> labels(n + 50);
+    for (int32_t& l : labels)
+      l = static_cast<int32_t>(rng.UniformInt(static_cast<uint32_t>(present)) * classes / present);
+    std::vector<uint32_t> samples;
+    for (uint32_t s = 0; s < labels.size(); ++s)
+      if (samples.size() < n && rng.Uniform() < 0.8) samples.push_back(s);
+    std::vector<float> responses;
+    for (size_t i = 0; i < samples.size(); ++i)
+      responses.push_back(static_cast<float>(rng.UniformInt(40)) * 0.25f);
+    std::vector<float> thresholds;
+    for (float v = 0.25f; v < 10.0f; v += 0.25f + static_cast<float>(rng.UniformInt(3)) * 0.25f)
+      thresholds.push_back(v);
+    const ShannonObjective shannon(labels, classes);
+    const DoubleShannon reference{shannon};
+    std::vector<double> bins, fast(thresholds.size()), slow(thresholds.size());
+    std::vector<int64_t> counts;
+    const int min_leaf = 1 + trial % 3;
+    internal::EvaluateThresholds(shannon, samples, responses, thresholds, 0, min_leaf, bins, counts,
+                                 fast);
+    internal::EvaluateThresholds(reference, samples, responses, thresholds, 0, min_leaf, bins,
+                                 counts, slow);
+    std::vector<int32_t> gathered(samples.size());
+    const int node_classes =
+        internal::GatherPresentClasses(labels.data(), samples, classes, gathered.data());
+    EXPECT_LE(node_classes, present);
+    std::vector<double> given(thresholds.size());
+    internal::EvaluateThresholds(shannon, samples, responses, thresholds, 0, min_leaf, bins, counts,
+                                 given, gathered.data(), node_classes);
+    for (size_t k = 0; k < thresholds.size(); ++k) {
+      ASSERT_EQ(std::memcmp(&fast[k], &slow[k], sizeof(double)), 0) << trial << " " << k;
+      ASSERT_EQ(std::memcmp(&given[k], &slow[k], sizeof(double)), 0) << trial << " " << k;
     }
   }
 }
