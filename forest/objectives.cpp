@@ -230,6 +230,11 @@ MetricSpaceKernel MetricSpaceKernel::FromRows(int num_points, std::vector<int32_
   }
   k.row_begin = std::move(row_begin);
   k.neighbour = std::move(neighbour);
+  k.col_sum.assign(static_cast<size_t>(num_points), 0.0);
+  for (int j = 0; j < num_points; ++j)
+    for (int32_t m = k.col_begin[static_cast<size_t>(j)];
+         m < k.col_begin[static_cast<size_t>(j) + 1]; ++m)
+      k.col_sum[static_cast<size_t>(j)] += k.col_weight[static_cast<size_t>(m)];
   k.weight = std::move(weight);
   return k;
 }
@@ -282,16 +287,131 @@ double MsigWeightedEntropy(const double* histogram, const MetricSpaceKernel& ker
     }
   }
   if (n <= 0.0) return 0.0;
-  // N * H with g_i = raw_i / N: -sum raw_i (ln raw_i - ln N).
-  const double log_n = std::log(n);
-  double result = 0.0;
+  // N * H with g_i = raw_i / N: -sum raw_i ln(raw_i / N) = -sum raw_i ln raw_i + mass ln N, the
+  // form the sweep below uses too.
+  double sum_xlogx = 0.0, mass = 0.0;
   for (int32_t i : touched) {
     double& raw = g[static_cast<size_t>(i)];
-    if (raw > 0.0) result -= raw * (std::log(raw) - log_n);
+    sum_xlogx += internal::MsigXLogX(raw);
+    mass += raw;
     raw = 0.0;
   }
-  return result;
+  return -sum_xlogx + mass * internal::MsigLog(n);
 }
+
+namespace {
+
+// One occupied cell of a candidate's per-threshold-bin histograms: `count` samples in threshold
+// bin `bin` whose discretised target is U' point `point`.
+struct MsigBinEntry {
+  uint32_t bin;
+  int32_t point;
+  double count;
+};
+
+// Per-thread scratch of the MSIG sweep. g and xlogx (per U' row: raw smoothed mass of the side
+// being built, Eq. 12 times N, and its x ln x, Eq. 14) are all zeros between sweeps; stamp[row]
+// is the last (sweep, bin) that reached the row, from a counter that only grows, so it needs no
+// reset.
+struct MsigScratch {
+  std::vector<double> g, xlogx;
+  std::vector<uint64_t> stamp;
+  uint64_t next_stamp = 0;
+  std::vector<int32_t> rows;            // Per (bin, row reached by the bin), bins in sweep order.
+  std::vector<double> values;           // g of that row after the bin, then its x ln x.
+  std::vector<size_t> bin_end;          // Per swept bin: end of its rows.
+  std::vector<double> bin_n, bin_mass;  // Per swept bin: samples and mass of the side after it.
+  std::vector<size_t> begin;            // Per threshold bin: its first cell.
+  std::vector<MsigBinEntry> cells;      // By bin, then first occurrence in the bin.
+  std::vector<int32_t> sorted_points;   // The samples' U' points, by bin.
+  std::vector<int32_t> point_count;     // Per U' point; zeros between sweeps.
+  std::vector<int32_t> bin_points;      // The distinct points of one bin.
+
+  void Reserve(size_t v) {
+    if (g.size() < v) {
+      g.resize(v, 0.0);
+      xlogx.resize(v, 0.0);
+      stamp.resize(v, 0);
+      point_count.resize(v, 0);
+    }
+  }
+};
+
+// Builds one side up from empty, adding the threshold bins `bins[0], bins[1], ...` in turn, and
+// writes N * H of the side after each to out[q] (Eq. 14 with g = raw / N: -sum raw ln raw + mass
+// ln N). A bin changes g only in the rows its cells' kernel columns reach (Eq. 12 transposed), so
+// each bin costs its cells times M to scatter and one x ln x per row it reaches. The x ln x of all
+// bins go through one contiguous loop, which vectorises (MsigXLogX is branch-free IEEE
+// arithmetic, so every lane computes what the scalar code would).
+template <typename BinOfStep, typename OutOfStep>
+void SweepSide(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_steps,
+               const BinOfStep& bin_of_step, const OutOfStep& out_of_step, MsigScratch& s) {
+  double* g = s.g.data();
+  uint64_t* stamp = s.stamp.data();
+  int32_t* rows = s.rows.data();  // Sized by the caller for every cell's column.
+  double* v = s.values.data();
+  s.bin_end.resize(num_steps);
+  s.bin_n.resize(num_steps);
+  s.bin_mass.resize(num_steps);
+  double n = 0.0, mass = 0.0;
+  size_t total = 0;
+  for (size_t q = 0; q < num_steps; ++q) {
+    const size_t b = bin_of_step(q);
+    const uint64_t tag = ++s.next_stamp;
+    const size_t from = total;
+    for (size_t c = s.begin[b]; c < s.begin[b + 1]; ++c) {
+      const auto j = static_cast<size_t>(cells[c].point);
+      const double count = cells[c].count;
+      n += count;
+      mass += count * k.col_sum[j];
+      const auto m1 = static_cast<size_t>(k.col_begin[j + 1]);
+      for (auto m = static_cast<size_t>(k.col_begin[j]); m < m1; ++m) {
+        const int32_t row = k.col_row[m];
+        g[row] += count * k.col_weight[m];
+        rows[total] = row;  // Kept only the first time this bin reaches the row.
+        total += stamp[row] != tag;
+        stamp[row] = tag;
+      }
+    }
+    s.bin_end[q] = total;
+    s.bin_n[q] = n;
+    s.bin_mass[q] = mass;
+    // The rows' g after this bin (later bins change g, not this copy).
+    for (size_t r = from; r < total; ++r) v[r] = g[rows[r]];
+  }
+  for (size_t r = 0; r < total; ++r) v[r] = internal::MsigXLogX(v[r]);
+  // S after each bin: S += sum over the bin's rows of (new - old x ln x), in two interleaved
+  // partial sums (a fixed order, so the result does not depend on the machine).
+  double* xlogx = s.xlogx.data();
+  double sum = 0.0;
+  size_t r = 0;
+  for (size_t q = 0; q < num_steps; ++q) {
+    double d0 = 0.0, d1 = 0.0;
+    const size_t end = s.bin_end[q];
+    for (; r + 1 < end; r += 2) {
+      const int32_t a = rows[r], b = rows[r + 1];
+      d0 += v[r] - xlogx[a];
+      xlogx[a] = v[r];
+      d1 += v[r + 1] - xlogx[b];
+      xlogx[b] = v[r + 1];
+    }
+    if (r < end) {
+      const int32_t a = rows[r];
+      d0 += v[r] - xlogx[a];
+      xlogx[a] = v[r];
+      ++r;
+    }
+    sum += d0 + d1;
+    const double bn = s.bin_n[q];
+    out_of_step(q) = bn > 0.0 ? -sum + s.bin_mass[q] * internal::MsigLog(bn) : 0.0;
+  }
+  for (size_t i = 0; i < total; ++i) {
+    g[rows[i]] = 0.0;
+    xlogx[rows[i]] = 0.0;
+  }
+}
+
+}  // namespace
 
 MsigObjective::MsigObjective(std::span<const int32_t> bins, const MetricSpaceKernel& kernel)
     : bins_(bins), kernel_(&kernel) {
@@ -300,77 +420,59 @@ MsigObjective::MsigObjective(std::span<const int32_t> bins, const MetricSpaceKer
       throw core::Error::BadInput("forest.msig_bins", "bin outside the discretisation");
 }
 
-void MsigObjective::SweepWeightedImpurities(std::span<const double> raw_bins,
-                                            std::span<double> left, std::span<double> right,
-                                            int /*mode*/) const {
-  const auto v = static_cast<size_t>(kernel_->num_points);
-  const size_t num_bins = raw_bins.size() / v;
-  thread_local std::vector<MsigBinEntry> entries;
-  entries.clear();
-  for (size_t b = 0; b < num_bins; ++b) {
-    const double* pi = raw_bins.data() + b * v;
-    for (size_t j = 0; j < v; ++j)
-      if (pi[j] != 0.0)
-        entries.push_back({static_cast<uint32_t>(b), static_cast<int32_t>(j), pi[j]});
-  }
-  SweepEntries(entries, num_bins, left, right);
-}
-
-void MsigObjective::SweepEntries(std::span<const MsigBinEntry> entries, size_t num_bins,
+void MsigObjective::SweepSamples(std::span<const uint32_t> samples,
+                                 std::span<const uint32_t> sample_bins, size_t num_bins,
                                  std::span<double> left, std::span<double> right) const {
-  const MetricSpaceKernel& k = *kernel_;
-  const auto v = static_cast<size_t>(k.num_points);
-  // Per row: raw smoothed mass g (Eq. 12 times N) and its g ln g, for both sides.
-  thread_local std::vector<double> gl, gr, xl, xr;
-  gl.assign(v, 0.0);
-  gr.assign(v, 0.0);
-  xl.assign(v, 0.0);
-  xr.assign(v, 0.0);
-  // Right starts with every sample: g_R = K pi (unnormalised), S_R = sum g ln g, mass_R = sum g.
-  double n_right = 0.0, mass_right = 0.0, s_right = 0.0;
-  for (const MsigBinEntry& e : entries) {
-    const auto j = static_cast<size_t>(e.point);
-    n_right += e.count;
-    for (int32_t m = k.col_begin[j]; m < k.col_begin[j + 1]; ++m)
-      gr[static_cast<size_t>(k.col_row[static_cast<size_t>(m)])] +=
-          e.count * k.col_weight[static_cast<size_t>(m)];
+  thread_local MsigScratch s;
+  s.Reserve(static_cast<size_t>(kernel_->num_points));
+  // The samples' U' points grouped by threshold bin (counting sort, stable), then each bin's
+  // distinct points with their counts: the occupied cells, O(n) with no sort and no V-sized pass.
+  s.begin.assign(num_bins + 1, 0);
+  for (uint32_t b : sample_bins) ++s.begin[b + 1];
+  for (size_t b = 0; b < num_bins; ++b) s.begin[b + 1] += s.begin[b];
+  s.sorted_points.resize(samples.size());
+  s.bin_points.resize(static_cast<size_t>(kernel_->num_points));
+  {
+    thread_local std::vector<size_t> fill;
+    fill.assign(s.begin.begin(), s.begin.end() - 1);
+    for (size_t i = 0; i < samples.size(); ++i)
+      s.sorted_points[fill[sample_bins[i]]++] = bins_[samples[i]];
   }
-  for (size_t i = 0; i < v; ++i) {
-    mass_right += gr[i];
-    xr[i] = XLogX(gr[i]);
-    s_right += xr[i];
-  }
-  // N H = -sum g_raw ln(g_raw / N) = -S + mass ln N.
-  auto weighted = [](double s, double mass, double n) {
-    return n > 0.0 ? -s + mass * std::log(n) : 0.0;
-  };
-  right[num_bins - 1] = weighted(s_right, mass_right, n_right);
-  double n_left = 0.0, mass_left = 0.0, s_left = 0.0;
-  size_t next = 0;
-  for (size_t b = 0; b + 1 < num_bins; ++b) {
-    for (; next < entries.size() && entries[next].bin == b; ++next) {
-      const MsigBinEntry& e = entries[next];
-      const auto j = static_cast<size_t>(e.point);
-      n_left += e.count;
-      n_right -= e.count;
-      for (int32_t m = k.col_begin[j]; m < k.col_begin[j + 1]; ++m) {
-        const auto i = static_cast<size_t>(k.col_row[static_cast<size_t>(m)]);
-        const double delta = e.count * k.col_weight[static_cast<size_t>(m)];
-        gl[i] += delta;
-        const double new_xl = XLogX(gl[i]);
-        s_left += new_xl - xl[i];
-        xl[i] = new_xl;
-        gr[i] = std::max(gr[i] - delta, 0.0);  // Round-off must not go below an empty bin.
-        const double new_xr = XLogX(gr[i]);
-        s_right += new_xr - xr[i];
-        xr[i] = new_xr;
-        mass_left += delta;
-        mass_right -= delta;
-      }
+  s.cells.clear();
+  int32_t* point_count = s.point_count.data();
+  size_t reach = 0;  // Every cell's kernel column: what one side can reach at most.
+  for (size_t b = 0; b < num_bins; ++b) {
+    const size_t first_cell = s.cells.size();
+    size_t distinct = 0;
+    for (size_t i = s.begin[b]; i < s.begin[b + 1]; ++i) {
+      const int32_t p = s.sorted_points[i];
+      if (point_count[p]++ == 0) s.bin_points[distinct++] = p;
     }
-    left[b] = weighted(s_left, mass_left, n_left);
-    right[b] = weighted(s_right, std::max(mass_right, 0.0), n_right);
+    for (size_t q = 0; q < distinct; ++q) {
+      const int32_t p = s.bin_points[q];
+      s.cells.push_back({static_cast<uint32_t>(b), p, static_cast<double>(point_count[p])});
+      point_count[p] = 0;
+      reach += static_cast<size_t>(kernel_->col_begin[static_cast<size_t>(p) + 1] -
+                                   kernel_->col_begin[static_cast<size_t>(p)]);
+    }
+    s.begin[b] = first_cell;  // From here on: the first cell of bin b.
   }
+  s.begin[num_bins] = s.cells.size();
+  if (s.rows.size() < reach) {
+    s.rows.resize(reach);
+    s.values.resize(reach);
+  }
+  const MsigBinEntry* entries = s.cells.data();
+  // Each side is built up from empty, the left from bin 0 on and the right from bin T down, so
+  // neither subtracts mass (no cancellation) and each bin costs the rows its cells reach.
+  const size_t t = num_bins - 1;
+  SweepSide(
+      *kernel_, entries, t, [](size_t q) { return q; },
+      [&](size_t q) -> double& { return left[q]; }, s);
+  // Right: bins T, T-1, ..., 1 give right[T-1..0]; bin 0 last gives the whole node, right[T].
+  SweepSide(
+      *kernel_, entries, num_bins, [&](size_t q) { return t - q; },
+      [&](size_t q) -> double& { return q < t ? right[t - 1 - q] : right[t]; }, s);
 }
 
 double MsigObjective::WeightedImpurity(const double* stats, int /*mode*/) const {

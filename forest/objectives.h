@@ -4,6 +4,7 @@
 // the caller's targets, which must outlive them; sample s indexes those targets.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -168,6 +169,8 @@ struct MetricSpaceKernel {
   std::vector<int32_t> col_begin;
   std::vector<int32_t> col_row;
   std::vector<double> col_weight;
+  std::vector<double>
+      col_sum;  // Per column j: sum_i K_i,j, the smoothed mass one sample at j adds.
 
   // From rows given as (neighbour, weight) lists; builds the transpose. Weights must be >= 0.
   static MetricSpaceKernel FromRows(int num_points, std::vector<int32_t> row_begin,
@@ -178,19 +181,47 @@ struct MetricSpaceKernel {
                                                double cutoff_sigmas = 3.0);
 };
 
+namespace internal {
+// ln x for normal x > 0, from IEEE double operations only (no libm, no table),
+// so that MSIG gains are the same on every x86-64 machine and whatever vector width the compiler
+// gives the loops that call it: x = 2^e m with m in [sqrt(1/2), sqrt(2)), and ln m = 2 atanh(s),
+// s = (m - 1) / (m + 1), |s| < 0.1716, summed to s^19 (truncation < 1e-16 relative).
+inline double MsigLog(double x) {
+  // With t = bits(x) + 2^63 - bits(sqrt(1/2)), the top 12 bits of t are e + 2048, where e is the
+  // exponent of x plus one where its mantissa is >= sqrt(2) (the carry); only 64-bit adds, masks
+  // and logical shifts, which SSE2 has for every lane.
+  constexpr uint64_t kBias = 0x8000000000000000ULL - 0x3fe6a09e667f3bcdULL;
+  constexpr uint64_t kTop12 = 0xfff0000000000000ULL;
+  const auto bits = std::bit_cast<uint64_t>(x);
+  const uint64_t t = bits + kBias;
+  const double m = std::bit_cast<double>(bits - (t & kTop12) + 0x8000000000000000ULL);
+  // e as a double, exactly: 2^52 + (e + 2048) has those integer bits as its mantissa.
+  const double e = std::bit_cast<double>((t >> 52) | 0x4330000000000000ULL) - (0x1p52 + 2048.0);
+  const double f = m - 1.0;  // Exact (Sterbenz).
+  const double s = f / (2.0 + f);
+  const double z = s * s;
+  // 2 atanh(s) = 2 s (1 + z / 3 + z^2 / 5 + ...), z = s^2 < 0.0295: to z^9 (Horner).
+  double series = 1.0 / 19.0;
+  for (double c :
+       {1.0 / 17.0, 1.0 / 15.0, 1.0 / 13.0, 1.0 / 11.0, 1.0 / 9.0, 1.0 / 7.0, 1.0 / 5.0, 1.0 / 3.0})
+    series = c + z * series;
+  const double log_m = 2.0 * s + 2.0 * s * (z * series);
+  constexpr double kLn2 = 0.6931471805599453094;
+  return e * kLn2 + log_m;
+}
+// x ln x (Eq. 14's terms) for x >= 0 with MsigLog, which is finite for 0 and subnormals (it
+// reads them as numbers in [1, 2) times 2^-1023), so 0 gives exactly 0 without a branch and loops
+// over it vectorise.
+inline double MsigXLogX(double x) {
+  return x * MsigLog(x);
+}
+}  // namespace internal
+
 // MSIG entropy, paper Eq. 14: H = -sum_i g_i ln g_i over U', where g_i = (1/N) sum_m
 // pi_{J_i,m} K_i,m (Eq. 12) smooths the histogram pi of the N samples over U'. Returns N * H;
 // costs V + (nonzero bins) * M. `g` is scratch of size V, all zeros on entry and on return.
 double MsigWeightedEntropy(const double* histogram, const MetricSpaceKernel& kernel,
                            std::vector<double>& g, std::vector<int32_t>& touched);
-
-// One occupied cell of a candidate's per-threshold-bin histograms: `count` samples in threshold
-// bin `bin` whose discretised target is U' point `point`.
-struct MsigBinEntry {
-  uint32_t bin;
-  int32_t point;
-  double count;
-};
 
 // Metric Space Information Gain (MSIG paper Eq. 5 with Eq. 14): the statistics are the histogram
 // over U' of the samples' discretised targets alpha(u) (Eq. 13).
@@ -203,17 +234,14 @@ class MsigObjective {
   int DrawMode(core::Rng& /*rng*/, const double* /*node_stats*/) const { return 0; }
   void Add(uint32_t sample, double* stats) const { stats[bins_[sample]] += 1.0; }
   double WeightedImpurity(const double* stats, int mode) const;
-  // All thresholds of one candidate at once: raw_bins holds T + 1 histograms (bin b: samples
-  // between thresholds b-1 and b); left[k] / right[k] become N * H of the samples left / right of
-  // threshold k (right[T] is the whole node). Moving bin k from right to left changes g (Eq. 12)
-  // only in the rows its occupied columns reach, so the entropies (Eq. 14) are updated
-  // incrementally: O(T V + N M) per candidate instead of O(T (V + N M)).
-  void SweepWeightedImpurities(std::span<const double> raw_bins, std::span<double> left,
-                               std::span<double> right, int mode) const;
-  // The same sweep from the occupied cells only, sorted by (bin, point): what the dense version
-  // computes, bit for bit, without touching the (T + 1) x V empty cells of small nodes.
-  void SweepEntries(std::span<const MsigBinEntry> entries, size_t num_bins, std::span<double> left,
-                    std::span<double> right) const;
+  // All thresholds of one candidate at once: sample_bins[i] in [0, num_bins) is the threshold bin
+  // of samples[i] (bin b: between thresholds b-1 and b); left[k] / right[k] become N * H of the
+  // samples left / right of threshold k (right[T], T = num_bins - 1, is the whole node). Each
+  // side is built up bin by bin: a bin changes g (Eq. 12) only in the rows its occupied (bin,
+  // U' point) cells reach through the kernel, so the entropies (Eq. 14) are updated
+  // incrementally, O(n + cells * M) per candidate, with no O(V) or O(T V) term.
+  void SweepSamples(std::span<const uint32_t> samples, std::span<const uint32_t> sample_bins,
+                    size_t num_bins, std::span<double> left, std::span<double> right) const;
   int32_t TargetBin(uint32_t sample) const { return bins_[sample]; }
 
  private:
