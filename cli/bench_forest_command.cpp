@@ -26,6 +26,8 @@ void AddBenchForestCommand(CLI::App& app, CommandRegistry& registry,
   command->add_flag("--quick", *quick, "A small run (smoke test): 20k dense samples, 8 images");
   command->add_option("--seed", options->seed, "Seed of the generated data and forests");
   command->add_flag("!--no-opencv", options->run_opencv, "Skip the OpenCV reference");
+  command->add_flag("!--no-sklearn", options->run_sklearn,
+                    "Skip the scikit-learn reference (run when /usr/bin/python3 has it)");
   auto skip = std::make_shared<std::vector<std::string>>();
   command
       ->add_option("--skip", *skip,

@@ -22,6 +22,7 @@
 #include "forest/leaves.h"
 #include "forest/model_file.h"
 #include "forest/objectives.h"
+#include "forest/sklearn_reference.h"
 #include "forest/train.h"
 
 namespace posebench::forest {
@@ -354,6 +355,37 @@ core::Json DenseBenchmark(const BenchOptions& o) {
           cv_train_s / result["posebench_train_s_1_thread"].get<double>();
     core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: opencv dense ", cv_train_s, " s"));
   }
+
+  if (o.run_sklearn) {
+    // The second reference: scikit-learn's RandomForestClassifier with the same trees, depth,
+    // candidate features (max_features), min samples and bootstrap, n_jobs = posebench's threads,
+    // on the same rows, run by Debian's python3 (forest/sklearn_reference.h).
+    ScikitLearnOptions sk;
+    sk.trees = o.dense_trees;
+    sk.max_depth = o.dense_depth;
+    sk.max_features = o.dense_candidates;
+    sk.min_samples_split = o.dense_min_samples_split;
+    sk.bootstrap = true;
+    sk.n_jobs = threads;
+    sk.seed = o.seed;
+    const ScikitLearnSummary s = RunScikitLearnForest(train.rows, train.labels, test.rows,
+                                                      test.labels, o.dense_features, sk);
+    result["sklearn_available"] = s.available;
+    if (s.available) {
+      result["sklearn_version"] = s.version;
+      result["sklearn_n_jobs"] = s.n_jobs;
+      result["sklearn_train_s"] = s.train_s;
+      result["sklearn_train_cpu_s"] = s.train_cpu_s;
+      result["sklearn_accuracy"] = s.accuracy;
+      result["speedup_vs_sklearn"] = s.train_s / summary.elapsed_s;
+      core::Log(core::LogLevel::kInfo,
+                core::StrCat("bench forest: scikit-learn ", s.version, " dense ", s.train_s,
+                             " s (n_jobs ", s.n_jobs, ")"));
+    } else {
+      result["sklearn_unavailable_reason"] = s.reason;
+      core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: no scikit-learn: ", s.reason));
+    }
+  }
   return result;
 }
 
@@ -643,8 +675,10 @@ core::Json RunForestBenchmark(const BenchOptions& options) {
       "posebench_* and opencv_* train the same data with the same trees, depth, min samples and "
       "candidate features per node in the same run; OpenCV is run on one thread (its RTrees "
       "training is serial), posebench on posebench_threads and also on one thread. Depth images "
-      "are procedural until the renderer is wired in. scikit-learn is not installed on this "
-      "machine (Debian python3-sklearn), so it is not measured.";
+      "are procedural until the renderer is wired in. sklearn_* (when sklearn_available): "
+      "scikit-learn's RandomForestClassifier on the same rows with the same trees, depth, "
+      "max_features = candidate features, min_samples_split and bootstrap, n_jobs = "
+      "posebench_threads, run by Debian's /usr/bin/python3; sklearn_train_s times fit() alone.";
   return result;
 }
 

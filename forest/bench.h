@@ -22,6 +22,7 @@ struct BenchOptions {
   int dense_thresholds = 128;
   int dense_min_samples_split = 10;
   bool run_opencv = true;
+  bool run_sklearn = true;  // scikit-learn, when Debian's python3 has it (sklearn_reference.h).
   // Parts to run (all by default); smaller runs for profiling and quick comparisons.
   bool run_dense = true;
   bool run_dense_one_thread = true;  // The dense training again on one thread.
