@@ -30,7 +30,7 @@ struct PngWriteOptions {
   // posebench's own run-length deflate for 8-bit images of few long runs (masks, labels): every
   // run of equal bytes of the unfiltered rows becomes one literal and copies of the byte before
   // (distance 1), in one block of deflate's fixed Huffman codes (RFC 1951 section 3.2.6), one
-  // IDAT chunk. On object_rgbd's 640x480 masks ~10x faster than zlib's Z_RLE and ~2 KB larger per
+  // IDAT chunk. On object_rgbd's 640x480 masks ~5x faster than zlib's Z_RLE and ~2 KB larger per
   // file (docs/datasets.md). Ignores compression_level and the filter options; any pixels are
   // valid (a run of one byte is a literal), but noise compresses to ~9 bits per byte.
   bool fixed_huffman_runs = false;

@@ -546,7 +546,7 @@ class ObjectRgbdGenerator final : public KindGenerator {
                                     .sub_filter_only = true,
                                     .libdeflate = o_.png_encoder == "libdeflate"};
     // Masks are runs of 0 and 255: unfiltered rows compress as well and encode 5x faster, and
-    // posebench's run-length deflate (with png_encoder libdeflate) ~10x faster than zlib's.
+    // posebench's run-length deflate (with png_encoder libdeflate) ~5x faster than zlib's.
     const core::PngWriteOptions mask_png{.compression_level = o_.png_compression,
                                          .row_filters = false,
                                          .run_length = true,
