@@ -54,8 +54,12 @@ std::map<int64_t, JointPredictionFrame> ReadJointPredictions(const std::filesyst
     const core::Json json = core::ParseJson(line, where);
     if (!json.is_object()) throw core::Error::BadInput(where, "each line must be a JSON object");
     if (!json.contains("frame") && json.contains("format")) {
-      if (json.value("format", "") != "posebench.joints" ||
-          json.value("version", 0) != kJointFormatVersion) {
+      // Types first: json.value() throws nlohmann's type_error for a "format" that is not a
+      // string (fuzz finding 20).
+      const core::Json& format = json["format"];
+      const bool version_ok = json.contains("version") && json["version"].is_number_integer() &&
+                              json["version"].get<int64_t>() == kJointFormatVersion;
+      if (!format.is_string() || format.get<std::string>() != "posebench.joints" || !version_ok) {
         throw core::Error::BadInput(
             where, core::StrCat("unsupported format header; expected posebench.joints version ",
                                 kJointFormatVersion));

@@ -79,6 +79,9 @@ TEST(JointPredictions, BadLinesAreRefusedNamingFileAndLine) {
       {"{\"frame\": 1, \"joints\": " + TwentyJoints("[0,0,\"a\"]") + "}\n", "must hold numbers"},
       {"{\"frame\": 1, \"joint\": []}\n", "unknown key 'joint'"},
       {"{\"format\": \"posebench.joints\", \"version\": 2}\n", "unsupported format"},
+      // Fuzz finding 20: a header whose format or version has the wrong type.
+      {"{\"format\": [[0, 0, 2]]}\n", "unsupported format"},
+      {"{\"format\": \"posebench.joints\", \"version\": \"1\"}\n", "unsupported format"},
   };
   for (const auto& c : cases) {
     core::WriteFileAtomically(dir / "p.jsonl", c.text);
