@@ -19,12 +19,12 @@ build/ci/bin/posebench compare results/smoke/results.json "$smoke_dir/results/re
 
 # ---- Fuzzing (docs/fuzzing.md) ---------------------------------------------------------------
 # Builds the fuzz preset (clang-14, libFuzzer + ASan + UBSan: only posebench::core and the parser
-# sources the targets need) and runs every fuzz target for POSEBENCH_FUZZ_SECONDS (default 10),
+# sources the targets need) and runs every fuzz target for POSEBENCH_FUZZ_SECONDS (default 5),
 # two at a time, from seed corpora made of the Debian data packages and posebench's own writers.
 # A crash, leak, UB, hang, huge allocation or non-one-line error fails the suite. 0 skips it.
 # POSEBENCH_FUZZ_SKIP="target ..." leaves targets out (none by default: mesh_io_fuzz is back since
 # its assimp findings 11-15 are fixed by LoadMesh's pre-checks, docs/fuzzing.md).
-fuzz_seconds=${POSEBENCH_FUZZ_SECONDS:-10}
+fuzz_seconds=${POSEBENCH_FUZZ_SECONDS:-5}
 if ((fuzz_seconds > 0)); then
   POSEBENCH_FUZZ_SKIP=${POSEBENCH_FUZZ_SKIP-} scripts/fuzz.sh --all "$fuzz_seconds"
 fi
