@@ -3,6 +3,11 @@
 #include <array>
 #include <numbers>
 
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#include <xmmintrin.h>
+#endif
+
 #include "core/error.h"
 
 namespace posebench::forest {
@@ -38,11 +43,6 @@ DepthComparisonFeature::DepthComparisonFeature(const DepthImageSamples& samples,
     inv_depth_[i] =
         1.0f / (d > 0.0f && d < options.background_depth_m ? d : options.background_depth_m);
   }
-  records_.resize(samples.pixels.size());
-  for (size_t i = 0; i < samples.pixels.size(); ++i) {
-    const PixelSample& px = samples.pixels[i];
-    records_[i] = {static_cast<float>(px.x), static_cast<float>(px.y), inv_depth_[i], px.image};
-  }
   const float background = options.background_depth_m;
   auto surface = [background](float d) { return d > 0.0f && d < background; };
   std::vector<std::array<int, 4>> boxes;  // x0, y0, width, height per image.
@@ -76,6 +76,22 @@ DepthComparisonFeature::DepthComparisonFeature(const DepthImageSamples& samples,
     images_.push_back({offset, x0, y0, w, h});
     offset += static_cast<size_t>(w) * static_cast<size_t>(h);
   }
+  records_.resize(samples.pixels.size());
+  for (size_t i = 0; i < samples.pixels.size(); ++i) {
+    const PixelSample& px = samples.pixels[i];
+    const ImageRecord& box = images_[px.image];
+    records_[i] = {static_cast<float>(px.x),
+                   static_cast<float>(px.y),
+                   inv_depth_[i],
+                   box.x0,
+                   box.y0,
+                   box.width,
+                   box.height,
+                   px.image};
+  }
+  lanes_ok_ = crops_.size() < (size_t{1} << 31);
+  if (lanes_ok_)
+    for (const ImageRecord& box : images_) offsets32_.push_back(static_cast<uint32_t>(box.offset));
 }
 
 namespace {
@@ -85,26 +101,71 @@ namespace {
 // reads the background cell at the end of the crops, and the crops hold what Probe returns for
 // each pixel, so every probe is one load and the loads of many samples overlap (mispredicted
 // bounds and background branches used to serialise them).
-template <typename ImageRecord>
-inline float CropProbe(const float* crops, size_t background_cell, const ImageRecord& image,
-                       float px, float py, float dx, float dy) {
+inline float CropProbe(const float* crops, size_t background_cell, size_t offset, int x0, int y0,
+                       int width, int height, float px, float py, float dx, float dy) {
   // std::clamp written as max then min (the same values), which compile to minss / maxss.
   const float fx = std::min(std::max(px + dx, -1.0f), 65536.0f);
   const float fy = std::min(std::max(py + dy, -1.0f), 65536.0f);
   // x, y as Probe computes them, then relative to the surface box: every pixel outside it is
   // background, so the box test replaces Probe's image bounds test.
-  const int x = static_cast<int>(fx + 0.5f) - image.x0;
-  const int y = static_cast<int>(fy + 0.5f) - image.y0;
+  const int x = static_cast<int>(fx + 0.5f) - x0;
+  const int y = static_cast<int>(fy + 0.5f) - y0;
   const bool inside = !(fx < -0.5f) & !(fy < -0.5f) &
-                      (static_cast<unsigned>(x) < static_cast<unsigned>(image.width)) &
-                      (static_cast<unsigned>(y) < static_cast<unsigned>(image.height));
-  const size_t cell =
-      image.offset +
-      static_cast<size_t>(static_cast<unsigned>(y)) * static_cast<size_t>(image.width) +
-      static_cast<size_t>(static_cast<unsigned>(x));
+                      (static_cast<unsigned>(x) < static_cast<unsigned>(width)) &
+                      (static_cast<unsigned>(y) < static_cast<unsigned>(height));
+  const size_t cell = offset +
+                      static_cast<size_t>(static_cast<unsigned>(y)) * static_cast<size_t>(width) +
+                      static_cast<size_t>(static_cast<unsigned>(x));
   const size_t keep = size_t{0} - static_cast<size_t>(inside);  // All ones when inside.
   return crops[(cell & keep) | (background_cell & ~keep)];
 }
+
+#if defined(__SSE2__) && defined(__x86_64__)
+// CropProbe for four samples at once (one lane each), the same IEEE operations lane by lane:
+// mulps / addps round as mulss / addss do, _mm_max_ps(c, v) and _mm_min_ps(c, v) return v where
+// std::max(v, c) and std::min(v, c) do (NaN included), cvttps2dq truncates as cvttss2si does, and
+// the box test and cell index are CropProbe's in 32-bit integers (the crops have < 2^31 cells).
+// Returns the four cell indices.
+struct Lanes {
+  __m128 x, y, inv_d;
+  __m128i x0, y0, width_flipped, height_flipped, width, offset;
+};
+
+inline __m128i LaneCells(const Lanes& s, __m128i background_cell, float ox, float oy) {
+  const __m128 dx = _mm_mul_ps(_mm_set1_ps(ox), s.inv_d);
+  const __m128 dy = _mm_mul_ps(_mm_set1_ps(oy), s.inv_d);
+  const __m128 lo = _mm_set1_ps(-1.0f), hi = _mm_set1_ps(65536.0f), half = _mm_set1_ps(0.5f);
+  const __m128 fx = _mm_min_ps(hi, _mm_max_ps(lo, _mm_add_ps(s.x, dx)));
+  const __m128 fy = _mm_min_ps(hi, _mm_max_ps(lo, _mm_add_ps(s.y, dy)));
+  const __m128i x = _mm_sub_epi32(_mm_cvttps_epi32(_mm_add_ps(fx, half)), s.x0);
+  const __m128i y = _mm_sub_epi32(_mm_cvttps_epi32(_mm_add_ps(fy, half)), s.y0);
+  const __m128 minus_half = _mm_set1_ps(-0.5f);
+  const __m128i sign = _mm_set1_epi32(static_cast<int>(0x80000000u));
+  // Unsigned x < width as a signed comparison with both sign bits flipped.
+  const __m128i inside = _mm_and_si128(
+      _mm_castps_si128(_mm_and_ps(_mm_cmpnlt_ps(fx, minus_half), _mm_cmpnlt_ps(fy, minus_half))),
+      _mm_and_si128(_mm_cmplt_epi32(_mm_xor_si128(x, sign), s.width_flipped),
+                    _mm_cmplt_epi32(_mm_xor_si128(y, sign), s.height_flipped)));
+  // y * width in 32 bits: SSE2 multiplies lanes 0 and 2, then 1 and 3, into 64-bit products.
+  const __m128i even = _mm_mul_epu32(y, s.width);
+  const __m128i odd = _mm_mul_epu32(_mm_srli_si128(y, 4), _mm_srli_si128(s.width, 4));
+  const __m128i row = _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
+                                         _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+  const __m128i cell = _mm_add_epi32(_mm_add_epi32(s.offset, row), x);
+  return _mm_or_si128(_mm_and_si128(inside, cell), _mm_andnot_si128(inside, background_cell));
+}
+
+// The four crops values at the cells of LaneCells.
+inline __m128 LaneLoad(const float* crops, __m128i cells) {
+  const auto lo = static_cast<uint64_t>(_mm_cvtsi128_si64(cells));
+  const auto hi = static_cast<uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(cells, cells)));
+  const __m128 a =
+      _mm_unpacklo_ps(_mm_load_ss(crops + (lo & 0xffffffffu)), _mm_load_ss(crops + (lo >> 32)));
+  const __m128 b =
+      _mm_unpacklo_ps(_mm_load_ss(crops + (hi & 0xffffffffu)), _mm_load_ss(crops + (hi >> 32)));
+  return _mm_movelh_ps(a, b);
+}
+#endif
 
 }  // namespace
 
@@ -116,9 +177,11 @@ void DepthComparisonFeature::Responses(const Params& p, std::span<const uint32_t
   const ImageRecord* images = images_.data();
   for (size_t i = 0; i < samples.size(); ++i) {
     const SampleRecord& r = records[samples[i]];
-    const ImageRecord& image = images[r.image];
-    out[i] = CropProbe(crops, background_cell, image, r.x, r.y, p.u_x * r.inv_d, p.u_y * r.inv_d) -
-             CropProbe(crops, background_cell, image, r.x, r.y, p.v_x * r.inv_d, p.v_y * r.inv_d);
+    const size_t offset = images[r.image].offset;
+    out[i] = CropProbe(crops, background_cell, offset, r.x0, r.y0, r.width, r.height, r.x, r.y,
+                       p.u_x * r.inv_d, p.u_y * r.inv_d) -
+             CropProbe(crops, background_cell, offset, r.x0, r.y0, r.width, r.height, r.x, r.y,
+                       p.v_x * r.inv_d, p.v_y * r.inv_d);
   }
 }
 
@@ -129,14 +192,55 @@ void DepthComparisonFeature::ResponsesBlock(std::span<const Params> params,
   const SampleRecord* records = records_.data();
   const ImageRecord* images = images_.data();
   const size_t n = samples.size();
-  for (size_t i = 0; i < n; ++i) {
+  size_t i = 0;
+#if defined(__SSE2__) && defined(__x86_64__)
+  if (lanes_ok_) {
+    // Four samples at a time, one per lane, through every candidate: each candidate's four
+    // responses are one store, and the four samples' probes stay near them.
+    const __m128i background = _mm_set1_epi32(static_cast<int>(background_cell));
+    const __m128i sign = _mm_set1_epi32(static_cast<int>(0x80000000u));
+    for (; i + 4 <= n; i += 4) {
+      const SampleRecord* r[4] = {records + samples[i], records + samples[i + 1],
+                                  records + samples[i + 2], records + samples[i + 3]};
+      // Rows of the records' first and second halves, transposed into one field per register.
+      __m128 a0 = _mm_loadu_ps(&r[0]->x), a1 = _mm_loadu_ps(&r[1]->x);
+      __m128 a2 = _mm_loadu_ps(&r[2]->x), a3 = _mm_loadu_ps(&r[3]->x);
+      _MM_TRANSPOSE4_PS(a0, a1, a2, a3);
+      __m128 b0 = _mm_loadu_ps(reinterpret_cast<const float*>(&r[0]->y0));
+      __m128 b1 = _mm_loadu_ps(reinterpret_cast<const float*>(&r[1]->y0));
+      __m128 b2 = _mm_loadu_ps(reinterpret_cast<const float*>(&r[2]->y0));
+      __m128 b3 = _mm_loadu_ps(reinterpret_cast<const float*>(&r[3]->y0));
+      _MM_TRANSPOSE4_PS(b0, b1, b2, b3);
+      Lanes lanes;
+      lanes.x = a0;
+      lanes.y = a1;
+      lanes.inv_d = a2;
+      lanes.x0 = _mm_castps_si128(a3);
+      lanes.y0 = _mm_castps_si128(b0);
+      lanes.width = _mm_castps_si128(b1);
+      lanes.width_flipped = _mm_xor_si128(lanes.width, sign);
+      lanes.height_flipped = _mm_xor_si128(_mm_castps_si128(b2), sign);
+      lanes.offset = _mm_setr_epi32(
+          static_cast<int>(offsets32_[r[0]->image]), static_cast<int>(offsets32_[r[1]->image]),
+          static_cast<int>(offsets32_[r[2]->image]), static_cast<int>(offsets32_[r[3]->image]));
+      for (size_t q = 0; q < params.size(); ++q) {
+        const Params& p = params[q];
+        const __m128i u = LaneCells(lanes, background, p.u_x, p.u_y);
+        const __m128i v = LaneCells(lanes, background, p.v_x, p.v_y);
+        _mm_storeu_ps(out + q * n + i, _mm_sub_ps(LaneLoad(crops, u), LaneLoad(crops, v)));
+      }
+    }
+  }
+#endif
+  for (; i < n; ++i) {
     const SampleRecord& r = records[samples[i]];
-    const ImageRecord& image = images[r.image];
+    const size_t offset = images[r.image].offset;
     for (size_t q = 0; q < params.size(); ++q) {
       const Params& p = params[q];
-      out[q * n + i] =
-          CropProbe(crops, background_cell, image, r.x, r.y, p.u_x * r.inv_d, p.u_y * r.inv_d) -
-          CropProbe(crops, background_cell, image, r.x, r.y, p.v_x * r.inv_d, p.v_y * r.inv_d);
+      out[q * n + i] = CropProbe(crops, background_cell, offset, r.x0, r.y0, r.width, r.height, r.x,
+                                 r.y, p.u_x * r.inv_d, p.u_y * r.inv_d) -
+                       CropProbe(crops, background_cell, offset, r.x0, r.y0, r.width, r.height, r.x,
+                                 r.y, p.v_x * r.inv_d, p.v_y * r.inv_d);
     }
   }
 }

@@ -112,11 +112,15 @@ class DepthComparisonFeature {
     return d > 0.0f && d < options_.background_depth_m ? d : options_.background_depth_m;
   }
 
-  // Per sample: its pixel as floats, 1 / d(x) and its image, contiguous for Responses.
+  // Per sample: its pixel as floats, 1 / d(x), its image, and that image's surface box (as in
+  // ImageRecord, the offset in 32 bits), contiguous for Responses; 32 bytes, so four samples'
+  // records are two 4 x 4 transposes for the SIMD pass of ResponsesBlock.
   struct SampleRecord {
     float x, y, inv_d;
+    int32_t x0, y0, width, height;
     uint32_t image;
   };
+  static_assert(sizeof(SampleRecord) == 32);
   // Responses reads each image's surface box only (the smallest box holding every pixel that is
   // not background), copied contiguously into crops_ as the values Probe returns (background for
   // no surface), followed by one background cell that every probe outside a box reads: the boxes
@@ -133,6 +137,9 @@ class DepthComparisonFeature {
   std::vector<SampleRecord> records_;
   std::vector<ImageRecord> images_;
   std::vector<float> crops_;
+  // Box offsets in 32 bits per image (valid when crops_ has < 2^31 cells: lanes_ok_).
+  std::vector<uint32_t> offsets32_;
+  bool lanes_ok_ = false;
 };
 
 // Per-channel integral images (summed-area tables, doubles) of multi-channel float images.
