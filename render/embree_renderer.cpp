@@ -1,7 +1,8 @@
 // The "embree" backend: primary rays in 4x4 packets (rtcIntersect16) on core's thread pool, one
 // chunk per row of tiles, so every pixel's result is independent of the thread count. The scene is
 // one Embree triangle geometry sharing SceneData's vertex and index arrays; changed positions
-// refit the BVH (RTC_BUILD_QUALITY_REFIT, dynamic scene) instead of rebuilding it.
+// refit the BVH (RTC_BUILD_QUALITY_REFIT, dynamic scene) instead of rebuilding it; a scene whose
+// positions never change keeps a static Morton-built BVH.
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -49,7 +50,9 @@ RTCDevice NewDevice() {
 // An Embree scene over `scene`'s shared vertex and index arrays.
 class EmbreeScene {
  public:
-  EmbreeScene(RTCDevice device, const SceneData& scene, bool dynamic) {
+  // dynamic: refit on every position change (a two-level BVH of Triangle4v leaves). Otherwise a
+  // static BVH, built by Morton codes (fast_build, RTC_BUILD_QUALITY_LOW) or by binned SAH.
+  EmbreeScene(RTCDevice device, const SceneData& scene, bool dynamic, bool fast_build = false) {
     scene_ = rtcNewScene(device);
     // Robust (watertight) intersection: a ray through a shared edge must not slip between the two
     // triangles, which non-robust mode lets happen for rays exactly on the edge.
@@ -58,10 +61,12 @@ class EmbreeScene {
     // A dynamic scene must be built with LOW quality for the geometry's REFIT quality to be
     // used: with MEDIUM, every commit rebuilds the SAH BVH (measured: 15 ms instead of 0.4 ms
     // per frame for MakeHuman).
-    rtcSetSceneBuildQuality(scene_, dynamic ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
+    rtcSetSceneBuildQuality(
+        scene_, dynamic || fast_build ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
     geometry_ = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetGeometryBuildQuality(geometry_,
-                               dynamic ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_MEDIUM);
+    rtcSetGeometryBuildQuality(geometry_, dynamic      ? RTC_BUILD_QUALITY_REFIT
+                                          : fast_build ? RTC_BUILD_QUALITY_LOW
+                                                       : RTC_BUILD_QUALITY_MEDIUM);
     rtcSetSharedGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                scene.positions.data(), 0, 3 * sizeof(float), scene.num_vertices());
     rtcSetSharedGeometryBuffer(geometry_, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
@@ -158,11 +163,22 @@ class EmbreeRenderer final : public Renderer {
   }
 
  protected:
+  // A new scene gets a static Morton-built BVH: for scenes rendered as they are (object scenes,
+  // two views each) it builds and traces faster than the dynamic one (docs/render.md). The first
+  // position change rebuilds it as a dynamic BVH, which later changes refit.
   void OnSceneChanged() override {
     embree_scene_.reset();
-    embree_scene_ = std::make_unique<EmbreeScene>(device_, scene(), /*dynamic=*/true);
+    embree_scene_ = std::make_unique<EmbreeScene>(device_, scene(), /*dynamic=*/false,
+                                                  /*fast_build=*/true);
+    dynamic_ = false;
   }
   void OnPositionsChanged(size_t /*vertex_begin*/, size_t /*vertex_end*/) override {
+    if (!dynamic_) {
+      embree_scene_.reset();
+      embree_scene_ = std::make_unique<EmbreeScene>(device_, scene(), /*dynamic=*/true);
+      dynamic_ = true;
+      return;
+    }
     embree_scene_->Refit();
   }
   void RenderVisibility(const core::Camera& camera, Resolver& resolver) override {
@@ -176,6 +192,7 @@ class EmbreeRenderer final : public Renderer {
  private:
   RTCDevice device_;
   std::unique_ptr<EmbreeScene> embree_scene_;
+  bool dynamic_ = false;
 };
 
 }  // namespace
