@@ -225,6 +225,16 @@ Resolver::Resolver(const SceneData& scene, const core::Camera& camera, const Ren
   R_camera_from_world_ = R_world_from_camera_.transpose();
   camera_centre_world_ = camera.T_world_from_camera.translation().cast<float>();
   light_camera_ = request.light.direction_to_light_camera.normalized().cast<float>();
+  for (int c = 0; c < 3; ++c)
+    background_rgb_[static_cast<size_t>(c)] = UnitToByte(request.background_rgb[c]);
+  if (b.rgb) {
+    ray_x_.resize(static_cast<size_t>(w));
+    ray_y_.resize(static_cast<size_t>(h));
+    for (int x = 0; x < w; ++x)
+      ray_x_[static_cast<size_t>(x)] = static_cast<float>((x - intrinsics_.cx) / intrinsics_.fx);
+    for (int y = 0; y < h; ++y)
+      ray_y_[static_cast<size_t>(y)] = static_cast<float>((y - intrinsics_.cy) / intrinsics_.fy);
+  }
 }
 
 void Resolver::HitWithoutBarycentrics(int x, int y, float depth_m, uint32_t triangle) {
@@ -262,11 +272,7 @@ void Resolver::HitWithoutBarycentrics(int x, int y, float depth_m, uint32_t tria
 void Resolver::ShadeMiss(size_t i) {
   if (barycentrics_ != nullptr) barycentrics_[2 * i] = barycentrics_[2 * i + 1] = 0.0f;
   if (normal_ != nullptr) std::fill_n(normal_ + 3 * i, 3, 0.0f);
-  if (rgb_ != nullptr) {
-    for (int c = 0; c < 3; ++c) {
-      rgb_[3 * i + c] = UnitToByte(request_.background_rgb[c]);
-    }
-  }
+  if (rgb_ != nullptr) std::copy_n(background_rgb_.data(), 3, rgb_ + 3 * i);
   for (const FloatOutput& out : float_outputs_) {
     const int dim = out.attribute->dimension;
     std::fill_n(out.pixels + i * dim, dim, 0.0f);
@@ -303,8 +309,7 @@ void Resolver::Shade(size_t i, int x, int y, uint32_t triangle, float b1, float 
     normal_[3 * i + 2] = n.z();
   }
   if (rgb_ == nullptr) return;
-  const Eigen::Vector3f ray(static_cast<float>((x - intrinsics_.cx) / intrinsics_.fx),
-                            static_cast<float>((y - intrinsics_.cy) / intrinsics_.fy), 1.0f);
+  const Eigen::Vector3f ray(ray_x_[static_cast<size_t>(x)], ray_y_[static_cast<size_t>(y)], 1.0f);
   const Eigen::Vector3f facing = n.dot(ray) > 0.0f ? Eigen::Vector3f(-n) : n;
   const core::Material& material = scene_.materials[scene_.triangle_materials[triangle]];
   Eigen::Vector3f albedo = material.diffuse_rgb;

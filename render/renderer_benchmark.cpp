@@ -1,5 +1,6 @@
 // Micro-benchmarks of the render hot paths on the MakeHuman mesh at 320x240: raw rtcIntersect16
-// (the reference), the Embree backend with and without a per-frame refit, and the GL backends.
+// (the reference), the Embree backend with and without a per-frame refit, with shading (RGB and
+// normals), and the GL backends.
 #include <cmath>
 
 #include <benchmark/benchmark.h>
@@ -62,6 +63,19 @@ void BM_EmbreeRefit(benchmark::State& state) {
   RenderLoop(state, "embree", true);
 }
 BENCHMARK(BM_EmbreeRefit)->Unit(benchmark::kMillisecond);
+// The shaded path (Resolver::Shade): RGB and camera-frame normals, as object and stereo scenes
+// request them, on a static scene.
+void BM_EmbreeShaded(benchmark::State& state) {
+  auto renderer = CreateRenderer("embree");
+  renderer->SetScene({&Body(), 1});
+  RenderRequest request;
+  request.buffers.normal = true;
+  request.buffers.rgb = true;
+  GBuffer g;
+  const core::Camera camera = BodyCamera();
+  for (auto _ : state) renderer->Render(camera, request, g);
+}
+BENCHMARK(BM_EmbreeShaded)->Unit(benchmark::kMillisecond);
 void BM_OsmesaMoving(benchmark::State& state) {
   RenderLoop(state, "osmesa", true);
 }

@@ -6,6 +6,7 @@
 // writes only its own pixel.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -119,6 +120,9 @@ class Resolver {
   Eigen::Matrix3f R_world_from_camera_;
   core::PinholeIntrinsics intrinsics_;
   Eigen::Vector3f light_camera_;
+  // Each column's and row's viewing-ray x and y at z = 1, for shading.
+  std::vector<float> ray_x_, ray_y_;
+  std::array<uint8_t, 3> background_rgb_{};  // request.background_rgb as bytes.
   float* depth_ = nullptr;
   uint32_t* triangle_id_ = nullptr;
   float* barycentrics_ = nullptr;
