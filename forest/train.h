@@ -26,6 +26,7 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#include <xmmintrin.h>
 #endif
 
 #include "core/error.h"
@@ -104,6 +105,11 @@ namespace internal {
 void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode mode,
                       core::Rng& rng, std::vector<float>& thresholds, std::vector<float>& pool);
 
+// Ascending sort by the floats' order-preserving bit keys (-0 before +0; NaNs below -inf or
+// above +inf by their sign bit), so equal keys are equal bits: an SSE2 bitonic network on up to
+// 128 values, a radix sort above. ChooseThresholds sorts its pools with it.
+void SortFloats(std::vector<float>& values);
+
 struct SplitChoice {
   double gain = -std::numeric_limits<double>::infinity();
   float threshold = 0.0f;
@@ -121,10 +127,21 @@ class ThresholdBins {
   static constexpr size_t kBlock = 8;
   static constexpr size_t kMaxBlockedThresholds = 16 * kBlock;
 
+  static constexpr size_t kMaxCountedThresholds = 32;
+
   void Build(std::span<const float> thresholds) {
     t_ = thresholds.size();
     blocked_ = t_ <= kMaxBlockedThresholds && std::none_of(thresholds.begin(), thresholds.end(),
                                                            [](float v) { return std::isnan(v); });
+#if defined(__SSE2__)
+    // Few thresholds: Bin4 counts them directly, four responses per comparison.
+    counted_ = blocked_ && t_ <= kMaxCountedThresholds;
+    if (counted_) {
+      // Padded with NaN (never <= r) to whole groups of four thresholds.
+      broadcast_.assign(16 * ((t_ + 3) / 4), std::numeric_limits<float>::quiet_NaN());
+      for (size_t k = 0; k < 4 * t_; ++k) broadcast_[k] = thresholds[k / 4];
+    }
+#endif
     if (blocked_) {
       // Blocks 0..num_blocks-1 hold thresholds; block num_blocks is all +inf, for r above them.
       const size_t num_blocks = (t_ + kBlock - 1) / kBlock;
@@ -152,6 +169,27 @@ class ThresholdBins {
   }
   // Bin of four responses at once: four independent search chains keep the loads overlapped.
   void Bin4(const float* r, size_t* out) const {
+#if defined(__SSE2__)
+    if (counted_) {
+      // bin = the number of thresholds <= r: each all-ones comparison lane subtracts 1. Sorted
+      // thresholds without NaN make this the bin of the searches (a NaN r counts 0, +inf all).
+      const __m128 v = _mm_loadu_ps(r);
+      const float* t = broadcast_.data();
+      __m128i m0 = _mm_setzero_si128(), m1 = m0, m2 = m0, m3 = m0;  // Four independent sums.
+      for (size_t k = 0; k < broadcast_.size(); k += 16) {
+        m0 = _mm_add_epi32(m0, _mm_castps_si128(_mm_cmple_ps(_mm_loadu_ps(t + k), v)));
+        m1 = _mm_add_epi32(m1, _mm_castps_si128(_mm_cmple_ps(_mm_loadu_ps(t + k + 4), v)));
+        m2 = _mm_add_epi32(m2, _mm_castps_si128(_mm_cmple_ps(_mm_loadu_ps(t + k + 8), v)));
+        m3 = _mm_add_epi32(m3, _mm_castps_si128(_mm_cmple_ps(_mm_loadu_ps(t + k + 12), v)));
+      }
+      const __m128i minus_bin = _mm_add_epi32(_mm_add_epi32(m0, m1), _mm_add_epi32(m2, m3));
+      alignas(16) int32_t bins[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(bins),
+                      _mm_sub_epi32(_mm_setzero_si128(), minus_bin));
+      for (int q = 0; q < 4; ++q) out[q] = static_cast<size_t>(bins[q]);
+      return;
+    }
+#endif
     if (blocked_) {
       for (int q = 0; q < 4; ++q) out[q] = BlockedBin(r[q]);
       return;
@@ -194,6 +232,10 @@ class ThresholdBins {
 
   std::vector<float> padded_;
   std::vector<float> coarse_;
+#if defined(__SSE2__)
+  std::vector<float> broadcast_;  // Each threshold four times (counted_).
+  bool counted_ = false;
+#endif
   size_t top_ = 0, t_ = 0, coarse_groups_ = 0;
   bool blocked_ = false;
 };

@@ -62,6 +62,47 @@ Forest<AxisAlignedFeature::Params> TrainDense(const Dense& train, int classes,
   return Train(feature, objective, leaf, train.n, options, summary);
 }
 
+// SortFloats (network up to 128 values, radix sort above) orders the floats' bit patterns as
+// std::sort does their order-preserving keys, for every size around the paths' edges, with
+// duplicates, signed zeros, infinities and NaNs of both signs.
+TEST(SortFloats, EqualsSortedOrderPreservingKeys) {
+  core::Rng rng = core::Rng::ForItem(5, core::RngStream::kTest, 0);
+  const float specials[] = {0.0f,
+                            -0.0f,
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            std::numeric_limits<float>::quiet_NaN(),
+                            -std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::denorm_min(),
+                            1.0f};
+  auto key = [](float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, sizeof(u));
+    return (u & 0x80000000u) != 0 ? ~u : u | 0x80000000u;
+  };
+  for (size_t n :
+       {0, 1, 2, 3, 5, 15, 16, 17, 31, 32, 33, 63, 64, 65, 100, 127, 128, 129, 300, 512}) {
+    for (int trial = 0; trial < 3; ++trial) {
+      std::vector<float> values;
+      for (size_t i = 0; i < n; ++i) {
+        const double u = rng.Uniform();
+        if (u < 0.1)
+          values.push_back(specials[rng.UniformInt(8)]);
+        else if (u < 0.3 && !values.empty())
+          values.push_back(values[rng.UniformInt(static_cast<uint32_t>(values.size()))]);
+        else
+          values.push_back(static_cast<float>(rng.Uniform(-1e3, 1e3)));
+      }
+      std::vector<uint32_t> want;
+      for (float v : values) want.push_back(key(v));
+      std::sort(want.begin(), want.end());
+      internal::SortFloats(values);
+      ASSERT_EQ(values.size(), n);
+      for (size_t i = 0; i < n; ++i) ASSERT_EQ(key(values[i]), want[i]) << n << " " << i;
+    }
+  }
+}
+
 // The bin of r is the number of thresholds <= r (what std::upper_bound counts), for both the
 // blocked SIMD path (<= 128 thresholds) and the padded search (more), at block edges, for
 // infinities, signed zeros and NaN responses.
