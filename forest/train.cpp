@@ -131,7 +131,7 @@ void SortFloats(std::vector<float>& values) {
   const size_t n = values.size();
   if (n < 2) return;
 #if defined(__SSE2__)
-  constexpr size_t kMaxNetwork = 128;
+  constexpr size_t kMaxNetwork = 256;
   if (n <= kMaxNetwork) {
     size_t count = 16;
     while (count < n) count *= 2;

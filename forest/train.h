@@ -107,7 +107,7 @@ void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode
 
 // Ascending sort by the floats' order-preserving bit keys (-0 before +0; NaNs below -inf or
 // above +inf by their sign bit), so equal keys are equal bits: an SSE2 bitonic network on up to
-// 128 values, a radix sort above. ChooseThresholds sorts its pools with it.
+// 256 values, a radix sort above. ChooseThresholds sorts its pools with it.
 void SortFloats(std::vector<float>& values);
 
 struct SplitChoice {

@@ -62,7 +62,7 @@ Forest<AxisAlignedFeature::Params> TrainDense(const Dense& train, int classes,
   return Train(feature, objective, leaf, train.n, options, summary);
 }
 
-// SortFloats (network up to 128 values, radix sort above) orders the floats' bit patterns as
+// SortFloats (network up to 256 values, radix sort above) orders the floats' bit patterns as
 // std::sort does their order-preserving keys, for every size around the paths' edges, with
 // duplicates, signed zeros, infinities and NaNs of both signs.
 TEST(SortFloats, EqualsSortedOrderPreservingKeys) {
@@ -80,8 +80,8 @@ TEST(SortFloats, EqualsSortedOrderPreservingKeys) {
     std::memcpy(&u, &f, sizeof(u));
     return (u & 0x80000000u) != 0 ? ~u : u | 0x80000000u;
   };
-  for (size_t n :
-       {0, 1, 2, 3, 5, 15, 16, 17, 31, 32, 33, 63, 64, 65, 100, 127, 128, 129, 300, 512}) {
+  for (size_t n : {0,  1,  2,   3,   5,   15,  16,  17,  31,  32,  33, 63,
+                   64, 65, 100, 127, 128, 129, 255, 256, 257, 300, 512}) {
     for (int trial = 0; trial < 3; ++trial) {
       std::vector<float> values;
       for (size_t i = 0; i < n; ++i) {
