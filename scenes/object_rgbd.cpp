@@ -8,6 +8,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <span>
 
 #include "core/error.h"
 #include "core/json.h"
@@ -268,43 +269,69 @@ struct Silhouette {
   int row_begin = 0, row_end = 0, col_begin = 0, col_end = 0;
 };
 
+// floor and ceil for |v| < 2^31 without libm's calls (the truncation is exact in that range).
+inline int FloorToInt(double v) {
+  const int t = static_cast<int>(v);
+  return t - (static_cast<double>(t) > v);
+}
+inline int CeilToInt(double v) {
+  const int t = static_cast<int>(v);
+  return t + (static_cast<double>(t) < v);
+}
+
 // Sets the silhouette's pixels of `mask` (k's size, all 0 on entry) to 255; callers reuse one
-// mask for every instance, clearing the returned rows and columns after use.
-Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
+// mask for every instance, clearing the returned rows and columns after use. `p_camera` holds
+// the model's vertices in the camera frame.
+Silhouette Rasterize(std::span<const Vector3d> p_camera,
                      const std::vector<core::TriangleMesh::Triangle>& triangles,
                      const core::PinholeIntrinsics& k, core::Image<uint8_t>& mask) {
   Silhouette s;
-  std::vector<Vector2d> uv(p_camera.size());
+  thread_local std::vector<Vector2d> uv;  // Kept per thread: no allocation per call.
+  uv.resize(p_camera.size());
   for (size_t i = 0; i < p_camera.size(); ++i) uv[i] = k.Project(p_camera[i]);
   const int x_lo = -k.width, x_hi = 2 * k.width - 1, y_lo = -k.height, y_hi = 2 * k.height - 1;
   int bx0 = x_hi + 1, by0 = y_hi + 1, bx1 = x_lo - 1, by1 = y_lo - 1;
   for (const auto& tri : triangles) {
+    if (p_camera[tri[0]].z() <= 0 || p_camera[tri[1]].z() <= 0 || p_camera[tri[2]].z() <= 0)
+      continue;  // Only if no camera of kCameraAttempts cleared every object.
     const Vector2d& a = uv[tri[0]];
     const Vector2d& b = uv[tri[1]];
     const Vector2d& c = uv[tri[2]];
-    if (p_camera[tri[0]].z() <= 0 || p_camera[tri[1]].z() <= 0 || p_camera[tri[2]].z() <= 0)
-      continue;  // Only if no camera of kCameraAttempts cleared every object.
+    // Pixel centres are the integer points. Most model triangles are smaller than a pixel, so
+    // the ones whose bounding box holds no pixel centre of the search range are skipped first
+    // (they set nothing; NaN boxes go on to the area test, which drops them).
+    const double min_x = std::min({a.x(), b.x(), c.x()}), max_x = std::max({a.x(), b.x(), c.x()});
+    const double min_y = std::min({a.y(), b.y(), c.y()}), max_y = std::max({a.y(), b.y(), c.y()});
+    if (max_x < x_lo || min_x > x_hi || max_y < y_lo || min_y > y_hi) continue;
+    // ceil and floor of the box clamped to the search range (as ints: the same as std::ceil and
+    // std::floor there; a NaN coordinate clamps to the range's end).
+    const int x0 = std::max(x_lo, CeilToInt(std::max(x_lo - 1.0, min_x)));
+    const int x1 = std::min(x_hi, FloorToInt(std::min(x_hi + 1.0, max_x)));
+    const int y0 = std::max(y_lo, CeilToInt(std::max(y_lo - 1.0, min_y)));
+    const int y1 = std::min(y_hi, FloorToInt(std::min(y_hi + 1.0, max_y)));
+    if (x0 > x1 || y0 > y1) continue;
     const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
     if (area == 0.0 || !std::isfinite(area)) continue;
     const double sign = area > 0 ? 1.0 : -1.0;
     const Vector2d ab = b - a, bc = c - b, ca = a - c;
-    const int x0 = std::max(x_lo, static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()}))));
-    const int x1 = std::min(x_hi, static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}))));
-    const int y0 = std::max(y_lo, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
-    const int y1 = std::min(y_hi, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
     for (int y = y0; y <= y1; ++y) {
       // Edge functions sign ((e1 - e0).x (p - e0).y - (e1 - e0).y (p - e0).x) with the row's
       // product taken out of the loop (the same arithmetic per pixel).
       const double row_ab = ab.x() * (y - a.y()), row_bc = bc.x() * (y - b.y()),
                    row_ca = ca.x() * (y - c.y());
+      uint8_t* row = y >= 0 && y < k.height ? &mask(0, y) : nullptr;
+      int first = x1 + 1, last = x0 - 1;
       for (int x = x0; x <= x1; ++x) {
         if (sign * (row_ab - ab.y() * (x - a.x())) < 0 ||
             sign * (row_bc - bc.y() * (x - b.x())) < 0 ||
             sign * (row_ca - ca.y() * (x - c.x())) < 0)
           continue;
-        bx0 = std::min(bx0, x), bx1 = std::max(bx1, x), by0 = std::min(by0, y),
+        first = std::min(first, x), last = x;
+        if (row != nullptr && x >= 0 && x < k.width) row[x] = 255;
+      }
+      if (last >= first) {
+        bx0 = std::min(bx0, first), bx1 = std::max(bx1, last), by0 = std::min(by0, y),
         by1 = std::max(by1, y);
-        if (x >= 0 && x < k.width && y >= 0 && y < k.height) mask(x, y) = 255;
       }
     }
   }
@@ -313,8 +340,10 @@ Silhouette Rasterize(const std::vector<Vector3d>& p_camera,
     s.col_begin = std::clamp(bx0, 0, k.width), s.col_end = std::clamp(bx1 + 1, 0, k.width);
     s.row_begin = std::clamp(by0, 0, k.height), s.row_end = std::clamp(by1 + 1, 0, k.height);
   }
-  for (int y = s.row_begin; y < s.row_end; ++y)
-    for (int x = s.col_begin; x < s.col_end; ++x) s.px_count += mask(x, y) != 0;
+  for (int y = s.row_begin; y < s.row_end; ++y) {
+    const uint8_t* row = &mask(0, y);
+    for (int x = s.col_begin; x < s.col_end; ++x) s.px_count += row[x] != 0;
+  }
   return s;
 }
 
@@ -512,31 +541,37 @@ class ObjectRgbdGenerator final : public KindGenerator {
     const SceneLayout layout = Layout(frame);
     const auto texture = MakeTableTexture(seed_, frame, o_.texture_px);
 
-    // The render scene: every instance posed in the world, then the table.
-    std::vector<core::TriangleMesh> meshes;
+    // The render scene: every instance posed in the world, then the table. The meshes are kept
+    // per thread from frame to frame, so their arrays are refilled rather than allocated afresh.
+    thread_local std::vector<core::TriangleMesh> meshes;
+    if (meshes.size() < layout.instances.size() + 1) meshes.resize(layout.instances.size() + 1);
     std::vector<uint32_t> triangle_end;  // Cumulative triangle count per mesh.
     uint32_t triangles = 0;
-    for (const Instance& instance : layout.instances) {
+    for (size_t i = 0; i < layout.instances.size(); ++i) {
+      const Instance& instance = layout.instances[i];
       const core::TriangleMesh& model = instance.object->mesh;
-      core::TriangleMesh posed;
-      posed.positions.reserve(model.num_vertices());
+      core::TriangleMesh& posed = meshes[i];
       const Eigen::Matrix3f r = instance.T_world_from_model.linear().cast<float>();
       const Vector3f t = instance.T_world_from_model.translation().cast<float>();
-      for (const auto& p : model.positions) posed.positions.push_back(r * p + t);
-      for (const auto& n : model.normals) posed.normals.push_back(r * n);
+      posed.positions.resize(model.num_vertices());
+      for (size_t v = 0; v < model.num_vertices(); ++v)
+        posed.positions[v] = r * model.positions[v] + t;
+      posed.normals.resize(model.normals.size());
+      for (size_t v = 0; v < model.normals.size(); ++v) posed.normals[v] = r * model.normals[v];
       posed.uvs = model.uvs;
       posed.triangles = model.triangles;
       posed.triangle_materials = model.triangle_materials;
       posed.materials = model.materials;
+      posed.vertex_int_attributes.clear();
+      posed.vertex_float_attributes.clear();
       for (auto& m : posed.materials)
         m.diffuse_rgb = m.diffuse_rgb.cwiseProduct(instance.colour_scale).cwiseMin(1.0f);
       triangles += static_cast<uint32_t>(model.num_triangles());
       triangle_end.push_back(triangles);
-      meshes.push_back(std::move(posed));
     }
-    meshes.push_back(MakeTable(o_.table_size_m, o_.texture_period_m, texture));
+    meshes[layout.instances.size()] = MakeTable(o_.table_size_m, o_.texture_period_m, texture);
     render::Renderer& renderer = ThreadRenderer();
-    renderer.SetScene(meshes);
+    renderer.SetScene(std::span(meshes.data(), layout.instances.size() + 1));
 
     const std::string dir = SceneDir(o_, frame);
     // Sub filter for RGB and depth, run-length zlib for masks: smaller and cheaper than libpng's
@@ -572,6 +607,18 @@ class ObjectRgbdGenerator final : public KindGenerator {
     if (depth_png.width() != o_.width || depth_png.height() != o_.height)
       depth_png = core::Image<uint16_t>(o_.width, o_.height, 1, 0);
     const render::BufferSet ideal_buffers = sensor_->IdealBuffers();
+    // The annotated instance of each triangle id in (0, last_annotated_id]: instance i has the
+    // ids (triangle_end[i - 1], triangle_end[i]] (a look-up per pixel instead of a search).
+    const uint32_t last_annotated_id =
+        num_annotated == 0 ? 0 : triangle_end[static_cast<size_t>(num_annotated) - 1];
+    thread_local std::vector<uint16_t> instance_of_id;
+    instance_of_id.resize(size_t{last_annotated_id} + 1);
+    for (int i = 0; i < num_annotated; ++i) {
+      const uint32_t first_id = i == 0 ? 0 : triangle_end[static_cast<size_t>(i) - 1];
+      std::fill(instance_of_id.begin() + first_id + 1,
+                instance_of_id.begin() + triangle_end[static_cast<size_t>(i)] + 1,
+                static_cast<uint16_t>(i));
+    }
     for (int im = 0; im < static_cast<int>(layout.views.size()); ++im) {
       const View& view = layout.views[static_cast<size_t>(im)];
       const core::Camera& camera = view.camera;
@@ -598,16 +645,12 @@ class ObjectRgbdGenerator final : public KindGenerator {
       // here; each mask is drawn within its box when it is written.
       std::vector<int64_t> visib(static_cast<size_t>(num_annotated), 0);
       std::vector<PixelBox> visible_box(static_cast<size_t>(num_annotated));
-      const uint32_t last_annotated_id =
-          num_annotated == 0 ? 0 : triangle_end[static_cast<size_t>(num_annotated) - 1];
       for (int y = 0; y < o_.height; ++y) {
         const uint32_t* ids = &g.triangle_id(0, y);
         for (int x = 0; x < o_.width; ++x) {
           const uint32_t id = ids[x];
           if (id == 0 || id > last_annotated_id) continue;
-          const auto instance = static_cast<size_t>(
-              std::upper_bound(triangle_end.begin(), triangle_end.end(), id - 1) -
-              triangle_end.begin());
+          const size_t instance = instance_of_id[id];
           ++visib[instance];
           visible_box[instance].Add(x, y);
         }
@@ -624,15 +667,18 @@ class ObjectRgbdGenerator final : public KindGenerator {
         const Eigen::Isometry3d T_camera_from_model =
             T_camera_from_world * instance.T_world_from_model;
         const core::TriangleMesh& model = instance.object->mesh;
-        std::vector<Vector3d> p_camera;
-        p_camera.reserve(model.num_vertices());
-        for (const auto& p : model.positions)
-          p_camera.push_back(T_camera_from_model * p.cast<double>());
+        thread_local std::vector<Vector3d> p_camera;
+        p_camera.resize(model.num_vertices());
+        for (size_t v = 0; v < model.num_vertices(); ++v)
+          p_camera[v] = T_camera_from_model * model.positions[v].cast<double>();
         const Silhouette full = Rasterize(p_camera, model.triangles, intrinsics_, full_mask);
         int64_t valid = 0;
-        for (int y = full.row_begin; y < full.row_end; ++y)
+        for (int y = full.row_begin; y < full.row_end; ++y) {
+          const uint8_t* in_mask = &full_mask(0, y);
+          const float* depth_m = &sensed.depth_m(0, y);
           for (int x = full.col_begin; x < full.col_end; ++x)
-            valid += full_mask(x, y) != 0 && sensed.depth_m(x, y) > 0;
+            valid += in_mask[x] != 0 && depth_m[x] > 0;
+        }
         const int64_t visib_px = visib[static_cast<size_t>(gt_id)];
         const PixelBox& box = visible_box[static_cast<size_t>(gt_id)];
         // This instance's triangle ids are (first_id, last_id].
