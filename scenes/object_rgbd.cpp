@@ -279,6 +279,39 @@ inline int CeilToInt(double v) {
   return t + (static_cast<double>(t) < v);
 }
 
+// Whether pixel x of a row lies on the inner side of the edge from e0 with direction (e.x, e_y):
+// sign ((e1 - e0).x (p - e0).y - (e1 - e0).y (p - e0).x) >= 0, with row_e the row's product
+// (e.x (y - e0.y)).
+inline bool InsideEdge(double sign, double row_e, double e_y, double e0_x, int x) {
+  return !(sign * (row_e - e_y * (x - e0_x)) < 0);
+}
+
+// Narrows [lo, hi] to the pixels of the row inside the edge (InsideEdge's arguments). Each IEEE
+// operation in the edge value is monotone in x, so those pixels are an interval: its end is
+// guessed from the real crossing and then moved until InsideEdge holds inside and fails just
+// outside, so the span is exactly InsideEdge's (when the edge values are finite).
+inline void ClipSpan(double sign, double row_e, double e_y, double e0_x, int& lo, int& hi) {
+  if (lo > hi) return;
+  auto inside = [&](int x) { return InsideEdge(sign, row_e, e_y, e0_x, x); };
+  const double slope = -sign * e_y;
+  if (slope == 0) {
+    if (!inside(lo)) hi = lo - 1;
+    return;
+  }
+  const double cross = e0_x + row_e / e_y;
+  if (slope > 0) {  // Inside from some x on.
+    int g = cross <= lo ? lo : cross > hi ? hi + 1 : CeilToInt(cross);
+    while (g > lo && inside(g - 1)) --g;
+    while (g <= hi && !inside(g)) ++g;
+    lo = g;
+  } else {  // Inside up to some x.
+    int g = cross >= hi ? hi : cross < lo ? lo - 1 : FloorToInt(cross);
+    while (g < hi && inside(g + 1)) ++g;
+    while (g >= lo && !inside(g)) --g;
+    hi = g;
+  }
+}
+
 // Sets the silhouette's pixels of `mask` (k's size, all 0 on entry) to 255; callers reuse one
 // mask for every instance, clearing the returned rows and columns after use. `p_camera` holds
 // the model's vertices in the camera frame.
@@ -314,6 +347,12 @@ Silhouette Rasterize(std::span<const Vector3d> p_camera,
     if (area == 0.0 || !std::isfinite(area)) continue;
     const double sign = area > 0 ? 1.0 : -1.0;
     const Vector2d ab = b - a, bc = c - b, ca = a - c;
+    // Rows of 8 or more candidate pixels go by spans (the coordinate bound keeps every edge value
+    // finite, so the spans are exact).
+    constexpr double kSpanBound = 1e7;
+    const bool wide =
+        x1 - x0 >= 7 && std::max({std::abs(a.x()), std::abs(a.y()), std::abs(b.x()),
+                                  std::abs(b.y()), std::abs(c.x()), std::abs(c.y())}) < kSpanBound;
     for (int y = y0; y <= y1; ++y) {
       // Edge functions sign ((e1 - e0).x (p - e0).y - (e1 - e0).y (p - e0).x) with the row's
       // product taken out of the loop (the same arithmetic per pixel).
@@ -321,13 +360,25 @@ Silhouette Rasterize(std::span<const Vector3d> p_camera,
                    row_ca = ca.x() * (y - c.y());
       uint8_t* row = y >= 0 && y < k.height ? &mask(0, y) : nullptr;
       int first = x1 + 1, last = x0 - 1;
-      for (int x = x0; x <= x1; ++x) {
-        if (sign * (row_ab - ab.y() * (x - a.x())) < 0 ||
-            sign * (row_bc - bc.y() * (x - b.x())) < 0 ||
-            sign * (row_ca - ca.y() * (x - c.x())) < 0)
-          continue;
-        first = std::min(first, x), last = x;
-        if (row != nullptr && x >= 0 && x < k.width) row[x] = 255;
+      if (wide) {
+        // The row's pixels inside all three edges, found edge by edge from the real crossing
+        // and checked at the ends with the per-pixel test.
+        first = x0, last = x1;
+        ClipSpan(sign, row_ab, ab.y(), a.x(), first, last);
+        ClipSpan(sign, row_bc, bc.y(), b.x(), first, last);
+        ClipSpan(sign, row_ca, ca.y(), c.x(), first, last);
+        const int begin = std::max(first, 0), end = std::min(last, k.width - 1);
+        if (row != nullptr && begin <= end)
+          std::memset(row + begin, 255, static_cast<size_t>(end - begin + 1));
+      } else {
+        for (int x = x0; x <= x1; ++x) {
+          if (!InsideEdge(sign, row_ab, ab.y(), a.x(), x) ||
+              !InsideEdge(sign, row_bc, bc.y(), b.x(), x) ||
+              !InsideEdge(sign, row_ca, ca.y(), c.x(), x))
+            continue;
+          first = std::min(first, x), last = x;
+          if (row != nullptr && x >= 0 && x < k.width) row[x] = 255;
+        }
       }
       if (last >= first) {
         bx0 = std::min(bx0, first), bx1 = std::max(bx1, last), by0 = std::min(by0, y),
