@@ -347,11 +347,11 @@ Silhouette Rasterize(std::span<const Vector3d> p_camera,
     if (area == 0.0 || !std::isfinite(area)) continue;
     const double sign = area > 0 ? 1.0 : -1.0;
     const Vector2d ab = b - a, bc = c - b, ca = a - c;
-    // Rows of 8 or more candidate pixels go by spans (the coordinate bound keeps every edge value
+    // Rows of 4 or more candidate pixels go by spans (the coordinate bound keeps every edge value
     // finite, so the spans are exact).
     constexpr double kSpanBound = 1e7;
     const bool wide =
-        x1 - x0 >= 7 && std::max({std::abs(a.x()), std::abs(a.y()), std::abs(b.x()),
+        x1 - x0 >= 3 && std::max({std::abs(a.x()), std::abs(a.y()), std::abs(b.x()),
                                   std::abs(b.y()), std::abs(c.x()), std::abs(c.y())}) < kSpanBound;
     for (int y = y0; y <= y1; ++y) {
       // Edge functions sign ((e1 - e0).x (p - e0).y - (e1 - e0).y (p - e0).x) with the row's
