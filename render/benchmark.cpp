@@ -93,7 +93,10 @@ std::vector<RenderBenchmarkCase> RunRenderBenchmark(const core::TriangleMesh& bo
         for (int r = 0; r < num_renderers; ++r) {
           renderers.push_back(CreateRenderer(backend));
           renderers.back()->SetScene({&body, 1});
-          // Warm-up: builds the BVH, compiles shaders.
+          // Warm-up: builds the BVH (the first position change turns Embree's static BVH into
+          // the dynamic one that later changes refit), compiles shaders.
+          renderers.back()->Render(camera, request, gbuffers[r]);
+          renderers.back()->UpdatePositions(0, poses[0]);
           renderers.back()->Render(camera, request, gbuffers[r]);
         }
         raw.TimeFrames(camera, 1);
