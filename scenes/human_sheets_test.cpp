@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/json.h"
 #include "core/png.h"
 #include "core/temp_dir.h"
 #include "render/visualize.h"
@@ -205,6 +206,85 @@ TEST(HumanSheets, DISABLED_WriteHumanStereoSheet) {
     rows.push_back(std::move(row));
   }
   WriteSheet(rows, kOut / "human_stereo.png");
+}
+
+// Draws the segment a-b (pixels) on an RGB image, a dot every half pixel of its length.
+void DrawLine(core::Image<uint8_t>& rgb, Eigen::Vector2d a, Eigen::Vector2d b,
+              const uint8_t colour[3]) {
+  const int steps = std::max(1, static_cast<int>(2.0 * (b - a).norm()));
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / steps);
+    const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
+    if (!rgb.view().Contains(u, v)) continue;
+    for (int c = 0; c < 3; ++c) rgb(u, v, c) = colour[c];
+  }
+}
+
+// skeleton_pairs: two frames of each of the quick config's four sequences, each the rendered body
+// depth (grey, near = light) with the ground-truth skeleton (green) and the simulator's estimate
+// (red) projected into it; occluded joints' estimates (rule 1 of docs/datasets.md) get a yellow
+// square.
+TEST(HumanSheets, DISABLED_WriteSkeletonPairsSheet) {
+  core::ScopedTempDir dir;
+  const fs::path config =
+      fs::path(POSEBENCH_SOURCE_DIR) / "scenes/configs/skeleton_pairs_quick.yaml";
+  const LoadedGenerator loaded = LoadGenerator(config, 48);
+  GenerateOptions options;
+  options.frames = 48;
+  options.progress.mode = core::ProgressMode::kSilent;
+  GenerateDataset(*loaded.generator, dir / "pairs", options);
+  const core::Json header = core::ReadJsonFile(dir / "pairs/skeleton_pairs.json");
+  const std::vector<int> parents = header.at("joint_parents").get<std::vector<int>>();
+  std::vector<std::vector<core::Image<uint8_t>>> rows(2);
+  for (int k = 0; k < 8; ++k) {
+    const int frame = 6 * k;
+    const std::string stem = (dir / "pairs/frames").string() + "/" +
+                             std::string(6 - std::to_string(frame).size(), '0') +
+                             std::to_string(frame);
+    const core::Json f = core::ReadJsonFile(stem + ".json");
+    const core::Image<uint16_t> depth_mm = core::ReadPng16(stem + "_depth.png");
+    core::Image<float> depth_m(depth_mm.width(), depth_mm.height());
+    for (size_t i = 0; i < depth_mm.size(); ++i) depth_m.data()[i] = 1e-3f * depth_mm.data()[i];
+    // Grey depth (near = light), drawn at kZoom x the image size so the skeletons are legible.
+    constexpr int kZoom = 2;
+    core::Image<uint8_t> tile(kZoom * depth_m.width(), kZoom * depth_m.height(), 3, 0);
+    for (int y = 0; y < tile.height(); ++y)
+      for (int x = 0; x < tile.width(); ++x) {
+        const float z = depth_m(x / kZoom, y / kZoom);
+        const auto grey =
+            static_cast<uint8_t>(z > 0 ? 60 + 150 * std::clamp((6.0f - z) / 5.0f, 0.0f, 1.0f) : 0);
+        for (int c = 0; c < 3; ++c) tile(x, y, c) = grey;
+      }
+    const std::vector<double> K = f.at("camera").at("K").get<std::vector<double>>();
+    auto project = [&](const core::Json& p) {
+      const double x = p[0].get<double>(), y = p[1].get<double>(), z = p[2].get<double>();
+      return Eigen::Vector2d(kZoom * (K[0] * x / z + K[2] + 0.5) - 0.5,
+                             kZoom * (K[4] * y / z + K[5] + 0.5) - 0.5);
+    };
+    const uint8_t green[3] = {0, 255, 0}, red[3] = {255, 40, 40}, yellow[3] = {255, 255, 0};
+    for (const auto& [key, colour] :
+         {std::pair{"gt_camera_m", green}, std::pair{"estimate_camera_m", red}}) {
+      const core::Json& joints = f.at(key);
+      for (size_t j = 0; j < parents.size(); ++j) {
+        if (parents[j] < 0) continue;
+        DrawLine(tile, project(joints[j]), project(joints[static_cast<size_t>(parents[j])]),
+                 colour);
+      }
+    }
+    for (size_t j = 0; j < parents.size(); ++j) {
+      if (!f.at("occluded")[j].get<bool>()) continue;
+      const Eigen::Vector2d p = project(f.at("estimate_camera_m")[j]);
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int u = static_cast<int>(std::lround(p.x())) + dx;
+          const int v = static_cast<int>(std::lround(p.y())) + dy;
+          if (tile.view().Contains(u, v))
+            for (int c = 0; c < 3; ++c) tile(u, v, c) = yellow[c];
+        }
+    }
+    rows[static_cast<size_t>(k / 4)].push_back(std::move(tile));
+  }
+  WriteSheet(rows, kOut / "skeleton_pairs.png");
 }
 
 }  // namespace
