@@ -309,18 +309,18 @@ struct MsigBinEntry {
   double count;
 };
 
-// Per-thread scratch of the MSIG sweep. g and xlogx (per U' row: raw smoothed mass of the side
-// being built, Eq. 12 times N, and its x ln x, Eq. 14) are all zeros between sweeps; stamp[row]
-// is the last (sweep, bin) that reached the row, from a counter that only grows, so it needs no
-// reset.
+// Per-thread scratch of the MSIG sweep. g, xlogx_left and xlogx_right (per U' row: the raw
+// smoothed mass of the samples swept so far, Eq. 12 times N, and the x ln x of each side's raw
+// mass, Eq. 14) are all zeros between sweeps; stamp[row] is the last (sweep, bin) that reached the
+// row, from a counter that only grows, so it needs no reset.
 struct MsigScratch {
-  std::vector<double> g, xlogx;
+  std::vector<double> g, xlogx_left, xlogx_right;
   std::vector<uint64_t> stamp;
   uint64_t next_stamp = 0;
   std::vector<int32_t> rows;            // Per (bin, row reached by the bin), bins in sweep order.
-  std::vector<double> values;           // g of that row after the bin, then its x ln x.
-  std::vector<size_t> bin_end;          // Per swept bin: end of its rows.
-  std::vector<double> bin_n, bin_mass;  // Per swept bin: samples and mass of the side after it.
+  std::vector<double> after, before;    // g of that row after / before the bin, then x ln x.
+  std::vector<size_t> bin_end;          // Per bin: end of its rows.
+  std::vector<double> bin_n, bin_mass;  // Per bin: its samples and smoothed mass.
   std::vector<size_t> begin;            // Per threshold bin: its first cell.
   std::vector<MsigBinEntry> cells;      // By bin, then first occurrence in the bin.
   std::vector<int32_t> sorted_points;   // The samples' U' points, by bin.
@@ -330,35 +330,60 @@ struct MsigScratch {
   void Reserve(size_t v) {
     if (g.size() < v) {
       g.resize(v, 0.0);
-      xlogx.resize(v, 0.0);
+      xlogx_left.resize(v, 0.0);
+      xlogx_right.resize(v, 0.0);
       stamp.resize(v, 0);
       point_count.resize(v, 0);
     }
   }
 };
 
-// Builds one side up from empty, adding the threshold bins `bins[0], bins[1], ...` in turn, and
-// writes N * H of the side after each to out[q] (Eq. 14 with g = raw / N: -sum raw ln raw + mass
-// ln N). A bin changes g only in the rows its cells' kernel columns reach (Eq. 12 transposed), so
-// each bin costs its cells times M to scatter and one x ln x per row it reaches. The x ln x of all
-// bins go through one contiguous loop, which vectorises (MsigXLogX is branch-free IEEE
+// S += sum over bin q's rows of (x ln x new - old), in two interleaved partial sums (a fixed
+// order, so the result does not depend on the machine); `xlogx` keeps each row's current value.
+inline double AddBinDelta(const int32_t* rows, const double* fresh, size_t from, size_t end,
+                          double* xlogx) {
+  double d0 = 0.0, d1 = 0.0;
+  size_t r = from;
+  for (; r + 1 < end; r += 2) {
+    const int32_t a = rows[r], b = rows[r + 1];
+    d0 += fresh[r] - xlogx[a];
+    xlogx[a] = fresh[r];
+    d1 += fresh[r + 1] - xlogx[b];
+    xlogx[b] = fresh[r + 1];
+  }
+  if (r < end) {
+    const int32_t a = rows[r];
+    d0 += fresh[r] - xlogx[a];
+    xlogx[a] = fresh[r];
+  }
+  return d0 + d1;
+}
+
+// One pass over the threshold bins 0..T adds each bin's cells to g (Eq. 12 transposed: a cell
+// reaches only its kernel column's rows) and records, per bin, the rows it reached with their g
+// before and after it. The left side after bin k is then g after k; the right side is what the
+// later bins add, T_r - g_r before bin k + 1, with T = g after the last bin. So one scatter serves
+// both sides (T_r >= g_r in IEEE arithmetic, since only non-negative terms are added, and a row
+// no later bin reaches gives exactly 0). Each side's N * H (Eq. 14 with g = raw / N: -sum raw ln
+// raw + mass ln N) is built up from empty, the left from bin 0 on and the right from bin T down,
+// so neither subtracts entropy sums (no cancellation); each bin costs the rows its cells reach.
+// The x ln x go through contiguous loops, which vectorise (MsigXLogX is branch-free IEEE
 // arithmetic, so every lane computes what the scalar code would).
-template <typename BinOfStep, typename OutOfStep>
-void SweepSide(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_steps,
-               const BinOfStep& bin_of_step, const OutOfStep& out_of_step, MsigScratch& s) {
+void SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_bins,
+                    std::span<double> left, std::span<double> right, MsigScratch& s) {
   double* g = s.g.data();
   uint64_t* stamp = s.stamp.data();
   int32_t* rows = s.rows.data();  // Sized by the caller for every cell's column.
-  double* v = s.values.data();
-  s.bin_end.resize(num_steps);
-  s.bin_n.resize(num_steps);
-  s.bin_mass.resize(num_steps);
-  double n = 0.0, mass = 0.0;
+  double* after = s.after.data();
+  double* before = s.before.data();
+  s.bin_end.resize(num_bins);
+  s.bin_n.resize(num_bins);
+  s.bin_mass.resize(num_bins);
   size_t total = 0;
-  for (size_t q = 0; q < num_steps; ++q) {
-    const size_t b = bin_of_step(q);
+  for (size_t b = 0; b < num_bins; ++b) {
     const uint64_t tag = ++s.next_stamp;
     const size_t from = total;
+    double n = 0.0, mass = 0.0;
     for (size_t c = s.begin[b]; c < s.begin[b + 1]; ++c) {
       const auto j = static_cast<size_t>(cells[c].point);
       const double count = cells[c].count;
@@ -367,47 +392,49 @@ void SweepSide(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num
       const auto m1 = static_cast<size_t>(k.col_begin[j + 1]);
       for (auto m = static_cast<size_t>(k.col_begin[j]); m < m1; ++m) {
         const int32_t row = k.col_row[m];
-        g[row] += count * k.col_weight[m];
         rows[total] = row;  // Kept only the first time this bin reaches the row.
+        before[total] = g[row];
         total += stamp[row] != tag;
         stamp[row] = tag;
+        g[row] += count * k.col_weight[m];
       }
     }
-    s.bin_end[q] = total;
-    s.bin_n[q] = n;
-    s.bin_mass[q] = mass;
+    s.bin_end[b] = total;
+    s.bin_n[b] = n;
+    s.bin_mass[b] = mass;
     // The rows' g after this bin (later bins change g, not this copy).
-    for (size_t r = from; r < total; ++r) v[r] = g[rows[r]];
+    for (size_t r = from; r < total; ++r) after[r] = g[rows[r]];
   }
-  for (size_t r = 0; r < total; ++r) v[r] = internal::MsigXLogX(v[r]);
-  // S after each bin: S += sum over the bin's rows of (new - old x ln x), in two interleaved
-  // partial sums (a fixed order, so the result does not depend on the machine).
-  double* xlogx = s.xlogx.data();
-  double sum = 0.0;
-  size_t r = 0;
-  for (size_t q = 0; q < num_steps; ++q) {
-    double d0 = 0.0, d1 = 0.0;
-    const size_t end = s.bin_end[q];
-    for (; r + 1 < end; r += 2) {
-      const int32_t a = rows[r], b = rows[r + 1];
-      d0 += v[r] - xlogx[a];
-      xlogx[a] = v[r];
-      d1 += v[r + 1] - xlogx[b];
-      xlogx[b] = v[r + 1];
-    }
-    if (r < end) {
-      const int32_t a = rows[r];
-      d0 += v[r] - xlogx[a];
-      xlogx[a] = v[r];
-      ++r;
-    }
-    sum += d0 + d1;
-    const double bn = s.bin_n[q];
-    out_of_step(q) = bn > 0.0 ? -sum + s.bin_mass[q] * internal::MsigLog(bn) : 0.0;
+  // g is now T, the whole node. The right side before bin b reaches a row: T_r - g_r before b.
+  for (size_t r = 0; r < total; ++r) before[r] = g[rows[r]] - before[r];
+  for (size_t r = 0; r < total; ++r) after[r] = internal::MsigXLogX(after[r]);
+  for (size_t r = 0; r < total; ++r) before[r] = internal::MsigXLogX(before[r]);
+  const size_t t = num_bins - 1;
+  // Left after bins 0..q, q < T.
+  double sum = 0.0, n = 0.0, mass = 0.0;
+  for (size_t q = 0; q < t; ++q) {
+    sum +=
+        AddBinDelta(rows, after, q == 0 ? 0 : s.bin_end[q - 1], s.bin_end[q], s.xlogx_left.data());
+    n += s.bin_n[q];
+    mass += s.bin_mass[q];
+    left[q] = n > 0.0 ? -sum + mass * internal::MsigLog(n) : 0.0;
   }
+  // Right: taking back bin q (q = T, ..., 1) leaves bins q..T, right of threshold q - 1; bin 0
+  // last gives the whole node, right[T].
+  sum = 0.0, n = 0.0, mass = 0.0;
+  for (size_t q = t + 1; q-- > 0;) {
+    sum += AddBinDelta(rows, before, q == 0 ? 0 : s.bin_end[q - 1], s.bin_end[q],
+                       s.xlogx_right.data());
+    n += s.bin_n[q];
+    mass += s.bin_mass[q];
+    right[q == 0 ? t : q - 1] = n > 0.0 ? -sum + mass * internal::MsigLog(n) : 0.0;
+  }
+  double* xl = s.xlogx_left.data();
+  double* xr = s.xlogx_right.data();
   for (size_t i = 0; i < total; ++i) {
     g[rows[i]] = 0.0;
-    xlogx[rows[i]] = 0.0;
+    xl[rows[i]] = 0.0;
+    xr[rows[i]] = 0.0;
   }
 }
 
@@ -460,19 +487,10 @@ void MsigObjective::SweepSamples(std::span<const uint32_t> samples,
   s.begin[num_bins] = s.cells.size();
   if (s.rows.size() < reach) {
     s.rows.resize(reach);
-    s.values.resize(reach);
+    s.after.resize(reach);
+    s.before.resize(reach);
   }
-  const MsigBinEntry* entries = s.cells.data();
-  // Each side is built up from empty, the left from bin 0 on and the right from bin T down, so
-  // neither subtracts mass (no cancellation) and each bin costs the rows its cells reach.
-  const size_t t = num_bins - 1;
-  SweepSide(
-      *kernel_, entries, t, [](size_t q) { return q; },
-      [&](size_t q) -> double& { return left[q]; }, s);
-  // Right: bins T, T-1, ..., 1 give right[T-1..0]; bin 0 last gives the whole node, right[T].
-  SweepSide(
-      *kernel_, entries, num_bins, [&](size_t q) { return t - q; },
-      [&](size_t q) -> double& { return q < t ? right[t - 1 - q] : right[t]; }, s);
+  SweepBothSides(*kernel_, s.cells.data(), num_bins, left, right, s);
 }
 
 double MsigObjective::WeightedImpurity(const double* stats, int /*mode*/) const {
