@@ -93,19 +93,23 @@ core::Image<uint8_t> ColourCorrespondences(const core::Image<float>& xyz,
   return rgb;
 }
 
+// A 5 x 5 square of `colour` centred on pixel (u, v), clipped to the image.
+void DrawSquare(core::Image<uint8_t>& rgb, int u, int v, const uint8_t colour[3]) {
+  for (int dy = -2; dy <= 2; ++dy) {
+    for (int dx = -2; dx <= 2; ++dx) {
+      if (!rgb.view().Contains(u + dx, v + dy)) continue;
+      for (int c = 0; c < 3; ++c) rgb(u + dx, v + dy, c) = colour[c];
+    }
+  }
+}
+
 // Marks joints on an RGB image: green squares when visible, red when not.
 void DrawJoints(core::Image<uint8_t>& rgb, const HumanFrame& f) {
   for (size_t j = 0; j < f.joints_px.size(); ++j) {
-    const int u = static_cast<int>(std::lround(f.joints_px[j].x()));
-    const int v = static_cast<int>(std::lround(f.joints_px[j].y()));
     const uint8_t colour[3] = {static_cast<uint8_t>(f.joint_visible[j] ? 0 : 255),
                                static_cast<uint8_t>(f.joint_visible[j] ? 255 : 0), 0};
-    for (int dy = -2; dy <= 2; ++dy) {
-      for (int dx = -2; dx <= 2; ++dx) {
-        if (!rgb.view().Contains(u + dx, v + dy)) continue;
-        for (int c = 0; c < 3; ++c) rgb(u + dx, v + dy, c) = colour[c];
-      }
-    }
+    DrawSquare(rgb, static_cast<int>(std::lround(f.joints_px[j].x())),
+               static_cast<int>(std::lround(f.joints_px[j].y())), colour);
   }
 }
 
@@ -274,13 +278,8 @@ TEST(HumanSheets, DISABLED_WriteSkeletonPairsSheet) {
     for (size_t j = 0; j < parents.size(); ++j) {
       if (!f.at("occluded")[j].get<bool>()) continue;
       const Eigen::Vector2d p = project(f.at("estimate_camera_m")[j]);
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) {
-          const int u = static_cast<int>(std::lround(p.x())) + dx;
-          const int v = static_cast<int>(std::lround(p.y())) + dy;
-          if (tile.view().Contains(u, v))
-            for (int c = 0; c < 3; ++c) tile(u, v, c) = yellow[c];
-        }
+      DrawSquare(tile, static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())),
+                 yellow);
     }
     rows[static_cast<size_t>(k / 4)].push_back(std::move(tile));
   }
