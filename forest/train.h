@@ -269,12 +269,16 @@ inline int GatherPresentClasses(const int32_t* labels, std::span<const uint32_t>
 // response < thresholds[k]" (paper eqs: MSIG Eq. 5, stereo Eq. 2), or -inf when one side has fewer
 // than min_samples_leaf samples. node_labels / node_classes: for plain Shannon, the samples'
 // labels as GatherPresentClasses gives them and its count, when the caller has them already.
+// prune_below: the best gain the caller already has; an objective that can bound a candidate's
+// gains (MSIG) may then give every threshold -inf instead of scoring a candidate that cannot
+// reach it, which changes no choice.
 template <typename Objective>
 void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> samples,
                         std::span<const float> responses, std::span<const float> thresholds,
                         int mode, int min_samples_leaf, std::vector<double>& bins,
                         std::vector<int64_t>& counts, std::span<double> gains,
-                        const int32_t* node_labels = nullptr, int node_classes = 0) {
+                        const int32_t* node_labels = nullptr, int node_classes = 0,
+                        double prune_below = -std::numeric_limits<double>::infinity()) {
   const size_t num_bins = thresholds.size() + 1;
   const size_t t = thresholds.size();
   thread_local ThresholdBins search;
@@ -358,7 +362,10 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
     thread_local std::vector<double> left_wi, right_wi;
     left_wi.resize(t + 1);
     right_wi.resize(t + 1);
-    objective.SweepSamples(samples, sample_bins, num_bins, left_wi, right_wi);
+    if (!objective.SweepSamples(samples, sample_bins, num_bins, left_wi, right_wi, prune_below)) {
+      std::fill(gains.begin(), gains.end(), -std::numeric_limits<double>::infinity());
+      return;
+    }
     const double parent_wi = right_wi[t];  // Everything on one side: the node itself.
     for (size_t k = 0; k < t; ++k) {
       const int64_t n_left = counts[k];
@@ -447,8 +454,18 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
   const int leaf_size = forest.leaf_size;
   const int num_candidates = options.candidate_features;
 
-  for (int t = 0; t < options.num_trees; ++t) {
-    Tree<Params> tree;
+  // What one tree's training adds to the summary, merged in tree order.
+  struct TreeStats {
+    int64_t feature_evaluations = 0, num_leaves = 0;
+    int max_depth_reached = 0;
+    std::vector<double> gains;  // Of the accepted splits, in the order they were made.
+  };
+  std::vector<Tree<Params>> trees(static_cast<size_t>(options.num_trees));
+  std::vector<TreeStats> tree_stats(static_cast<size_t>(options.num_trees));
+  // Trains tree t with `threads` threads for its levels (1 when trees run side by side).
+  auto train_tree = [&](int t, int threads) {
+    Tree<Params>& tree = trees[static_cast<size_t>(t)];
+    TreeStats& tally = tree_stats[static_cast<size_t>(t)];
     std::vector<uint32_t> samples = internal::DrawTreeSamples(num_samples, options, t);
     std::vector<uint32_t> scratch(samples.size());
     struct Open {
@@ -513,8 +530,8 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
       blocks.clear();
       node_first_block.clear();
       // Enough blocks for every thread, several each, where a level has few nodes.
-      const int64_t parallel_block = std::max<int64_t>(
-          1, num_results / (4 * static_cast<int64_t>(core::DefaultThreadCount())));
+      const int64_t parallel_block =
+          std::max<int64_t>(1, num_results / (4 * static_cast<int64_t>(threads)));
       for (size_t j = 0; j < splittable.size(); ++j) {
         const Open& o = level[static_cast<size_t>(splittable[j])];
         const int64_t per_block =
@@ -587,9 +604,11 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
                                        thresholds, pool);
             if (thresholds.empty()) continue;
             gains.resize(thresholds.size());
+            // The block's best gain so far: an objective with a bound on a candidate's gains
+            // (MSIG) skips the exact scoring of a candidate that cannot beat it.
             internal::EvaluateThresholds(objective, node_samples, candidate, thresholds, modes[j],
                                          options.min_samples_leaf, bins, counts, gains, node_labels,
-                                         node_classes);
+                                         node_classes, best.choice.gain);
             for (size_t i = 0; i < thresholds.size(); ++i) {
               if (gains[i] > choice.gain) choice = {gains[i], thresholds[i]};
             }
@@ -599,7 +618,7 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
       });
       for (int32_t i : splittable) {
         const Open& o = level[static_cast<size_t>(i)];
-        sum.feature_evaluations += (o.end - o.begin) * num_candidates;
+        tally.feature_evaluations += (o.end - o.begin) * num_candidates;
       }
 
       // Best candidate per node (ties to the lowest candidate: blocks hold consecutive
@@ -643,11 +662,8 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
         tree.nodes.emplace_back();
         tree.nodes.emplace_back();
         jobs.push_back({o.begin, o.end, r.params, r.choice.threshold});
-        ++sum.num_splits;
-        gain_total += r.choice.gain;
-        sum.max_gain = std::max(sum.max_gain, r.choice.gain);
-        sum.min_gain = std::min(sum.min_gain, r.choice.gain);
-        sum.max_depth_reached = std::max(sum.max_depth_reached, o.depth + 1);
+        tally.gains.push_back(r.choice.gain);
+        tally.max_depth_reached = std::max(tally.max_depth_reached, o.depth + 1);
       }
       // Stable partition of each split node's samples into left then right.
       core::ParallelFor(0, static_cast<int64_t>(jobs.size()), 1, [&](int64_t b, int64_t e) {
@@ -688,8 +704,32 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
                        rng, tree.leaf_data.data() + k * leaf_size);
       }
     });
+    tally.num_leaves = static_cast<int64_t>(leaves_to_fit.size());
+  };
+  // Whole rounds of `threads` trees train side by side, one tree per thread (each tree's levels
+  // inline: a nested ParallelFor runs on its caller), which keeps every thread busy through the
+  // small top levels and the serial steps between levels; the trees left over train one after
+  // the other with their levels in parallel. Each tree depends only on its own randomness, so
+  // the forest is the same either way.
+  const int threads = core::DefaultThreadCount();
+  const int side_by_side = threads > 1 ? options.num_trees / threads * threads : 0;
+  core::ParallelFor(0, side_by_side, 1, [&](int64_t b, int64_t e) {
+    for (int64_t t = b; t < e; ++t) train_tree(static_cast<int>(t), 1);
+  });
+  for (int t = side_by_side; t < options.num_trees; ++t) train_tree(t, threads);
+  for (int t = 0; t < options.num_trees; ++t) {
+    Tree<Params>& tree = trees[static_cast<size_t>(t)];
+    const TreeStats& tally = tree_stats[static_cast<size_t>(t)];
+    sum.feature_evaluations += tally.feature_evaluations;
+    sum.max_depth_reached = std::max(sum.max_depth_reached, tally.max_depth_reached);
+    for (const double g : tally.gains) {
+      ++sum.num_splits;
+      gain_total += g;
+      sum.max_gain = std::max(sum.max_gain, g);
+      sum.min_gain = std::min(sum.min_gain, g);
+    }
     sum.num_nodes += static_cast<int64_t>(tree.nodes.size());
-    sum.num_leaves += static_cast<int64_t>(leaves_to_fit.size());
+    sum.num_leaves += tally.num_leaves;
     forest.trees.push_back(std::move(tree));
   }
   if (sum.num_splits > 0)

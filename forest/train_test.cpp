@@ -261,10 +261,13 @@ TEST(Train, OneAndTwoThreadsGiveBitIdenticalForests) {
   const int before = core::DefaultThreadCount();
   core::SetDefaultThreadCount(1);
   const std::string one = EncodeModel(ToRawModel(TrainDense(train, 7, options)));
-  core::SetDefaultThreadCount(2);
+  core::SetDefaultThreadCount(2);  // Two trees side by side, then one with parallel levels.
   const std::string two = EncodeModel(ToRawModel(TrainDense(train, 7, options)));
+  core::SetDefaultThreadCount(3);  // All three side by side.
+  const std::string three = EncodeModel(ToRawModel(TrainDense(train, 7, options)));
   core::SetDefaultThreadCount(before);
   EXPECT_EQ(one, two);
+  EXPECT_EQ(one, three);
   options.seed = 2;
   EXPECT_NE(one, EncodeModel(ToRawModel(TrainDense(train, 7, options))));
 }
