@@ -319,13 +319,17 @@ struct MsigScratch {
   uint64_t next_stamp = 0;
   std::vector<int32_t> rows;            // Per (bin, row reached by the bin), bins in sweep order.
   std::vector<double> after, before;    // g of that row after / before the bin, then x ln x.
+  std::vector<double> change;           // What the bin changed L (T - L) / T by (MsigGainBound).
   std::vector<size_t> bin_end;          // Per bin: end of its rows.
   std::vector<double> bin_n, bin_mass;  // Per bin: its samples and smoothed mass.
   std::vector<size_t> begin;            // Per threshold bin: its first cell.
   std::vector<MsigBinEntry> cells;      // By bin, then first occurrence in the bin.
   std::vector<int32_t> sorted_points;   // The samples' U' points, by bin.
   std::vector<int32_t> point_count;     // Per U' point; zeros between sweeps.
-  std::vector<int32_t> bin_points;      // The distinct points of one bin.
+  std::vector<int32_t> point_left;      // Per U' point; zeros between sweeps (MsigPointBound).
+  std::vector<double> split, point_penalty;  // Per threshold (MsigSplitTerms, MsigPointBound).
+  double n_total = 0.0;
+  std::vector<int32_t> bin_points;  // The distinct points of one bin.
 
   void Reserve(size_t v) {
     if (g.size() < v) {
@@ -334,6 +338,7 @@ struct MsigScratch {
       xlogx_right.resize(v, 0.0);
       stamp.resize(v, 0);
       point_count.resize(v, 0);
+      point_left.resize(v, 0);
     }
   }
 };
@@ -359,6 +364,91 @@ inline double AddBinDelta(const int32_t* rows, const double* fresh, size_t from,
   return d0 + d1;
 }
 
+// Upper bounds on a candidate's gains, so that a candidate which cannot beat the best gain found
+// so far skips the exact sweep (or all of it but the cells). With the node's raw mass T = L + R
+// per U' row (left and right sides), Eq. 14 gives
+//   N * gain = m_L ln(N / N_L) + m_R ln(N / N_R) - sum_r T_r H_b(L_r / T_r),
+// m the smoothed masses and H_b the binary entropy in nats. The sum (the mixing penalty) has two
+// lower bounds that need no logarithm per row: H_b is concave and L_r / T_r is a weighted mean of
+// the points' left fractions, so the penalty is at least sum_j c_j pi_j H_b(pi^L_j / pi_j) over
+// the U' points j (c_j the kernel column's sum; smoothing only mixes more); and H_b(p) >=
+// 4 ln 2 p (1 - p) makes it at least 4 ln 2 sum_r L_r R_r / T_r. A bound is only ever compared
+// with a margin far above the rounding of either side, so pruning changes no choice.
+
+// s.split[k] = m_L ln(N / N_L) + m_R ln(N / N_R) for threshold k < T (bins 0..k on the left),
+// -inf where a side is empty; ln of the integer counts from the x ln x table.
+void MsigSplitTerms(MsigScratch& s, size_t num_bins) {
+  const double* table = internal::XLogXIntegerTable();
+  auto ln_count = [table](double n) {
+    const auto c = static_cast<int64_t>(n);
+    return internal::XLogXOfCount(c, table) / n;
+  };
+  double n_total = 0.0, mass_total = 0.0;
+  for (size_t b = 0; b < num_bins; ++b) {
+    n_total += s.bin_n[b];
+    mass_total += s.bin_mass[b];
+  }
+  s.n_total = n_total;
+  s.split.resize(num_bins);
+  const double log_n = n_total > 0.0 ? ln_count(n_total) : 0.0;
+  double n_left = 0.0, mass_left = 0.0;
+  for (size_t b = 0; b + 1 < num_bins; ++b) {
+    n_left += s.bin_n[b];
+    mass_left += s.bin_mass[b];
+    const double n_right = n_total - n_left;
+    s.split[b] = n_left <= 0.0 || n_right <= 0.0
+                     ? -std::numeric_limits<double>::infinity()
+                     : mass_left * (log_n - ln_count(n_left)) +
+                           (mass_total - mass_left) * (log_n - ln_count(n_right));
+  }
+}
+
+// The per-point bound: s.point_penalty[k] = sum_j c_j (f(pi_j) - f(pi^L_j) - f(pi_j - pi^L_j)),
+// f = x ln x of the integer counts, after bins 0..k; returns the best gain per sample it allows.
+// O(cells), from the cells alone.
+double MsigPointBound(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_bins,
+                      MsigScratch& s) {
+  const double* table = internal::XLogXIntegerTable();
+  int32_t* total = s.point_count.data();  // Zeros between sweeps.
+  int32_t* left = s.point_left.data();
+  const size_t num_cells = s.begin[num_bins];
+  for (size_t c = 0; c < num_cells; ++c)
+    total[cells[c].point] += static_cast<int32_t>(cells[c].count);
+  s.point_penalty.resize(num_bins);
+  double penalty = 0.0, best = -std::numeric_limits<double>::infinity();
+  size_t c = 0;
+  for (size_t b = 0; b + 1 < num_bins; ++b) {
+    for (; c < s.begin[b + 1]; ++c) {
+      const int32_t j = cells[c].point;
+      const int64_t all = total[j], l0 = left[j], l1 = l0 + static_cast<int64_t>(cells[c].count);
+      penalty += k.col_sum[static_cast<size_t>(j)] *
+                 ((internal::XLogXOfCount(l0, table) + internal::XLogXOfCount(all - l0, table)) -
+                  (internal::XLogXOfCount(l1, table) + internal::XLogXOfCount(all - l1, table)));
+      left[j] = static_cast<int32_t>(l1);
+    }
+    s.point_penalty[b] = penalty;
+    best = std::max(best, s.split[b] - penalty);
+  }
+  for (size_t q = 0; q < num_cells; ++q) {
+    total[cells[q].point] = 0;
+    left[cells[q].point] = 0;
+  }
+  return best / s.n_total;
+}
+
+// The best gain per sample that both penalty bounds allow, from s.change (per recorded row: what
+// its bin changed L (T - L) / T by).
+double MsigGainBound(const MsigScratch& s, size_t num_bins) {
+  constexpr double kFourLn2 = 4.0 * 0.6931471805599453094;
+  double best = -std::numeric_limits<double>::infinity(), cross = 0.0;
+  size_t r = 0;
+  for (size_t b = 0; b + 1 < num_bins; ++b) {
+    for (; r < s.bin_end[b]; ++r) cross += s.change[r];
+    best = std::max(best, s.split[b] - std::max(s.point_penalty[b], kFourLn2 * cross));
+  }
+  return best / s.n_total;
+}
+
 // One pass over the threshold bins 0..T adds each bin's cells to g (Eq. 12 transposed: a cell
 // reaches only its kernel column's rows) and records, per bin, the rows it reached with their g
 // before and after it. The left side after bin k is then g after k; the right side is what the
@@ -369,26 +459,22 @@ inline double AddBinDelta(const int32_t* rows, const double* fresh, size_t from,
 // so neither subtracts entropy sums (no cancellation); each bin costs the rows its cells reach.
 // The x ln x go through contiguous loops, which vectorise (MsigXLogX is branch-free IEEE
 // arithmetic, so every lane computes what the scalar code would).
-void SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_bins,
-                    std::span<double> left, std::span<double> right, MsigScratch& s) {
+bool SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_bins,
+                    std::span<double> left, std::span<double> right, double prune_below,
+                    MsigScratch& s) {
   double* g = s.g.data();
   uint64_t* stamp = s.stamp.data();
   int32_t* rows = s.rows.data();  // Sized by the caller for every cell's column.
   double* after = s.after.data();
   double* before = s.before.data();
   s.bin_end.resize(num_bins);
-  s.bin_n.resize(num_bins);
-  s.bin_mass.resize(num_bins);
   size_t total = 0;
   for (size_t b = 0; b < num_bins; ++b) {
     const uint64_t tag = ++s.next_stamp;
     const size_t from = total;
-    double n = 0.0, mass = 0.0;
     for (size_t c = s.begin[b]; c < s.begin[b + 1]; ++c) {
       const auto j = static_cast<size_t>(cells[c].point);
       const double count = cells[c].count;
-      n += count;
-      mass += count * k.col_sum[j];
       const auto m1 = static_cast<size_t>(k.col_begin[j + 1]);
       for (auto m = static_cast<size_t>(k.col_begin[j]); m < m1; ++m) {
         const int32_t row = k.col_row[m];
@@ -400,16 +486,28 @@ void SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_
       }
     }
     s.bin_end[b] = total;
-    s.bin_n[b] = n;
-    s.bin_mass[b] = mass;
     // The rows' g after this bin (later bins change g, not this copy).
     for (size_t r = from; r < total; ++r) after[r] = g[rows[r]];
   }
+  const size_t t = num_bins - 1;
   // g is now T, the whole node. The right side before bin b reaches a row: T_r - g_r before b.
-  for (size_t r = 0; r < total; ++r) before[r] = g[rows[r]] - before[r];
+  if (prune_below > -std::numeric_limits<double>::infinity()) {
+    // The bound below needs, per row, the change of L (T - L) / T that each bin makes.
+    double* change = s.change.data();
+    for (size_t r = 0; r < total; ++r) {
+      const double tr = g[rows[r]], a = before[r], c = after[r];
+      change[r] = tr > 0.0 ? (c - a) * (tr - c - a) / tr : 0.0;
+      before[r] = tr - a;
+    }
+    if (MsigGainBound(s, num_bins) < prune_below) {
+      for (size_t i = 0; i < total; ++i) g[rows[i]] = 0.0;
+      return false;
+    }
+  } else {
+    for (size_t r = 0; r < total; ++r) before[r] = g[rows[r]] - before[r];
+  }
   for (size_t r = 0; r < total; ++r) after[r] = internal::MsigXLogX(after[r]);
   for (size_t r = 0; r < total; ++r) before[r] = internal::MsigXLogX(before[r]);
-  const size_t t = num_bins - 1;
   // Left after bins 0..q, q < T.
   double sum = 0.0, n = 0.0, mass = 0.0;
   for (size_t q = 0; q < t; ++q) {
@@ -436,6 +534,7 @@ void SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_
     xl[rows[i]] = 0.0;
     xr[rows[i]] = 0.0;
   }
+  return true;
 }
 
 }  // namespace
@@ -447,9 +546,10 @@ MsigObjective::MsigObjective(std::span<const int32_t> bins, const MetricSpaceKer
       throw core::Error::BadInput("forest.msig_bins", "bin outside the discretisation");
 }
 
-void MsigObjective::SweepSamples(std::span<const uint32_t> samples,
+bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
                                  std::span<const uint32_t> sample_bins, size_t num_bins,
-                                 std::span<double> left, std::span<double> right) const {
+                                 std::span<double> left, std::span<double> right,
+                                 double prune_below) const {
   thread_local MsigScratch s;
   s.Reserve(static_cast<size_t>(kernel_->num_points));
   // The samples' U' points grouped by threshold bin (counting sort, stable), then each bin's
@@ -466,6 +566,8 @@ void MsigObjective::SweepSamples(std::span<const uint32_t> samples,
       s.sorted_points[fill[sample_bins[i]]++] = bins_[samples[i]];
   }
   s.cells.clear();
+  s.bin_n.resize(num_bins);
+  s.bin_mass.resize(num_bins);
   int32_t* point_count = s.point_count.data();
   size_t reach = 0;  // Every cell's kernel column: what one side can reach at most.
   for (size_t b = 0; b < num_bins; ++b) {
@@ -475,13 +577,19 @@ void MsigObjective::SweepSamples(std::span<const uint32_t> samples,
       const int32_t p = s.sorted_points[i];
       if (point_count[p]++ == 0) s.bin_points[distinct++] = p;
     }
+    double n = 0.0, mass = 0.0;  // The bin's samples and smoothed mass.
     for (size_t q = 0; q < distinct; ++q) {
       const int32_t p = s.bin_points[q];
-      s.cells.push_back({static_cast<uint32_t>(b), p, static_cast<double>(point_count[p])});
+      const auto count = static_cast<double>(point_count[p]);
+      s.cells.push_back({static_cast<uint32_t>(b), p, count});
+      n += count;
+      mass += count * kernel_->col_sum[static_cast<size_t>(p)];
       point_count[p] = 0;
       reach += static_cast<size_t>(kernel_->col_begin[static_cast<size_t>(p) + 1] -
                                    kernel_->col_begin[static_cast<size_t>(p)]);
     }
+    s.bin_n[b] = n;
+    s.bin_mass[b] = mass;
     s.begin[b] = first_cell;  // From here on: the first cell of bin b.
   }
   s.begin[num_bins] = s.cells.size();
@@ -489,8 +597,15 @@ void MsigObjective::SweepSamples(std::span<const uint32_t> samples,
     s.rows.resize(reach);
     s.after.resize(reach);
     s.before.resize(reach);
+    s.change.resize(reach);
   }
-  SweepBothSides(*kernel_, s.cells.data(), num_bins, left, right, s);
+  double floor = -std::numeric_limits<double>::infinity();
+  if (prune_below > floor) {
+    floor = prune_below - 1e-9 * (1.0 + std::abs(prune_below));
+    MsigSplitTerms(s, num_bins);
+    if (MsigPointBound(*kernel_, s.cells.data(), num_bins, s) < floor) return false;
+  }
+  return SweepBothSides(*kernel_, s.cells.data(), num_bins, left, right, floor, s);
 }
 
 double MsigObjective::WeightedImpurity(const double* stats, int /*mode*/) const {

@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -240,8 +241,13 @@ class MsigObjective {
   // side is built up bin by bin: a bin changes g (Eq. 12) only in the rows its occupied (bin,
   // U' point) cells reach through the kernel, so the entropies (Eq. 14) are updated
   // incrementally, O(n + cells * M) per candidate, with no O(V) or O(T V) term.
-  void SweepSamples(std::span<const uint32_t> samples, std::span<const uint32_t> sample_bins,
-                    size_t num_bins, std::span<double> left, std::span<double> right) const;
+  // With prune_below > -inf, returns false (left / right unset) when an upper bound on every
+  // threshold's gain per sample is below prune_below (the best gain the caller has already):
+  // the candidate cannot win, and the bound skips the logarithms of the exact sweep. Otherwise
+  // fills left / right, the same values as without prune_below, and returns true.
+  bool SweepSamples(std::span<const uint32_t> samples, std::span<const uint32_t> sample_bins,
+                    size_t num_bins, std::span<double> left, std::span<double> right,
+                    double prune_below = -std::numeric_limits<double>::infinity()) const;
   int32_t TargetBin(uint32_t sample) const { return bins_[sample]; }
 
  private:
