@@ -269,12 +269,16 @@ inline int GatherPresentClasses(const int32_t* labels, std::span<const uint32_t>
 // response < thresholds[k]" (paper eqs: MSIG Eq. 5, stereo Eq. 2), or -inf when one side has fewer
 // than min_samples_leaf samples. node_labels / node_classes: for plain Shannon, the samples'
 // labels as GatherPresentClasses gives them and its count, when the caller has them already.
+// prune_below: the best gain the caller already has; an objective that can bound a candidate's
+// gains (MSIG) may then give every threshold -inf instead of scoring a candidate that cannot
+// reach it, which changes no choice.
 template <typename Objective>
 void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> samples,
                         std::span<const float> responses, std::span<const float> thresholds,
                         int mode, int min_samples_leaf, std::vector<double>& bins,
                         std::vector<int64_t>& counts, std::span<double> gains,
-                        const int32_t* node_labels = nullptr, int node_classes = 0) {
+                        const int32_t* node_labels = nullptr, int node_classes = 0,
+                        double prune_below = -std::numeric_limits<double>::infinity()) {
   const size_t num_bins = thresholds.size() + 1;
   const size_t t = thresholds.size();
   thread_local ThresholdBins search;
@@ -358,7 +362,10 @@ void EvaluateThresholds(const Objective& objective, std::span<const uint32_t> sa
     thread_local std::vector<double> left_wi, right_wi;
     left_wi.resize(t + 1);
     right_wi.resize(t + 1);
-    objective.SweepSamples(samples, sample_bins, num_bins, left_wi, right_wi);
+    if (!objective.SweepSamples(samples, sample_bins, num_bins, left_wi, right_wi, prune_below)) {
+      std::fill(gains.begin(), gains.end(), -std::numeric_limits<double>::infinity());
+      return;
+    }
     const double parent_wi = right_wi[t];  // Everything on one side: the node itself.
     for (size_t k = 0; k < t; ++k) {
       const int64_t n_left = counts[k];
@@ -597,9 +604,11 @@ Forest<typename Feature::Params> Train(const Feature& feature, const Objective& 
                                        thresholds, pool);
             if (thresholds.empty()) continue;
             gains.resize(thresholds.size());
+            // The block's best gain so far: an objective with a bound on a candidate's gains
+            // (MSIG) skips the exact scoring of a candidate that cannot beat it.
             internal::EvaluateThresholds(objective, node_samples, candidate, thresholds, modes[j],
                                          options.min_samples_leaf, bins, counts, gains, node_labels,
-                                         node_classes);
+                                         node_classes, best.choice.gain);
             for (size_t i = 0; i < thresholds.size(); ++i) {
               if (gains[i] > choice.gain) choice = {gains[i], thresholds[i]};
             }
