@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <vector>
@@ -386,6 +387,49 @@ TEST(Msig, IncrementalSweepGainsMatchBruteForceEntropies) {
     const auto brute = BruteGains(p.responses, p.thresholds, h);
     for (size_t k = 0; k < fast.size(); ++k) EXPECT_NEAR(fast[k], brute[k], 1e-9) << k;
   }
+}
+
+TEST(Msig, PruningSkipsOnlyCandidatesThatCannotWin) {
+  // prune_below is the best gain the trainer has so far: a pruned candidate (every gain -inf) must
+  // have an exact best gain below it, and an unpruned one must get the exact gains, bit for bit.
+  const int v = 80;
+  const auto kernel = MetricSpaceKernel::FromEuclideanPoints(CirclePoints(v), 2, 0.15);
+  int pruned = 0, kept = 0;
+  for (uint64_t trial = 0; trial < 60; ++trial) {
+    core::Rng rng = core::Rng::ForItem(19, core::RngStream::kTest, trial);
+    const int n = 20 + static_cast<int>(trial % 5) * 30;
+    const Problem p = RandomProblem(200 + trial, n);
+    // Clustered targets: points near a few centres, as in a deep node.
+    std::vector<int32_t> bins;
+    const int centre = static_cast<int>(rng.UniformInt(v));
+    for (int i = 0; i < n; ++i)
+      bins.push_back(static_cast<int32_t>((centre + static_cast<int>(rng.UniformInt(12))) % v));
+    const MsigObjective objective(bins, kernel);
+    const auto exact = FastGains(objective, p.responses, p.thresholds);
+    const double best = *std::max_element(exact.begin(), exact.end());
+    const auto samples = Iota(p.responses.size());
+    for (const double floor :
+         {best - 1e-6, best + 1e-3, best + 0.05, rng.Uniform(0.0, 1.0), 10.0}) {
+      std::vector<double> bins_scratch, gains(p.thresholds.size());
+      std::vector<int64_t> counts;
+      internal::EvaluateThresholds(objective, samples, p.responses, p.thresholds, 0, 1,
+                                   bins_scratch, counts, gains, nullptr, 0, floor);
+      const bool all_pruned = std::all_of(gains.begin(), gains.end(), [](double g) {
+        return g == -std::numeric_limits<double>::infinity();
+      });
+      if (all_pruned && best > -std::numeric_limits<double>::infinity()) {
+        ++pruned;
+        EXPECT_LT(best, floor) << trial;
+      } else {
+        ++kept;
+        for (size_t k = 0; k < gains.size(); ++k)
+          EXPECT_EQ(gains[k], exact[k]) << trial << " " << k;
+      }
+    }
+  }
+  // The bounds must prune something (10 is above any gain), and never a best - 1e-6 floor.
+  EXPECT_GE(pruned, 60);
+  EXPECT_GE(kept, 60);
 }
 
 TEST(Msig, RejectsBinsOutsideTheDiscretisation) {
