@@ -123,6 +123,23 @@ void BitonicSortKeys(__m128i* v, size_t count) {
 }
 #endif
 
+// std::unique with operator== on floats (so -0 and +0 are one value and every NaN stays),
+// without branches: bootstrap samples repeat, so whether two neighbours in a sorted pool are
+// equal is a coin flip that mispredicted often. Comparing with the previous element instead of
+// the last kept one gives the same result: == is transitive except for NaN, which equals nothing.
+size_t UniqueSorted(float* v, size_t n) {
+  if (n == 0) return 0;
+  size_t kept = 1;
+  float previous = v[0];
+  for (size_t i = 1; i < n; ++i) {
+    const float x = v[i];
+    v[kept] = x;  // kept <= i: overwrites nothing still to be read.
+    kept += static_cast<size_t>(!(x == previous));
+    previous = x;
+  }
+  return kept;
+}
+
 }  // namespace
 
 // Small sets go through an SSE2 bitonic network on the keys (padded with the largest key),
@@ -177,7 +194,7 @@ void ChooseThresholds(std::span<const float> responses, int count, ThresholdMode
       for (auto& v : pool) v = responses[rng.UniformInt(n)];
     }
     SortFloats(pool);
-    pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
+    pool.resize(UniqueSorted(pool.data(), pool.size()));
     if (pool.size() < 2) return;
     // Threshold v sends responses < v left; the smallest distinct value is never a threshold.
     const size_t distinct = pool.size() - 1;
