@@ -493,10 +493,13 @@ bool SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_
   // g is now T, the whole node. The right side before bin b reaches a row: T_r - g_r before b.
   if (prune_below > -std::numeric_limits<double>::infinity()) {
     // The bound below needs, per row, the change of L (T - L) / T that each bin makes.
+    // The gather first, then one branch-free loop that vectorises (where T = 0 the bin added
+    // nothing, so c = a = 0 and the numerator is 0).
     double* change = s.change.data();
+    for (size_t r = 0; r < total; ++r) change[r] = g[rows[r]];
     for (size_t r = 0; r < total; ++r) {
-      const double tr = g[rows[r]], a = before[r], c = after[r];
-      change[r] = tr > 0.0 ? (c - a) * (tr - c - a) / tr : 0.0;
+      const double tr = change[r], a = before[r], c = after[r];
+      change[r] = (c - a) * (tr - c - a) / std::max(tr, std::numeric_limits<double>::min());
       before[r] = tr - a;
     }
     if (MsigGainBound(s, num_bins) < prune_below) {
@@ -554,9 +557,25 @@ bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
   s.Reserve(static_cast<size_t>(kernel_->num_points));
   // The samples' U' points grouped by threshold bin (counting sort, stable), then each bin's
   // distinct points with their counts: the occupied cells, O(n) with no sort and no V-sized pass.
+  // Four interleaved counts, so that runs of one bin do not chain through one memory counter.
   s.begin.assign(num_bins + 1, 0);
-  for (uint32_t b : sample_bins) ++s.begin[b + 1];
-  for (size_t b = 0; b < num_bins; ++b) s.begin[b + 1] += s.begin[b];
+  {
+    thread_local std::vector<uint32_t> count4;
+    count4.assign(4 * num_bins, 0);
+    uint32_t* c = count4.data();
+    const size_t n = sample_bins.size();
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      ++c[sample_bins[i]];
+      ++c[num_bins + sample_bins[i + 1]];
+      ++c[2 * num_bins + sample_bins[i + 2]];
+      ++c[3 * num_bins + sample_bins[i + 3]];
+    }
+    for (; i < n; ++i) ++c[sample_bins[i]];
+    for (size_t b = 0; b < num_bins; ++b)
+      s.begin[b + 1] =
+          s.begin[b] + c[b] + c[num_bins + b] + c[2 * num_bins + b] + c[3 * num_bins + b];
+  }
   s.sorted_points.resize(samples.size());
   s.bin_points.resize(static_cast<size_t>(kernel_->num_points));
   {
@@ -572,10 +591,26 @@ bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
   size_t reach = 0;  // Every cell's kernel column: what one side can reach at most.
   for (size_t b = 0; b < num_bins; ++b) {
     const size_t first_cell = s.cells.size();
+    // Each point's count in the bin, in order of first occurrence. Neighbouring samples often
+    // share a point, so runs are counted in a register before they touch point_count.
     size_t distinct = 0;
+    int32_t last = -1, run = 0;
     for (size_t i = s.begin[b]; i < s.begin[b + 1]; ++i) {
       const int32_t p = s.sorted_points[i];
-      if (point_count[p]++ == 0) s.bin_points[distinct++] = p;
+      if (p == last) {
+        ++run;
+        continue;
+      }
+      if (run > 0) {
+        if (point_count[last] == 0) s.bin_points[distinct++] = last;
+        point_count[last] += run;
+      }
+      last = p;
+      run = 1;
+    }
+    if (run > 0) {
+      if (point_count[last] == 0) s.bin_points[distinct++] = last;
+      point_count[last] += run;
     }
     double n = 0.0, mass = 0.0;  // The bin's samples and smoothed mass.
     for (size_t q = 0; q < distinct; ++q) {
