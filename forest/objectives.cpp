@@ -557,33 +557,45 @@ bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
   s.Reserve(static_cast<size_t>(kernel_->num_points));
   // The samples' U' points grouped by threshold bin (counting sort, stable), then each bin's
   // distinct points with their counts: the occupied cells, O(n) with no sort and no V-sized pass.
-  // Four interleaved counts, so that runs of one bin do not chain through one memory counter.
+  // The samples are taken as four consecutive quarters side by side, each with its own counts and
+  // fill positions (quarter q's samples of a bin go after those of quarters < q, so the order is
+  // the same as one pass): neighbouring samples often fall in one bin, and four independent
+  // counters keep their increments from chaining through one memory location.
+  const size_t n = samples.size();
+  const size_t quarter = n / 4;
   s.begin.assign(num_bins + 1, 0);
-  {
-    thread_local std::vector<uint32_t> count4;
-    count4.assign(4 * num_bins, 0);
-    uint32_t* c = count4.data();
-    const size_t n = sample_bins.size();
-    size_t i = 0;
-    for (; i + 4 <= n; i += 4) {
-      ++c[sample_bins[i]];
-      ++c[num_bins + sample_bins[i + 1]];
-      ++c[2 * num_bins + sample_bins[i + 2]];
-      ++c[3 * num_bins + sample_bins[i + 3]];
+  thread_local std::vector<size_t> fill;
+  fill.assign(4 * num_bins, 0);
+  size_t* f = fill.data();
+  for (size_t i = 0; i < quarter; ++i) {
+    ++f[sample_bins[i]];
+    ++f[num_bins + sample_bins[quarter + i]];
+    ++f[2 * num_bins + sample_bins[2 * quarter + i]];
+    ++f[3 * num_bins + sample_bins[3 * quarter + i]];
+  }
+  for (size_t i = 4 * quarter; i < n; ++i) ++f[3 * num_bins + sample_bins[i]];
+  // Counts to fill positions: bin by bin, quarter by quarter.
+  size_t at = 0;
+  for (size_t bin = 0; bin < num_bins; ++bin) {
+    s.begin[bin] = at;
+    for (size_t q = 0; q < 4; ++q) {
+      const size_t count = f[q * num_bins + bin];
+      f[q * num_bins + bin] = at;
+      at += count;
     }
-    for (; i < n; ++i) ++c[sample_bins[i]];
-    for (size_t b = 0; b < num_bins; ++b)
-      s.begin[b + 1] =
-          s.begin[b] + c[b] + c[num_bins + b] + c[2 * num_bins + b] + c[3 * num_bins + b];
   }
-  s.sorted_points.resize(samples.size());
+  s.begin[num_bins] = at;
+  s.sorted_points.resize(n);
   s.bin_points.resize(static_cast<size_t>(kernel_->num_points));
-  {
-    thread_local std::vector<size_t> fill;
-    fill.assign(s.begin.begin(), s.begin.end() - 1);
-    for (size_t i = 0; i < samples.size(); ++i)
-      s.sorted_points[fill[sample_bins[i]]++] = bins_[samples[i]];
+  int32_t* sorted = s.sorted_points.data();
+  for (size_t i = 0; i < quarter; ++i) {
+    sorted[f[sample_bins[i]]++] = bins_[samples[i]];
+    sorted[f[num_bins + sample_bins[quarter + i]]++] = bins_[samples[quarter + i]];
+    sorted[f[2 * num_bins + sample_bins[2 * quarter + i]]++] = bins_[samples[2 * quarter + i]];
+    sorted[f[3 * num_bins + sample_bins[3 * quarter + i]]++] = bins_[samples[3 * quarter + i]];
   }
+  for (size_t i = 4 * quarter; i < n; ++i)
+    sorted[f[3 * num_bins + sample_bins[i]]++] = bins_[samples[i]];
   s.cells.clear();
   s.bin_n.resize(num_bins);
   s.bin_mass.resize(num_bins);
