@@ -103,12 +103,13 @@ TEST(SortFloats, EqualsSortedOrderPreservingKeys) {
   }
 }
 
-// The bin of r is the number of thresholds <= r (what std::upper_bound counts), for both the
-// blocked SIMD path (<= 128 thresholds) and the padded search (more), at block edges, for
-// infinities, signed zeros and NaN responses.
+// The bin of r is the number of thresholds <= r (what std::upper_bound counts), for the counted
+// (<= 32 thresholds), blocked (<= 128) and bucketed (33-128, many responses) SIMD paths and the
+// padded search (more), at block edges, for infinities, signed zeros and NaN responses.
 TEST(ThresholdBins, EqualsUpperBoundForEveryThresholdCount) {
   core::Rng rng = core::Rng::ForItem(7, core::RngStream::kTest, 1);
   const float inf = std::numeric_limits<float>::infinity();
+  int bucketed = 0, bucketed_expected = 0;
   for (size_t t = 1; t <= 140; ++t) {
     std::vector<float> thresholds;
     while (thresholds.size() < t) thresholds.push_back(static_cast<float>(rng.Uniform(-4, 4)));
@@ -117,8 +118,6 @@ TEST(ThresholdBins, EqualsUpperBoundForEveryThresholdCount) {
     if (t % 3 == 0) thresholds[t / 2] = 0.0f;
     std::sort(thresholds.begin(), thresholds.end());
     thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());
-    internal::ThresholdBins bins;
-    bins.Build(thresholds);
     std::vector<float> queries = {inf, -inf, 0.0f, -0.0f, std::nanf("")};
     for (float v : thresholds) {
       queries.push_back(v);
@@ -127,19 +126,31 @@ TEST(ThresholdBins, EqualsUpperBoundForEveryThresholdCount) {
     }
     for (int k = 0; k < 200; ++k) queries.push_back(static_cast<float>(rng.Uniform(-5, 5)));
     while (queries.size() % 4 != 0) queries.push_back(1.0f);
-    for (size_t i = 0; i < queries.size(); i += 4) {
-      size_t four[4];
-      bins.Bin4(queries.data() + i, four);
-      for (size_t q = 0; q < 4; ++q) {
-        const float r = queries[i + q];
-        const auto expected = static_cast<size_t>(
-            std::upper_bound(thresholds.begin(), thresholds.end(), r) - thresholds.begin());
-        const size_t want = std::isnan(r) ? 0 : expected;
-        ASSERT_EQ(bins.Bin(r), want) << "t=" << thresholds.size() << " r=" << r;
-        ASSERT_EQ(four[q], want) << "t=" << thresholds.size() << " r=" << r;
+    // Built for few responses (blocked / counted / searched) and for many (bucketed, 33-128
+    // finite thresholds).
+    for (const size_t responses : {size_t{0}, internal::ThresholdBins::kMinBucketResponses}) {
+      internal::ThresholdBins bins;
+      bins.Build(thresholds, responses);
+      if (responses > 0 && t > 32 && t <= 128 && t % 5 != 0 && t % 7 != 0) ++bucketed_expected;
+      bucketed += bins.bucketed();
+      for (size_t i = 0; i < queries.size(); i += 4) {
+        size_t four[4];
+        bins.Bin4(queries.data() + i, four);
+        for (size_t q = 0; q < 4; ++q) {
+          const float r = queries[i + q];
+          const auto expected = static_cast<size_t>(
+              std::upper_bound(thresholds.begin(), thresholds.end(), r) - thresholds.begin());
+          const size_t want = std::isnan(r) ? 0 : expected;
+          ASSERT_EQ(bins.Bin(r), want) << "t=" << thresholds.size() << " r=" << r;
+          ASSERT_EQ(four[q], want) << "t=" << thresholds.size() << " r=" << r;
+        }
       }
     }
   }
+#if defined(__SSE2__)
+  // Uniform thresholds rarely put more than 8 in one of 256 buckets: most such builds bucket.
+  EXPECT_GT(bucketed, bucketed_expected / 2);
+#endif
 }
 
 // ShannonObjective seen only through its double statistics (no UnitWeightLabels): the reference
