@@ -220,10 +220,19 @@ std::vector<uint32_t> DrawTreeSamples(int64_t num_samples, const TrainOptions& o
       core::Rng::ForItem(options.seed, core::RngStream::kBootstrap, static_cast<uint64_t>(tree));
   std::vector<uint32_t> samples;
   if (options.bootstrap) {
-    samples.resize(static_cast<size_t>(count));
-    for (auto& s : samples) s = rng.UniformInt(static_cast<uint32_t>(num_samples));
-    // Sorted so that memory is walked in order; the multiset is what matters.
-    std::sort(samples.begin(), samples.end());
+    // Sorted so that memory is walked in order; the multiset is what matters. Many draws are
+    // sorted by counting how often each sample was drawn (O(num_samples), the same array).
+    if (count < num_samples / 8) {
+      samples.resize(static_cast<size_t>(count));
+      for (auto& s : samples) s = rng.UniformInt(static_cast<uint32_t>(num_samples));
+      std::sort(samples.begin(), samples.end());
+      return samples;
+    }
+    std::vector<uint32_t> draws(static_cast<size_t>(num_samples), 0);
+    for (int64_t i = 0; i < count; ++i) ++draws[rng.UniformInt(static_cast<uint32_t>(num_samples))];
+    samples.reserve(static_cast<size_t>(count));
+    for (size_t s = 0; s < draws.size(); ++s)
+      samples.insert(samples.end(), draws[s], static_cast<uint32_t>(s));
     return samples;
   }
   samples.resize(static_cast<size_t>(num_samples));
