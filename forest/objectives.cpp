@@ -624,19 +624,19 @@ bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
       if (point_count[last] == 0) s.bin_points[distinct++] = last;
       point_count[last] += run;
     }
-    double n = 0.0, mass = 0.0;  // The bin's samples and smoothed mass.
+    double bin_n = 0.0, bin_mass = 0.0;  // The bin's samples and smoothed mass.
     for (size_t q = 0; q < distinct; ++q) {
       const int32_t p = s.bin_points[q];
       const auto count = static_cast<double>(point_count[p]);
       s.cells.push_back({static_cast<uint32_t>(b), p, count});
-      n += count;
-      mass += count * kernel_->col_sum[static_cast<size_t>(p)];
+      bin_n += count;
+      bin_mass += count * kernel_->col_sum[static_cast<size_t>(p)];
       point_count[p] = 0;
       reach += static_cast<size_t>(kernel_->col_begin[static_cast<size_t>(p) + 1] -
                                    kernel_->col_begin[static_cast<size_t>(p)]);
     }
-    s.bin_n[b] = n;
-    s.bin_mass[b] = mass;
+    s.bin_n[b] = bin_n;
+    s.bin_mass[b] = bin_mass;
     s.begin[b] = first_cell;  // From here on: the first cell of bin b.
   }
   s.begin[num_bins] = s.cells.size();
