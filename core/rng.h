@@ -27,8 +27,9 @@ constexpr uint64_t HashCombine(uint64_t a, uint64_t b) {
   return Mix64(a ^ Mix64(b + 0x632BE59BD9B4E019ull));
 }
 
-// Well-known stream ids, so that modules drawing from the same seed never share a stream.
-// Modules add their own; keep the values distinct and stable (changing one changes every dataset).
+// Every stream id of the project, so that modules drawing from the same seed never share a stream.
+// Add new ones here; keep the values distinct and stable (changing one changes every dataset or
+// model drawn from it).
 enum class RngStream : uint64_t {
   kTest = 0,
   kSceneFrame = 1,
@@ -40,6 +41,11 @@ enum class RngStream : uint64_t {
   kPixelSampler = 7,
   kTexture = 8,
   kEstimatorSimulator = 9,
+  kForestLeaf = 100,         // leaf models' own draws (reservoir sampling), per (tree, node)
+  kForestCandidate = 101,    // split candidates' feature parameters, per (tree, node, candidate)
+  kBenchForestDense = 110,   // bench forest: the dense synthetic classification set
+  kBenchForestFigure = 111,  // bench forest: the depth figures
+  kBenchForestPixel = 112,   // bench forest: the sampled pixels of each figure
 };
 
 class Rng {

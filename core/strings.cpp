@@ -16,4 +16,15 @@ std::vector<std::string> StrSplit(std::string_view text, char separator) {
   }
 }
 
+std::string ShellQuote(std::string_view text) {
+  std::string quoted = "'";
+  for (char c : text) {
+    if (c == '\'')
+      quoted += "'\\''";
+    else
+      quoted += c;
+  }
+  return quoted + "'";
+}
+
 }  // namespace posebench::core

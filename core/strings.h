@@ -1,4 +1,5 @@
-// Small string helpers used to build messages: StrCat concatenates anything streamable.
+// Small string helpers used to build messages and command lines: StrCat concatenates anything
+// streamable, ShellQuote makes one shell word.
 #pragma once
 
 #include <sstream>
@@ -31,5 +32,8 @@ std::string StrJoin(const Range& items, std::string_view separator) {
 
 // Splits `text` at every `separator`; empty pieces are kept.
 std::vector<std::string> StrSplit(std::string_view text, char separator);
+
+// `text` as one POSIX shell word: in single quotes, each ' written as '\''.
+std::string ShellQuote(std::string_view text);
 
 }  // namespace posebench::core
