@@ -3,7 +3,6 @@
 // at the resolutions of the targets) for --frames frames into a temporary folder; the time
 // to load the generator (body, rig, meshes) is reported apart from the frames.
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -20,6 +19,7 @@
 #include "core/strings.h"
 #include "core/temp_dir.h"
 #include "core/thread_pool.h"
+#include "core/timing.h"
 #include "scenes/dataset.h"
 #include "scenes/generators.h"
 
@@ -54,10 +54,9 @@ fs::path DefaultConfigDir() {
 
 core::Json BenchKind(const std::string& kind, const fs::path& config, int64_t frames,
                      const fs::path& work_dir) {
-  const auto load_start = std::chrono::steady_clock::now();
+  const auto load_start = core::SteadyClock::now();
   const scenes::LoadedGenerator loaded = scenes::LoadGenerator(config, frames);
-  const double load_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
+  const double load_s = core::SecondsSince(load_start);
   const fs::path out = work_dir / kind;
   scenes::GenerateOptions options;
   options.frames = loaded.frames;

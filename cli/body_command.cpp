@@ -1,7 +1,6 @@
 // `posebench body info [--json]`, `posebench body rig`, `posebench body pose --bvh FILE --frame N
 // --shape K --out mesh.ply|obj` and `posebench body pictures --out DIR`: the rigged body of
 // bodymodels/, its caches (rig, geodesic kernel) and posed meshes.
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,11 +24,12 @@
 #include "core/error.h"
 #include "core/json.h"
 #include "core/mesh_io.h"
+#include "core/timing.h"
 
 namespace posebench::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = core::SteadyClock;
 
 bodymodels::BodyModel LoadBody(const std::string& name, bool rebuild,
                                bodymodels::BodyLoadSummary* summary) {
@@ -119,12 +119,11 @@ void AddBodyCommand(CLI::App& app, CommandRegistry& registry, const GlobalOption
         bodymodels::LoadOrBuildGeodesicKernel(model.rest_mesh, model.name, {}, true);
     const auto done = Clock::now();
     std::cout << "rig of " << model.name << " (" << model.rest_mesh.num_vertices()
-              << " vertices) in " << std::chrono::duration<double>(rigged - start).count() << " s";
+              << " vertices) in " << core::Seconds(start, rigged) << " s";
     if (!load.rig_cache_file.empty()) std::cout << " -> " << load.rig_cache_file.string();
     std::cout << "\ngeodesic kernel (" << kernel.num_points() << " points, "
-              << kernel.num_nonzeros() << " non-zeros) in "
-              << std::chrono::duration<double>(done - rigged).count() << " s -> "
-              << bodymodels::CacheDirectory().string() << '\n';
+              << kernel.num_nonzeros() << " non-zeros) in " << core::Seconds(rigged, done)
+              << " s -> " << bodymodels::CacheDirectory().string() << '\n';
     return 0;
   });
 

@@ -9,7 +9,6 @@
 //   meta.json        camera, backend, sensor and its parameters, seed, timings
 // and for the stereo sensor left.png, right.png, disparity.exr and true_disparity.exr (pixels).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -23,6 +22,7 @@
 #include "core/json.h"
 #include "core/mesh_io.h"
 #include "core/png.h"
+#include "core/timing.h"
 #include "render/renderer.h"
 #include "render/sensors.h"
 #include "render/shapes.h"
@@ -48,10 +48,6 @@ struct RenderArgs {
   std::string out;
 };
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
 core::Image<uint16_t> Millimetres(const core::Image<float>& depth_m) {
   core::Image<uint16_t> mm(depth_m.width(), depth_m.height());
   for (size_t i = 0; i < depth_m.size(); ++i) {
@@ -76,7 +72,7 @@ double MaxOf(const core::Image<float>& image) {
 }
 
 int RunRender(const RenderArgs& args) {
-  using Clock = std::chrono::steady_clock;
+  using Clock = core::SteadyClock;
   const std::filesystem::path out(args.out);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -84,7 +80,7 @@ int RunRender(const RenderArgs& args) {
 
   const auto t_load = Clock::now();
   const core::TriangleMesh mesh = core::LoadMesh(args.mesh);
-  const double load_s = Seconds(t_load);
+  const double load_s = core::SecondsSince(t_load);
 
   core::PinholeIntrinsics k;
   k.width = args.width;
@@ -122,10 +118,10 @@ int RunRender(const RenderArgs& args) {
   request.buffers.rgb = true;
   render::GBuffer g;
   renderer->Render(camera, request, g);
-  const double render_s = Seconds(t_render);
+  const double render_s = core::SecondsSince(t_render);
   const auto t_sensor = Clock::now();
   render::SensorFrame frame = sensor->Capture(*renderer, camera, args.seed, 0);
-  const double sensor_s = Seconds(t_sensor);
+  const double sensor_s = core::SecondsSince(t_sensor);
 
   const auto t_write = Clock::now();
   core::WriteExr(out / "depth.exr", "Y", frame.depth_m.view());
@@ -181,7 +177,7 @@ int RunRender(const RenderArgs& args) {
        {{"load", load_s},
         {"render", render_s},
         {"sensor", sensor_s},
-        {"write", Seconds(t_write)}}}};
+        {"write", core::SecondsSince(t_write)}}}};
   core::WriteJsonFile(out / "meta.json", meta);
   return 0;
 }
