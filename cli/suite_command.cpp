@@ -1,6 +1,8 @@
-// `posebench bench --suite NAME [--out results/NAME] [--cache DIR]`: runs a benchmark suite end to
-// end (benchmarks/suite.h). It is an option of the `bench` command itself, so `bench render` and
-// `bench forest` stay subcommands while `bench --suite` needs none.
+// `posebench bench --suite NAME [--out out/NAME] [--cache DIR]`: runs a benchmark suite end to end
+// (benchmarks/suite.h). The default output folder is git-ignored, so running a suite in a checkout
+// leaves it clean; the committed reference results under results/ are refreshed only on purpose
+// (scripts/refresh-results.sh). It is an option of the `bench` command itself, so `bench render`
+// and `bench forest` stay subcommands while `bench --suite` needs none.
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -24,7 +26,9 @@ void AddBenchSuiteCommand(CLI::App& app, CommandRegistry& registry,
   bench->require_subcommand(0, 1);
   bench->add_option("--suite", args->suite,
                     "Run the suite benchmarks/suites/NAME.yaml (or a suite file)");
-  bench->add_option("--out", args->out, "Output folder (default results/NAME)");
+  bench->add_option(
+      "--out", args->out,
+      "Output folder (default out/NAME; the committed references live in results/NAME)");
   bench->add_option("--cache", args->cache,
                     "Dataset and model cache (default $POSEBENCH_CACHE_DIR or ~/.cache/posebench)");
   registry.Add(bench, [args] {
@@ -32,7 +36,7 @@ void AddBenchSuiteCommand(CLI::App& app, CommandRegistry& registry,
       throw core::Error::BadInput("bench", "give --suite NAME or a subcommand (see bench --help)");
     const benchmarks::Suite suite = benchmarks::LoadSuite(benchmarks::FindSuiteFile(args->suite));
     benchmarks::RunSuiteOptions options;
-    options.out_dir = args->out.empty() ? std::filesystem::path("results") / suite.name
+    options.out_dir = args->out.empty() ? std::filesystem::path("out") / suite.name
                                         : std::filesystem::path(args->out);
     options.cache_dir = args->cache;
     options.machine = BenchMachineJson();
