@@ -20,8 +20,9 @@ struct PaperFigure {
 constexpr PaperFigure kPaperFigures[] = {
     {"shotton_parts",
      "Shotton et al. 2011 report mAP of about 0.73 at 0.1 m on their synthetic test set "
-     "(3 trees of depth 20 trained on hundreds of thousands of images; figure recalled, not in "
-     "../shared/papers). Our training scale is tiny in comparison. Correspondences: the MSIG paper "
+     "(3 trees of depth 20 trained on hundreds of thousands of images; a figure from that paper, "
+     "which is not one of the four this project reproduces). Our training scale is tiny in "
+     "comparison. Correspondences: the MSIG paper "
      "(Fig. 8) plots the correspondence accuracy of PARTS and MSIG forests of depth 17-20 trained "
      "on "
      "5,000 images per tree; its text gives no values, only that errors below 0.15 m are useful "

@@ -37,7 +37,7 @@ struct BenchGenerateArgs {
   bool quick = false;
 };
 
-// Targets of issue #5 on 2 cores, in camera images per second (0: report only). The issue's
+// Throughput targets on 2 cores, in camera images per second (0: report only). The target
 // "object_rgbd at 640x480 >= 30 frames/s" counts camera frames, i.e. 640x480 RGB-D images (one
 // view: RGB, depth and masks); a dataset frame of object_rgbd is a BOP scene of several views.
 double TargetImagesPerS(const std::string& kind) {

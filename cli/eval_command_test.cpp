@@ -1,6 +1,6 @@
 // `posebench eval`, `export-gt`, `train`, `predict` on a tiny generated human_depth dataset, run
 // through the real binary: exit codes, the joint prediction format and the metric names are the
-// contract (issue 7).
+// contract.
 #include <array>
 #include <cstdio>
 #include <fstream>

@@ -1,4 +1,4 @@
-// `posebench verify DIR` through the real binary. The contract (issue 8): exit 0 on a freshly
+// `posebench verify DIR` through the real binary. The contract: exit 0 on a freshly
 // generated dataset, 1 after one byte of one file is changed, naming that file; missing, extra
 // and corrupt files reported by name; 2 when DIR is not a folder.
 #include <set>
