@@ -1,4 +1,6 @@
-// 6D object pose errors and detection scores (shared/reference.md §5; Hough-forest paper §IV).
+// 6D object pose errors and detection scores: ADD and ADI (Hinterstoisser et al. 2012, "Model
+// based training, detection and pose estimation of texture-less 3D objects"), 5 cm / 5 deg and the
+// F-measure of the Hough-forest paper §IV.
 // Units are in the names and never mixed: translations and distances in metres, angles in degrees.
 // BOP files store millimetres; convert where they are read, not here.
 #pragma once

@@ -1,0 +1,385 @@
+#!/usr/bin/python3
+"""Writes the tables of current results in docs/*.md from the committed JSON files.
+
+A generated table sits between two markers in a doc:
+
+    <!-- generated:NAME begin -->
+    ...
+    <!-- generated:NAME end -->
+
+and this script replaces what lies between them with the table NAME built from the JSON below, so
+a doc's numbers are always those of the committed result files. Usage:
+
+    scripts/doc_tables.py            # rewrite every generated region in docs/*.md
+    scripts/doc_tables.py --check    # exit 1, naming doc and table, if a region is out of date
+    scripts/doc_tables.py --input forest/bench_forest_result_idle.json=/tmp/copy.json
+                                     # read that committed file from another path (testing)
+
+A missing file or key is one line naming the file and the key, exit 1. Debian's python3, standard
+library only.
+"""
+
+import argparse
+import json
+import pathlib
+import re
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+MARKER = re.compile(r"<!-- generated:([a-z0-9_]+) (begin|end) -->")
+
+
+class TableError(Exception):
+    """A one-line problem with an input file (missing, unreadable, a key absent)."""
+
+
+class Source:
+    """One committed JSON file; every read names the file and the key path when it fails."""
+
+    def __init__(self, rel, overrides):
+        self.rel = rel
+        path = pathlib.Path(overrides.get(rel, ROOT / rel))
+        try:
+            self.data = json.loads(path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise TableError(f"{rel}: no such file") from None
+        except (OSError, ValueError) as e:
+            raise TableError(f"{rel}: cannot read JSON: {e}") from None
+
+    def get(self, *keys):
+        value = self.data
+        for i, key in enumerate(keys):
+            if isinstance(value, dict) and key in value:
+                value = value[key]
+            elif isinstance(value, list) and isinstance(key, int) and 0 <= key < len(value):
+                value = value[key]
+            else:
+                path = ".".join(str(k) for k in keys[: i + 1])
+                raise TableError(f"{self.rel}: missing key '{path}'")
+        return value
+
+    def has(self, *keys):
+        try:
+            self.get(*keys)
+            return True
+        except TableError:
+            return False
+
+    def machine_line(self, command, note=""):
+        """The command and the machine block (commit, cpu, threads) a table came from."""
+        commit = str(self.get("machine", "commit"))[:7]
+        cpu = self.get("machine", "cpu")
+        threads = self.get("machine", "threads")
+        hardware = self.get("machine", "hardware_threads")
+        build = self.get("machine", "build_type")
+        return (f"From `{self.rel}`: `{command}`{note}, {build} build of commit `{commit}`, "
+                f"{cpu}, {threads} threads ({hardware} hardware threads).")
+
+
+def fixed(x, digits):
+    return f"{x:.{digits}f}"
+
+
+SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def sig3(x):
+    """Three significant digits, no exponent for the sizes these tables hold."""
+    if x == 0:
+        return "0"
+    if abs(x) >= 1e6:
+        mantissa, exponent = f"{x:.2e}".split("e")
+        return f"{mantissa}·10" + str(int(exponent)).translate(SUPERSCRIPTS)
+    if abs(x) >= 100:
+        return f"{x:.0f}"
+    if abs(x) >= 10:
+        return f"{x:.1f}"
+    return f"{x:.2f}"
+
+
+# ---- results/<suite>/results.json ---------------------------------------------------------------
+
+SUITES = ("smoke", "quick")
+METHOD_METRICS = (  # (task, metric, what it is)
+    ("human_joints", "mAP@0.10", "mean average precision of joint proposals at 0.10 m"),
+    ("human_joints", "joint_acc@0.10", "joints within 0.10 m"),
+    ("human_joints", "msJE", "msJE (m, lower is better)"),
+    ("human_joints", "worst_joint_acc@0.10", "frames whose worst joint is within 0.10 m"),
+    ("human_parts", "part_acc", "per-pixel part accuracy"),
+    ("human_parts", "part_mean_class_acc", "mean per-part accuracy"),
+    ("human_correspondences", "corr_acc@0.15", "correspondences within 0.15 m geodesic"),
+    ("human_correspondences", "corr_mean_error_m", "mean geodesic correspondence error (m)"),
+)
+
+
+def suite_source(suite, overrides):
+    return Source(f"results/{suite}/results.json", overrides)
+
+
+def entry(source, task, method):
+    entries = source.get("entries")
+    for i, e in enumerate(entries):
+        if e.get("task") == task and e.get("method") == method:
+            return i
+    return None
+
+
+def metric_cell(source, index, metric):
+    if index is None or not source.has("entries", index, "metrics", metric):
+        return "—"
+    value = source.get("entries", index, "metrics", metric, "value")
+    low = source.get("entries", index, "metrics", metric, "ci_low")
+    high = source.get("entries", index, "metrics", metric, "ci_high")
+    return f"{fixed(value, 3)} [{fixed(low, 3)}, {fixed(high, 3)}]"
+
+
+def table_results_methods(overrides):
+    """Key metrics of every method in the smoke and quick suites (docs/methods.md)."""
+    sources = {s: suite_source(s, overrides) for s in SUITES}
+    columns = []
+    for suite in SUITES:
+        methods = []
+        for e in sources[suite].get("entries"):
+            if e.get("method") not in methods:
+                methods.append(e.get("method"))
+        columns += [(suite, m) for m in methods]
+    lines = ["| metric | " + " | ".join(f"{s}: `{m}`" for s, m in columns) + " |",
+             "|---|" + "---|" * len(columns)]
+    for task, metric, what in METHOD_METRICS:
+        cells = [metric_cell(sources[s], entry(sources[s], task, m), metric) for s, m in columns]
+        lines.append(f"| `{metric}`: {what} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append("Value [95% bootstrap interval over test frames]; — where the method does not "
+                 "predict that task.")
+    for suite in SUITES:
+        lines.append(sources[suite].machine_line(f"posebench bench --suite {suite}"))
+    return "\n".join(lines)
+
+
+def table_results_suites(overrides):
+    """Per suite, method and task: training and prediction time (docs/benchmarks.md)."""
+    lines = ["| suite | task | method | test dataset | train s | predict s | predict frames/s |",
+             "|---|---|---|---|---|---|---|"]
+    sources = {s: suite_source(s, overrides) for s in SUITES}
+    for suite in SUITES:
+        source = sources[suite]
+        for i, _ in enumerate(source.get("entries")):
+            task = source.get("entries", i, "task")
+            method = source.get("entries", i, "method")
+            dataset = source.get("entries", i, "dataset")
+            timings = source.get("entries", i, "timings")
+            train = fixed(timings["train_s"], 1) if "train_s" in timings else "(shared model)"
+            predict = fixed(source.get("entries", i, "timings", "predict_s"), 2)
+            rate = sig3(source.get("entries", i, "timings", "predict_frames_per_s"))
+            lines.append(f"| {suite} | {task} | `{method}` | {dataset} | {train} | {predict} | "
+                         f"{rate} |")
+    lines.append("")
+    for suite in SUITES:
+        lines.append(sources[suite].machine_line(f"posebench bench --suite {suite}"))
+    return "\n".join(lines)
+
+
+# ---- forest/bench_forest_result_idle.json -------------------------------------------------------
+
+
+def table_forest_bench(overrides):
+    s = Source("forest/bench_forest_result_idle.json", overrides)
+    threads = s.get("posebench_threads")
+    opencv_threads = s.get("opencv_threads")
+    rows = [
+        ("dense: OpenCV RTrees train time, accuracy",
+         f"{fixed(s.get('opencv_train_s'), 2)} s on {opencv_threads} thread, "
+         f"{fixed(s.get('opencv_accuracy'), 4)}"),
+        ("dense: posebench train time, accuracy",
+         f"{fixed(s.get('posebench_train_s_1_thread'), 2)} s on 1 thread, "
+         f"{fixed(s.get('posebench_train_s'), 2)} s on {threads}; "
+         f"{fixed(s.get('posebench_accuracy'), 4)}"),
+    ]
+    if s.get("sklearn_available"):
+        rows.append(("dense: scikit-learn train time (`fit`), accuracy",
+                     f"{fixed(s.get('sklearn_train_s'), 2)} s with n_jobs = "
+                     f"{s.get('sklearn_n_jobs')} (scikit-learn {s.get('sklearn_version')}), "
+                     f"{fixed(s.get('sklearn_accuracy'), 4)}"))
+    rows += [
+        (f"`speedup_vs_opencv`: posebench on OpenCV's thread count ({opencv_threads}), like for like",
+         f"**{fixed(s.get('speedup_vs_opencv'), 1)}×**"),
+        (f"`speedup_vs_opencv_all_threads`: posebench on {threads} threads vs OpenCV on 1",
+         f"**{fixed(s.get('speedup_vs_opencv_all_threads'), 1)}×**"),
+    ]
+    if s.get("sklearn_available"):
+        rows.append(("`speedup_vs_sklearn`: criterion = entropy, n_jobs = posebench's threads",
+                     f"**{fixed(s.get('speedup_vs_sklearn'), 1)}×**"))
+    else:
+        rows.append(("`speedup_vs_sklearn`",
+                     f"not measured: {s.get('sklearn_unavailable_reason')}"))
+    rows += [
+        ("`depth_feature_evals_per_s_per_core` (Shannon depth training)",
+         sig3(s.get("depth_feature_evals_per_s_per_core"))),
+        ("`msig_over_shannon`: MSIG / Shannon training time, same data and trees",
+         f"**{fixed(s.get('msig_over_shannon'), 2)}×** "
+         f"({fixed(s.get('msig_train_s'), 2)} s / {fixed(s.get('shannon_train_s'), 2)} s)"),
+        ("inference, 3 trees, whole 320×240 frames (`DepthForestEvaluator`)",
+         f"**{sig3(s.get('inference', 'all_pixels_frames_per_s'))} frames/s** "
+         f"({sig3(s.get('inference_pixels_per_s'))} pixels/s); foreground only "
+         f"{sig3(s.get('inference', 'foreground_only_frames_per_s'))} frames/s"),
+        ("`one_and_all_threads_identical`", str(s.get("one_and_all_threads_identical")).lower()),
+    ]
+    shas = s.get("model_sha256")
+    rows.append(("`model_sha256` (first 8 hex digits)",
+                 ", ".join(f"{k} `{v[:8]}`" for k, v in sorted(shas.items()))))
+    lines = ["| measure | value |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
+    skipped = s.get("skipped")
+    command = "posebench bench forest --json forest/bench_forest_result_idle.json"
+    if skipped:
+        command += " --skip " + " ".join(skipped)
+    lines += ["", s.machine_line(command)]
+    return "\n".join(lines)
+
+
+# ---- render/bench_render_result*.json -----------------------------------------------------------
+
+
+def render_table(rel, command, note, overrides):
+    s = Source(rel, overrides)
+    cases = s.get("cases")
+    backends = []
+    keys = []
+    cells = {}
+    for i, _ in enumerate(cases):
+        backend = s.get("cases", i, "backend")
+        key = (s.get("cases", i, "width"), s.get("cases", i, "height"),
+               s.get("cases", i, "threads"), s.get("cases", i, "parallelism"))
+        if backend not in backends:
+            backends.append(backend)
+        if key not in keys:
+            keys.append(key)
+        images = s.get("cases", i, "images_per_s")
+        ratio = s.get("cases", i, "ratio_to_raw")
+        if backend == "embree":
+            raw = s.get("cases", i, "raw_raycast_images_per_s")
+            cells[(key, backend)] = f"{images:.0f} / {raw:.0f} = **{ratio:.2f}**"
+        else:
+            cells[(key, backend)] = f"{images:.0f} ({ratio:.2f})"
+    keys.sort(key=lambda k: (k[2], k[0] * k[1], k[3]))
+    lines = ["| size | threads | parallelism | " + " | ".join(backends) + " |",
+             "|---|---|---|" + "---|" * len(backends)]
+    for key in keys:
+        w, h, t, p = key
+        row = [cells.get((key, b), "—") for b in backends]
+        lines.append(f"| {w}×{h} | {t} | {p} | " + " | ".join(row) + " |")
+    lines += ["", "Images/s end to end (refit or upload, render, resolve); embree: images/s / raw "
+              "`rtcIntersect16` images/s of the same run = ratio; other backends: images/s "
+              "(ratio to raw).", s.machine_line(s.data.get("command", command), note)]
+    return "\n".join(lines)
+
+
+def table_render_bench(overrides):
+    return render_table("render/bench_render_result.json",
+                        "posebench bench render --json render/bench_render_result.json", "",
+                        overrides)
+
+
+def table_render_bench_idle(overrides):
+    return render_table("render/bench_render_result_idle.json",
+                        "posebench bench render --backends B --min-time 2 --json F",
+                        " once per backend B, merged", overrides)
+
+
+# ---- scenes/bench_generate_result.json ----------------------------------------------------------
+
+
+def table_generate_bench(overrides):
+    s = Source("scenes/bench_generate_result.json", overrides)
+    lines = ["| kind | config | frames/s | images/s | bytes/frame | target images/s |",
+             "|---|---|---|---|---|---|"]
+    for kind in sorted(s.get("kinds")):
+        frames = s.get("kinds", kind, "frames_per_s")
+        images = s.get("kinds", kind, "images_per_s")
+        size = s.get("kinds", kind, "bytes_per_frame")
+        config = s.get("kinds", kind, "config")
+        target = "—"
+        if s.has("kinds", kind, "target_images_per_s"):
+            met = "met" if s.get("kinds", kind, "meets_target") else "**not met**"
+            target = f"{s.get('kinds', kind, 'target_images_per_s'):.0f}: {met}"
+        lines.append(f"| `{kind}` | `{config}` | {frames:.1f} | {images:.1f} | "
+                     f"{size / 1e3:.0f} kB | {target} |")
+    threads = s.get("machine", "threads")
+    frames = s.get("frames_per_kind")
+    command = (f"posebench --threads {threads} bench generate --frames {frames} "
+               f"--json scenes/bench_generate_result.json")
+    lines += ["", s.machine_line(s.data.get("command", command))]
+    return "\n".join(lines)
+
+
+TABLES = {
+    "results_methods": table_results_methods,
+    "results_suites": table_results_suites,
+    "forest_bench": table_forest_bench,
+    "render_bench": table_render_bench,
+    "render_bench_idle": table_render_bench_idle,
+    "generate_bench": table_generate_bench,
+}
+
+
+def regenerate(text, doc, overrides):
+    """The doc's text with every generated region rebuilt; (new text, [stale table names])."""
+    out, stale, pos, open_name, open_end = [], [], 0, None, 0
+    for m in MARKER.finditer(text):
+        name, kind = m.group(1), m.group(2)
+        if kind == "begin":
+            if open_name is not None:
+                raise TableError(f"{doc}: generated:{name} begins inside generated:{open_name}")
+            if name not in TABLES:
+                raise TableError(f"{doc}: unknown generated table '{name}' "
+                                 f"(known: {', '.join(sorted(TABLES))})")
+            out.append(text[pos:m.end()])
+            open_name, open_end = name, m.end()
+        else:
+            if name != open_name:
+                raise TableError(f"{doc}: generated:{name} ends without its begin marker")
+            body = "\n" + TABLES[name](overrides) + "\n"
+            if text[open_end:m.start()] != body:
+                stale.append(name)
+            out.append(body)
+            pos, open_name = m.start(), None
+    if open_name is not None:
+        raise TableError(f"{doc}: generated:{open_name} has no end marker")
+    out.append(text[pos:])
+    return "".join(out), stale
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--check", action="store_true",
+                        help="change nothing; exit 1 if a generated table is out of date")
+    parser.add_argument("--input", action="append", default=[], metavar="REL=PATH",
+                        help="read the committed file REL from PATH instead")
+    args = parser.parse_args()
+    overrides = {}
+    for item in args.input:
+        rel, sep, path = item.partition("=")
+        if not sep:
+            parser.error(f"--input {item}: expected REL=PATH")
+        overrides[rel] = path
+    failed = False
+    try:
+        for path in sorted((ROOT / "docs").glob("*.md")):
+            doc = path.relative_to(ROOT).as_posix()
+            text = path.read_text(encoding="utf-8")
+            new_text, stale = regenerate(text, doc, overrides)
+            if args.check:
+                for name in stale:
+                    print(f"{doc}: generated table '{name}' is out of date; "
+                          f"run scripts/doc_tables.py", file=sys.stderr)
+                    failed = True
+            elif new_text != text:
+                path.write_text(new_text, encoding="utf-8")
+                print(f"{doc}: rewrote {', '.join(stale)}")
+    except TableError as e:
+        print(f"doc_tables.py: {e}", file=sys.stderr)
+        return 1
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
