@@ -31,7 +31,7 @@ std::vector<double> GeodesicDistances(const MeshGraph& graph, uint32_t source,
                                       double max_distance_m = 1e300);
 
 struct GeodesicKernelOptions {
-  int num_points = 3000;       // V', the discretisation size (the issue asks 2,000-4,000).
+  int num_points = 3000;       // V', the discretisation size.
   double sigma_m = 0.03;       // Kernel bandwidth, paper §3: 3 cm.
   double cutoff_sigmas = 3.0;  // Entries with d > cutoff_sigmas * sigma are dropped (the
                                // unnormalised kernel there is below exp(-4.5) = 0.011).

@@ -58,7 +58,7 @@ struct JointSubset {
 // MSIG paper, §5: 19 joints, every canonical joint except Spine; "neck" is ShoulderCenter.
 const JointSubset& MsigEvaluationJoints();
 // Stereo paper, Fig. 3: neck, shoulders, elbows, wrists, hands, pelvis, hips, knees, heels, feet.
-// Fig. 3 names 18 joints (the issue text says 17); "heel" is the ankle joint, "pelvis" HipCenter.
+// Fig. 3 names 18 joints (docs/bodymodels.md); "heel" is the ankle joint, "pelvis" HipCenter.
 const JointSubset& StereoEvaluationJoints();
 
 }  // namespace posebench::bodymodels
