@@ -15,7 +15,8 @@ a doc's numbers are always those of the committed result files. Usage:
     scripts/doc_tables.py --input forest/bench_forest_result_idle.json=/tmp/copy.json
                                      # read that committed file from another path (testing)
 
-A missing file or key is one line naming the file and the key, exit 1. Debian's python3, standard
+A missing file or key is one line naming the file and the key, exit 1 (the other tables are still
+written). Debian's python3, standard
 library only.
 """
 
@@ -321,8 +322,11 @@ TABLES = {
 }
 
 
-def regenerate(text, doc, overrides):
-    """The doc's text with every generated region rebuilt; (new text, [stale table names])."""
+def regenerate(text, doc, overrides, errors):
+    """The doc's text with every generated region rebuilt; (new text, [stale table names]).
+
+    A table whose input is missing keeps its old text and adds its one-line message to errors.
+    """
     out, stale, pos, open_name, open_end = [], [], 0, None, 0
     for m in MARKER.finditer(text):
         name, kind = m.group(1), m.group(2)
@@ -337,7 +341,11 @@ def regenerate(text, doc, overrides):
         else:
             if name != open_name:
                 raise TableError(f"{doc}: generated:{name} ends without its begin marker")
-            body = "\n" + TABLES[name](overrides) + "\n"
+            try:
+                body = "\n" + TABLES[name](overrides) + "\n"
+            except TableError as e:
+                errors.append(f"{doc}: table '{name}': {e}")
+                body = text[open_end:m.start()]
             if text[open_end:m.start()] != body:
                 stale.append(name)
             out.append(body)
@@ -362,11 +370,12 @@ def main():
             parser.error(f"--input {item}: expected REL=PATH")
         overrides[rel] = path
     failed = False
+    errors = []
     try:
         for path in sorted((ROOT / "docs").glob("*.md")):
             doc = path.relative_to(ROOT).as_posix()
             text = path.read_text(encoding="utf-8")
-            new_text, stale = regenerate(text, doc, overrides)
+            new_text, stale = regenerate(text, doc, overrides, errors)
             if args.check:
                 for name in stale:
                     print(f"{doc}: generated table '{name}' is out of date; "
@@ -376,9 +385,10 @@ def main():
                 path.write_text(new_text, encoding="utf-8")
                 print(f"{doc}: rewrote {', '.join(stale)}")
     except TableError as e:
-        print(f"doc_tables.py: {e}", file=sys.stderr)
-        return 1
-    return 1 if failed else 0
+        errors.append(str(e))
+    for error in errors:
+        print(f"doc_tables.py: {error}", file=sys.stderr)
+    return 1 if failed or errors else 0
 
 
 if __name__ == "__main__":
