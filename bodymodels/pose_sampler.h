@@ -72,8 +72,8 @@ bool WithinJointLimits(const JointLimits& limits, int rotation, const Eigen::Qua
                        double tolerance_deg = 1e-6);
 
 // Anatomical ranges of motion relative to the A-pose rest (table in pose_sampler.cpp and
-// docs/bodymodels.md): own estimates after standard clinical range-of-motion values (AAOS), with
-// the A-pose's 40 degrees of shoulder abduction taken off. HipCenter: unlimited.
+// docs/bodymodels_motion.md): own estimates after standard clinical range-of-motion values
+// (AAOS), with the A-pose's 40 degrees of shoulder abduction taken off. HipCenter: unlimited.
 const JointLimits& AnatomicalJointLimits();
 
 // The limits perturbations are clamped into: per rotation and angle, the range the clips' frames
