@@ -185,55 +185,70 @@ def table_results_suites(overrides):
 
 def table_forest_bench(overrides):
     s = Source("forest/bench_forest_result_idle.json", overrides)
+    skipped = s.get("skipped")
     threads = s.get("posebench_threads")
-    opencv_threads = s.get("opencv_threads")
-    rows = [
-        ("dense: OpenCV RTrees train time, accuracy",
-         f"{fixed(s.get('opencv_train_s'), 2)} s on {opencv_threads} thread, "
-         f"{fixed(s.get('opencv_accuracy'), 4)}"),
-        ("dense: posebench train time, accuracy",
-         f"{fixed(s.get('posebench_train_s_1_thread'), 2)} s on 1 thread, "
-         f"{fixed(s.get('posebench_train_s'), 2)} s on {threads}; "
-         f"{fixed(s.get('posebench_accuracy'), 4)}"),
-    ]
-    if s.get("sklearn_available"):
-        rows.append(("dense: scikit-learn train time (`fit`), accuracy",
-                     f"{fixed(s.get('sklearn_train_s'), 2)} s with n_jobs = "
-                     f"{s.get('sklearn_n_jobs')} (scikit-learn {s.get('sklearn_version')}), "
-                     f"{fixed(s.get('sklearn_accuracy'), 4)}"))
-    rows += [
-        (f"`speedup_vs_opencv`: posebench on OpenCV's thread count ({opencv_threads}), like for like",
-         f"**{fixed(s.get('speedup_vs_opencv'), 1)}×**"),
-        (f"`speedup_vs_opencv_all_threads`: posebench on {threads} threads vs OpenCV on 1",
-         f"**{fixed(s.get('speedup_vs_opencv_all_threads'), 1)}×**"),
-    ]
-    if s.get("sklearn_available"):
-        rows.append(("`speedup_vs_sklearn`: criterion = entropy, n_jobs = posebench's threads",
-                     f"**{fixed(s.get('speedup_vs_sklearn'), 1)}×**"))
-    else:
-        rows.append(("`speedup_vs_sklearn`",
-                     f"not measured: {s.get('sklearn_unavailable_reason')}"))
-    rows += [
-        ("`depth_feature_evals_per_s_per_core` (Shannon depth training)",
-         sig3(s.get("depth_feature_evals_per_s_per_core"))),
-        ("`msig_over_shannon`: MSIG / Shannon training time, same data and trees",
-         f"**{fixed(s.get('msig_over_shannon'), 2)}×** "
-         f"({fixed(s.get('msig_train_s'), 2)} s / {fixed(s.get('shannon_train_s'), 2)} s)"),
-        ("inference, 3 trees, whole 320×240 frames (`DepthForestEvaluator`)",
-         f"**{sig3(s.get('inference', 'all_pixels_frames_per_s'))} frames/s** "
-         f"({sig3(s.get('inference_pixels_per_s'))} pixels/s); foreground only "
-         f"{sig3(s.get('inference', 'foreground_only_frames_per_s'))} frames/s"),
-        ("`one_and_all_threads_identical`", str(s.get("one_and_all_threads_identical")).lower()),
-    ]
+    rows = []
+
+    def part(name, make):
+        """Rows of one benchmark part, or one 'skipped' row when the run left it out (--skip)."""
+        if name in skipped:
+            rows.append((f"`{name}`", "skipped in this run (`--skip`)"))
+        else:
+            rows.extend(make())
+
+    def dense():
+        opencv_threads = s.get("opencv_threads")
+        out = [("dense: OpenCV RTrees train time, accuracy",
+                f"{fixed(s.get('opencv_train_s'), 2)} s on {opencv_threads} thread, "
+                f"{fixed(s.get('opencv_accuracy'), 4)}")]
+        one_thread = "dense-1-thread" not in skipped
+        times = f"{fixed(s.get('posebench_train_s'), 2)} s on {threads} threads"
+        if one_thread:
+            times = f"{fixed(s.get('posebench_train_s_1_thread'), 2)} s on 1 thread, " + times
+        out.append(("dense: posebench train time, accuracy",
+                    f"{times}; {fixed(s.get('posebench_accuracy'), 4)}"))
+        if s.get("sklearn_available"):
+            out.append(("dense: scikit-learn train time (`fit`), accuracy",
+                        f"{fixed(s.get('sklearn_train_s'), 2)} s, scikit-learn "
+                        f"{s.get('sklearn_version')}, criterion {s.get('sklearn_criterion')}, "
+                        f"n_jobs = {s.get('sklearn_n_jobs')}; {fixed(s.get('sklearn_accuracy'), 4)}"))
+        if one_thread:
+            out.append((f"`speedup_vs_opencv`: posebench on OpenCV's thread count "
+                        f"({opencv_threads}), like for like",
+                        f"**{fixed(s.get('speedup_vs_opencv'), 1)}×**"))
+        out.append((f"`speedup_vs_opencv_all_threads`: posebench on {threads} threads vs OpenCV "
+                    f"on {opencv_threads}",
+                    f"**{fixed(s.get('speedup_vs_opencv_all_threads'), 1)}×**"))
+        if s.get("sklearn_available"):
+            out.append(("`speedup_vs_sklearn`: scikit-learn with n_jobs = posebench's threads",
+                        f"**{fixed(s.get('speedup_vs_sklearn'), 1)}×**"))
+        else:
+            out.append(("`speedup_vs_sklearn`",
+                        f"not measured: {s.get('sklearn_unavailable_reason')}"))
+        return out
+
+    part("dense", dense)
+    part("shannon", lambda: [("`depth_feature_evals_per_s_per_core` (Shannon depth training)",
+                              sig3(s.get("depth_feature_evals_per_s_per_core")))])
+    part("msig", lambda: [(
+        "`msig_over_shannon`: MSIG / Shannon training time, same data and trees",
+        f"**{fixed(s.get('msig_over_shannon'), 2)}×** "
+        f"({fixed(s.get('msig_train_s'), 2)} s / {fixed(s.get('shannon_train_s'), 2)} s)")])
+    part("inference", lambda: [(
+        "inference, 3 trees, whole 320×240 frames (`DepthForestEvaluator`)",
+        f"**{sig3(s.get('inference', 'all_pixels_frames_per_s'))} frames/s** "
+        f"({sig3(s.get('inference_pixels_per_s'))} pixels/s); foreground only "
+        f"{sig3(s.get('inference', 'foreground_only_frames_per_s'))} frames/s")])
+    rows.append(("`one_and_all_threads_identical`",
+                 str(s.get("one_and_all_threads_identical")).lower()))
     shas = s.get("model_sha256")
     rows.append(("`model_sha256` (first 8 hex digits)",
                  ", ".join(f"{k} `{v[:8]}`" for k, v in sorted(shas.items()))))
     lines = ["| measure | value |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
-    skipped = s.get("skipped")
     command = "posebench bench forest --json forest/bench_forest_result_idle.json"
     if skipped:
         command += " --skip " + " ".join(skipped)
-    lines += ["", s.machine_line(command)]
+    lines += ["", s.machine_line(s.data.get("command", command))]
     return "\n".join(lines)
 
 
