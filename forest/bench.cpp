@@ -1,12 +1,11 @@
 #include "forest/bench.h"
 
 #include <algorithm>
-#include <array>
-#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
 
@@ -16,7 +15,9 @@
 #include "core/log.h"
 #include "core/rng.h"
 #include "core/sha256.h"
+#include "core/strings.h"
 #include "core/thread_pool.h"
+#include "core/timing.h"
 #include "forest/depth_inference.h"
 #include "forest/features.h"
 #include "forest/leaves.h"
@@ -27,11 +28,6 @@
 
 namespace posebench::forest {
 namespace {
-
-// Benchmark-local RNG streams (module-local ids >= 100, distinct from train.h's).
-constexpr uint64_t kBenchDenseStream = 110;
-constexpr uint64_t kBenchFigureStream = 111;
-constexpr uint64_t kBenchPixelStream = 112;
 
 // CPU seconds this process has used (all threads): on a shared machine, what the work actually
 // got, next to the wall-clock times.
@@ -46,54 +42,28 @@ std::string ModelSha256(const Forest<Params>& forest) {
   return core::Sha256Hex(EncodeModel(ToRawModel(forest)));
 }
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
 
-using Vec3 = std::array<double, 3>;
-Vec3 Sub(const Vec3& a, const Vec3& b) {
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double Dot(const Vec3& a, const Vec3& b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-struct Mat3 {
-  std::array<double, 9> m{1, 0, 0, 0, 1, 0, 0, 0, 1};
-  Vec3 operator*(const Vec3& v) const {
-    return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
-            m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
-  }
-  Mat3 operator*(const Mat3& o) const {
-    Mat3 r;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        double s = 0;
-        for (int k = 0; k < 3; ++k)
-          s += m[static_cast<size_t>(i * 3 + k)] * o.m[static_cast<size_t>(k * 3 + j)];
-        r.m[static_cast<size_t>(i * 3 + j)] = s;
-      }
-    return r;
-  }
-  Vec3 TransposeTimes(const Vec3& v) const {
-    return {m[0] * v[0] + m[3] * v[1] + m[6] * v[2], m[1] * v[0] + m[4] * v[1] + m[7] * v[2],
-            m[2] * v[0] + m[5] * v[1] + m[8] * v[2]};
-  }
-};
-Mat3 RotX(double a) {
-  return {{1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)}};
-}
-Mat3 RotY(double a) {
-  return {{std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a)}};
+// The rotation by `angle` about coordinate axis `axis` (0 = x, 1 = y, 2 = z): Eigen::AngleAxisd's
+// matrix with the axis' own diagonal entry set to exactly 1. Eigen computes that entry as
+// (1 - cos) + cos, which rounds to 1 - 2^-53 for some angles past 90 degrees; the figures (and the
+// model SHA-256s of the committed results) were posed with exactly 1. The other entries are
+// exactly cos, +-sin and +0, as in the matrix written out.
+Matrix3d AxisRotation(int axis, double angle) {
+  Matrix3d rotation = Eigen::AngleAxisd(angle, Vector3d::Unit(axis)).toRotationMatrix();
+  rotation(axis, axis) = 1.0;
+  return rotation;
 }
 
 // A capsule in the figure's rest frame (x right, y down, metres) and the joint it swings about.
 struct Capsule {
-  Vec3 a, b;
+  Vector3d a, b;
   double radius;
-  Vec3 joint;
+  Vector3d joint;
   bool swings;
 };
+
 // Head, torso, two upper arms, two forearms, two thighs, two shins.
 const std::vector<Capsule>& Figure() {
   static const std::vector<Capsule> figure = {
@@ -112,10 +82,10 @@ const std::vector<Capsule>& Figure() {
 
 // Ray (origin 0, unit direction d) against a capsule: distance to the first hit or -1.
 // After Quilez's closed-form capsule intersection.
-double IntersectCapsule(const Vec3& d, const Vec3& pa, const Vec3& pb, double r) {
-  const Vec3 ba = Sub(pb, pa), oa = Sub({0, 0, 0}, pa);
-  const double baba = Dot(ba, ba), bard = Dot(ba, d), baoa = Dot(ba, oa), rdoa = Dot(d, oa),
-               oaoa = Dot(oa, oa);
+double IntersectCapsule(const Vector3d& d, const Vector3d& pa, const Vector3d& pb, double r) {
+  const Vector3d ba = pb - pa, oa = -pa;
+  const double baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa),
+               oaoa = oa.dot(oa);
   const double a = baba - bard * bard, b = baba * rdoa - baoa * bard,
                c = baba * oaoa - baoa * baoa - r * r * baba;
   double h = b * b - a * c;
@@ -126,9 +96,9 @@ double IntersectCapsule(const Vec3& d, const Vec3& pa, const Vec3& pb, double r)
   }
   // Caps.
   double best = -1.0;
-  for (const Vec3& centre : {pa, pb}) {
-    const Vec3 oc = Sub({0, 0, 0}, centre);
-    const double bb = Dot(d, oc), cc = Dot(oc, oc) - r * r;
+  for (const Vector3d& centre : {pa, pb}) {
+    const Vector3d oc = -centre;
+    const double bb = d.dot(oc), cc = oc.dot(oc) - r * r;
     h = bb * bb - cc;
     if (h > 0.0) {
       const double t = -bb - std::sqrt(h);
@@ -149,9 +119,12 @@ constexpr int kWidth = 320, kHeight = 240;
 constexpr double kFocal = 285.0;  // Kinect-like field of view at 320 x 240.
 
 Frame RenderFigure(uint64_t seed, int index) {
-  core::Rng rng = core::Rng::ForItem(seed, kBenchFigureStream, static_cast<uint64_t>(index));
-  const Mat3 yaw = RotY(rng.Uniform(-3.14159, 3.14159));
-  const Vec3 translation = {rng.Uniform(-0.3, 0.3), rng.Uniform(0.75, 0.95), rng.Uniform(2.2, 3.8)};
+  core::Rng rng =
+      core::Rng::ForItem(seed, core::RngStream::kBenchForestFigure, static_cast<uint64_t>(index));
+  const Matrix3d yaw = AxisRotation(1, rng.Uniform(-3.14159, 3.14159));
+  // Braces: the three draws are made left to right.
+  const Vector3d translation{rng.Uniform(-0.3, 0.3), rng.Uniform(0.75, 0.95),
+                             rng.Uniform(2.2, 3.8)};
   const std::vector<Capsule>& figure = Figure();
   std::vector<double> swing(figure.size(), 0.0);
   for (size_t i = 2; i < figure.size(); i += 2) {
@@ -162,33 +135,27 @@ Frame RenderFigure(uint64_t seed, int index) {
   for (size_t i = 4; i < 6; ++i) swing[i] = swing[i - 2];
   for (size_t i = 8; i < 10; ++i) swing[i] = swing[i - 2];
   struct Posed {
-    Vec3 a, b;
+    Vector3d a, b;
     double r;
-    Mat3 rotation;
-    Vec3 t;
+    Matrix3d rotation;
+    Vector3d t;
   };
   std::vector<Posed> posed;
   for (size_t i = 0; i < figure.size(); ++i) {
     const Capsule& c = figure[i];
-    const Mat3 local = c.swings ? RotX(swing[i]) : Mat3{};
-    const Mat3 rotation = yaw * local;
-    const Vec3 lj = local * c.joint;
-    const Vec3 yj = yaw * Sub(c.joint, lj);
-    const Vec3 t = {yj[0] + translation[0], yj[1] + translation[1], yj[2] + translation[2]};
-    auto apply = [&](const Vec3& p) {
-      const Vec3 q = rotation * p;
-      return Vec3{q[0] + t[0], q[1] + t[1], q[2] + t[2]};
-    };
-    posed.push_back({apply(c.a), apply(c.b), c.radius, rotation, t});
+    const Matrix3d local = c.swings ? AxisRotation(0, swing[i]) : Matrix3d::Identity().eval();
+    const Matrix3d rotation = yaw * local;
+    const Vector3d t = yaw * (c.joint - local * c.joint) + translation;
+    posed.push_back({rotation * c.a + t, rotation * c.b + t, c.radius, rotation, t});
   }
   Frame f{core::Image<float>(kWidth, kHeight, 1, 0.0f),
           core::Image<int32_t>(kWidth, kHeight, 1, -1),
           core::Image<float>(kWidth, kHeight, 3, 0.0f)};
   for (int y = 0; y < kHeight; ++y)
     for (int x = 0; x < kWidth; ++x) {
-      Vec3 d = {(x - (kWidth - 1) / 2.0) / kFocal, (y - (kHeight - 1) / 2.0) / kFocal, 1.0};
-      const double norm = std::sqrt(Dot(d, d));
-      for (double& v : d) v /= norm;
+      const Vector3d d =
+          Vector3d((x - (kWidth - 1) / 2.0) / kFocal, (y - (kHeight - 1) / 2.0) / kFocal, 1.0)
+              .normalized();
       double best = -1.0;
       int hit = -1;
       for (size_t i = 0; i < posed.size(); ++i) {
@@ -199,13 +166,12 @@ Frame RenderFigure(uint64_t seed, int index) {
         }
       }
       if (hit < 0) continue;
-      const Vec3 p = {d[0] * best, d[1] * best, d[2] * best};
+      const Vector3d p = d * best;
       const Posed& q = posed[static_cast<size_t>(hit)];
-      const Vec3 rest = q.rotation.TransposeTimes(Sub(p, q.t));
-      f.depth_m(x, y) = static_cast<float>(p[2]);
+      const Vector3d rest = q.rotation.transpose() * (p - q.t);
+      f.depth_m(x, y) = static_cast<float>(p.z());
       f.primitive(x, y) = hit;
-      for (int c = 0; c < 3; ++c)
-        f.rest_point_m(x, y, c) = static_cast<float>(rest[static_cast<size_t>(c)]);
+      for (int c = 0; c < 3; ++c) f.rest_point_m(x, y, c) = static_cast<float>(rest[c]);
     }
   return f;
 }
@@ -219,7 +185,7 @@ struct DenseData {
 // 48 features are noise.
 DenseData MakeDense(int64_t n, int features, int classes, uint64_t seed, uint64_t part) {
   const int informative = std::min(16, features);
-  core::Rng centres_rng = core::Rng::ForItem(seed, kBenchDenseStream, 0);
+  core::Rng centres_rng = core::Rng::ForItem(seed, core::RngStream::kBenchForestDense, 0);
   std::vector<double> centres(static_cast<size_t>(classes * 3 * informative));
   for (double& c : centres) c = centres_rng.Normal(0.0, 1.0);
   DenseData d;
@@ -227,7 +193,7 @@ DenseData MakeDense(int64_t n, int features, int classes, uint64_t seed, uint64_
   d.labels.resize(static_cast<size_t>(n));
   core::ParallelFor(0, n, 4096, [&](int64_t b, int64_t e) {
     for (int64_t i = b; i < e; ++i) {
-      core::Rng rng = core::Rng::ForItem(seed, kBenchDenseStream,
+      core::Rng rng = core::Rng::ForItem(seed, core::RngStream::kBenchForestDense,
                                          core::HashCombine(part, static_cast<uint64_t>(i)));
       const int c = static_cast<int>(rng.UniformInt(static_cast<uint32_t>(classes)));
       const int blob = static_cast<int>(rng.UniformInt(3));
@@ -295,8 +261,10 @@ core::Json DenseBenchmark(const BenchOptions& o) {
   result["posebench_nodes"] = summary.num_nodes;
   result["posebench_depth_reached"] = summary.max_depth_reached;
   result["model_sha256"]["dense"] = ModelSha256(forest);
+  // Training time on one thread, as many as OpenCV's RTrees uses: the like-for-like comparison.
+  // 0 when the one-thread run is skipped on more threads.
+  double one_thread_s = threads == 1 ? summary.elapsed_s : 0.0;
   if (o.run_dense_one_thread) {
-    // The same training on one thread, for the per-core comparison.
     core::SetDefaultThreadCount(1);
     TrainSummary one;
     cpu = ProcessCpuSeconds();
@@ -304,6 +272,7 @@ core::Json DenseBenchmark(const BenchOptions& o) {
     result["posebench_train_cpu_s_1_thread"] = ProcessCpuSeconds() - cpu;
     core::SetDefaultThreadCount(threads);
     result["posebench_train_s_1_thread"] = one.elapsed_s;
+    one_thread_s = one.elapsed_s;
     result["one_and_all_threads_identical"] = ModelSha256(forest_one) == ModelSha256(forest);
     core::Log(core::LogLevel::kInfo,
               core::StrCat("bench forest: posebench dense ", summary.elapsed_s, " s (", threads,
@@ -330,10 +299,10 @@ core::Json DenseBenchmark(const BenchOptions& o) {
     rtrees->setCalculateVarImportance(false);
     rtrees->setActiveVarCount(o.dense_candidates);
     rtrees->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, o.dense_trees, 0.0));
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = core::SteadyClock::now();
     const double cv_cpu = ProcessCpuSeconds();
     rtrees->train(data);
-    const double cv_train_s = Seconds(start);
+    const double cv_train_s = core::SecondsSince(start);
     result["opencv_train_cpu_s"] = ProcessCpuSeconds() - cv_cpu;
     cv::Mat xt(static_cast<int>(o.dense_test_samples), o.dense_features, CV_32F,
                const_cast<float*>(test.rows.data()));
@@ -349,23 +318,24 @@ core::Json DenseBenchmark(const BenchOptions& o) {
     result["opencv_version"] = CV_VERSION;
     result["opencv_accuracy"] =
         static_cast<double>(correct) / static_cast<double>(o.dense_test_samples);
-    result["speedup_vs_opencv"] = cv_train_s / summary.elapsed_s;
-    if (o.run_dense_one_thread)
-      result["speedup_vs_opencv_1_thread"] =
-          cv_train_s / result["posebench_train_s_1_thread"].get<double>();
+    // Like for like: both on one thread. All threads against OpenCV's one is not (notes).
+    if (one_thread_s > 0.0) result["speedup_vs_opencv"] = cv_train_s / one_thread_s;
+    result["speedup_vs_opencv_all_threads"] = cv_train_s / summary.elapsed_s;
     core::Log(core::LogLevel::kInfo, core::StrCat("bench forest: opencv dense ", cv_train_s, " s"));
   }
 
   if (o.run_sklearn) {
     // The second reference: scikit-learn's RandomForestClassifier with the same trees, depth,
-    // candidate features (max_features), min samples and bootstrap, n_jobs = posebench's threads,
-    // on the same rows, run by Debian's python3 (forest/sklearn_reference.h).
+    // candidate features (max_features), min samples, bootstrap and split criterion (Shannon
+    // entropy, as ShannonObjective), n_jobs = posebench's threads, on the same rows, run by
+    // Debian's python3 (forest/sklearn_reference.h).
     ScikitLearnOptions sk;
     sk.trees = o.dense_trees;
     sk.max_depth = o.dense_depth;
     sk.max_features = o.dense_candidates;
     sk.min_samples_split = o.dense_min_samples_split;
     sk.bootstrap = true;
+    sk.criterion = "entropy";
     sk.n_jobs = threads;
     sk.seed = o.seed;
     const ScikitLearnSummary s = RunScikitLearnForest(train.rows, train.labels, test.rows,
@@ -374,6 +344,7 @@ core::Json DenseBenchmark(const BenchOptions& o) {
     if (s.available) {
       result["sklearn_version"] = s.version;
       result["sklearn_n_jobs"] = s.n_jobs;
+      result["sklearn_criterion"] = s.criterion;
       result["sklearn_train_s"] = s.train_s;
       result["sklearn_train_cpu_s"] = s.train_cpu_s;
       result["sklearn_accuracy"] = s.accuracy;
@@ -413,8 +384,8 @@ DepthData MakeDepthData(const BenchOptions& o, int first_frame, int num_frames,
           fg.push_back(
               {static_cast<uint32_t>(i), static_cast<uint16_t>(x), static_cast<uint16_t>(y)});
     if (fg.empty()) continue;
-    core::Rng rng =
-        core::Rng::ForItem(o.seed, kBenchPixelStream, static_cast<uint64_t>(first_frame + i));
+    core::Rng rng = core::Rng::ForItem(o.seed, core::RngStream::kBenchForestPixel,
+                                       static_cast<uint64_t>(first_frame + i));
     for (int k = 0; k < pixels_per_image; ++k) {
       const PixelSample px = fg[rng.UniformInt(static_cast<uint32_t>(fg.size()))];
       data.samples.pixels.push_back(px);
@@ -471,9 +442,9 @@ std::vector<int32_t> NearestPoint(const std::vector<float>& queries,
 
 core::Json DepthBenchmark(const BenchOptions& o) {
   core::Json result;
-  auto start = std::chrono::steady_clock::now();
+  auto start = core::SteadyClock::now();
   const DepthData train = MakeDepthData(o, 0, o.depth_images, o.depth_pixels_per_image);
-  const double render_s = Seconds(start);
+  const double render_s = core::SecondsSince(start);
   const int64_t n = static_cast<int64_t>(train.samples.pixels.size());
   // U': farthest points of the training samples' rest-frame surface points; parts from the first.
   const std::vector<float> discretisation = FarthestPoints(train.rest_points, o.msig_points);
@@ -587,16 +558,16 @@ core::Json DepthBenchmark(const BenchOptions& o) {
           foreground.pixels.push_back(px);
       }
     fg_pixels += static_cast<int64_t>(foreground.pixels.size());
-    start = std::chrono::steady_clock::now();
+    start = core::SteadyClock::now();
     cpu = ProcessCpuSeconds();
     const DepthComparisonFeature all_feature(frame, feature_options);
     PredictAverage(forest, all_feature, static_cast<int64_t>(frame.pixels.size()), out);
-    all_s += Seconds(start);
+    all_s += core::SecondsSince(start);
     all_cpu_s += ProcessCpuSeconds() - cpu;
-    start = std::chrono::steady_clock::now();
+    start = core::SteadyClock::now();
     const DepthComparisonFeature fg_feature(foreground, feature_options);
     PredictAverage(forest, fg_feature, static_cast<int64_t>(foreground.pixels.size()), out);
-    fg_s += Seconds(start);
+    fg_s += core::SecondsSince(start);
   }
   // The whole-image evaluator (depth_inference.h): every pixel, then surface pixels only.
   const DepthForestEvaluator evaluator(forest, feature_options);
@@ -605,12 +576,12 @@ core::Json DepthBenchmark(const BenchOptions& o) {
   bool evaluator_matches = true;
   for (int i = 0; i < o.inference_frames; ++i) {
     const core::ImageView<const float> depth = test.frames[static_cast<size_t>(i)].depth_m.view();
-    start = std::chrono::steady_clock::now();
+    start = core::SteadyClock::now();
     evaluator.PredictAverage(depth, out, {.skip_background = false});
-    image_all_s += Seconds(start);
-    start = std::chrono::steady_clock::now();
+    image_all_s += core::SecondsSince(start);
+    start = core::SteadyClock::now();
     evaluator.PredictAverage(depth, out, {.skip_background = true});
-    image_fg_s += Seconds(start);
+    image_fg_s += core::SecondsSince(start);
     if (i == 0) {
       DepthImageSamples frame;
       frame.depth_m.push_back(depth);
@@ -646,6 +617,51 @@ core::Json DepthBenchmark(const BenchOptions& o) {
   return result;
 }
 
+// What the numbers compare and what each timer covers, written into the results.
+core::Json BenchNotes() {
+  return {
+      {"comparison",
+       "posebench_*, opencv_* and sklearn_* train forests on the same rows in the same run, with "
+       "the same trees, max_depth, min_samples_split, candidate features per node and bootstrap "
+       "(per tree, as many draws with replacement as there are samples), and are scored on the "
+       "same test rows (*_accuracy)."},
+      {"threads",
+       "speedup_vs_opencv = opencv_train_s / posebench_train_s_1_thread: both on one thread "
+       "(OpenCV's RTrees training is serial; it runs under cv::setNumThreads(1)); absent when "
+       "dense-1-thread is skipped on more than one thread. speedup_vs_opencv_all_threads = "
+       "opencv_train_s / posebench_train_s: posebench on posebench_threads against OpenCV on "
+       "one, not like for like. speedup_vs_sklearn = sklearn_train_s / posebench_train_s: "
+       "scikit-learn with n_jobs = posebench_threads, like for like."},
+      {"split_search",
+       "posebench scores at most posebench_thresholds_per_feature thresholds per candidate "
+       "feature, 'at evenly spaced order statistics of a random subsample of responses' "
+       "(forest/train.h, ThresholdMode::kQuantiles): 'order statistics of a subsample of 4 * "
+       "count responses (all of them when the node is small)' (ChooseThresholds, count = "
+       "posebench_thresholds_per_feature), by Shannon information gain (ShannonObjective); each "
+       "candidate feature is drawn on its own, so a node can draw one twice. OpenCV's RTrees "
+       "draws its candidate features without repeats, sorts the node's values of each and "
+       "scores every split between two distinct values (exhaustive), by the Gini index. "
+       "scikit-learn (splitter 'best', criterion sklearn_criterion = 'entropy', Shannon as "
+       "posebench) draws without repeats too, sorts and scores every split between distinct "
+       "values (exhaustive). Nodes with fewer than min_samples_split samples become leaves in "
+       "posebench and scikit-learn; OpenCV (setMinSampleCount) also leaves nodes with exactly "
+       "that many."},
+      {"timers",
+       "posebench_train_s: Train() alone (TrainSummary::elapsed_s: per-tree bootstrap draws, "
+       "split search, partitioning, leaf histograms) on a column-major copy of the rows made "
+       "before the clock starts; making the data and that copy are not timed. opencv_train_s: "
+       "RTrees::train() alone, all it does (copying what it needs from the TrainData, the "
+       "bootstrap draws, the trees); cv::ml::TrainData::create over the same row-major rows "
+       "runs before the clock starts. sklearn_train_s: RandomForestClassifier.fit() alone, "
+       "timed with time.perf_counter inside the child python: scikit-learn's input checks and "
+       "label encoding, joblib's threads and the trees; not python's start-up, the imports, "
+       "writing and reading the arrays, or predict(). *_train_cpu_s: the process's CPU time "
+       "over the same span, all its threads. Predictions for *_accuracy are not timed."},
+      {"depth_images",
+       "Procedural (depth_data.source: a ray-cast figure of ten capsules), not made by "
+       "posebench's renderer."}};
+}
+
 }  // namespace
 
 static std::string LoadAverage() {
@@ -671,14 +687,7 @@ core::Json RunForestBenchmark(const BenchOptions& options) {
   }
   result["load_average_before"] = load_before;
   result["load_average_after"] = LoadAverage();
-  result["notes"] =
-      "posebench_* and opencv_* train the same data with the same trees, depth, min samples and "
-      "candidate features per node in the same run; OpenCV is run on one thread (its RTrees "
-      "training is serial), posebench on posebench_threads and also on one thread. Depth images "
-      "are procedural until the renderer is wired in. sklearn_* (when sklearn_available): "
-      "scikit-learn's RandomForestClassifier on the same rows with the same trees, depth, "
-      "max_features = candidate features, min_samples_split and bootstrap, n_jobs = "
-      "posebench_threads, run by Debian's /usr/bin/python3; sklearn_train_s times fit() alone.";
+  result["notes"] = BenchNotes();
   return result;
 }
 

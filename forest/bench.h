@@ -1,7 +1,7 @@
 // The forest benchmark behind `posebench bench forest`: training speed and accuracy against
 // OpenCV's cv::ml::RTrees on the same dense task measured in the same run, depth-feature
-// throughput, MSIG versus Shannon cost, and whole-image inference. Depth images are procedural
-// (ray-cast spheres and capsules) until the renderer is wired in; the JSON says so.
+// throughput, MSIG versus Shannon cost, and whole-image inference. Its depth images are procedural
+// (a ray-cast figure of ten capsules), not made by the renderer (render/), and the JSON says so.
 #pragma once
 
 #include <cstdint>
@@ -25,7 +25,7 @@ struct BenchOptions {
   bool run_sklearn = true;  // scikit-learn, when Debian's python3 has it (sklearn_reference.h).
   // Parts to run (all by default); smaller runs for profiling and quick comparisons.
   bool run_dense = true;
-  bool run_dense_one_thread = true;  // The dense training again on one thread.
+  bool run_dense_one_thread = true;  // The dense training again on one thread (vs OpenCV's one).
   bool run_shannon = true;           // Depth-feature training with Shannon (PARTS).
   bool run_msig = true;              // The same with MSIG.
   bool run_inference = true;

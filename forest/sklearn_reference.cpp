@@ -38,26 +38,20 @@ y_test = load("test_y.i32", "<i4")
 forest = RandomForestClassifier(n_estimators=meta["trees"], max_depth=meta["max_depth"],
                                 max_features=meta["max_features"],
                                 min_samples_split=meta["min_samples_split"],
-                                bootstrap=meta["bootstrap"], n_jobs=meta["n_jobs"],
-                                random_state=meta["seed"])
+                                bootstrap=meta["bootstrap"], criterion=meta["criterion"],
+                                n_jobs=meta["n_jobs"], random_state=meta["seed"])
 wall, cpu = time.perf_counter(), time.process_time()
 forest.fit(x_train, y_train)
 wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
 accuracy = float((forest.predict(x_test) == y_test).mean())
 json.dump({"version": sklearn.__version__, "train_s": wall, "train_cpu_s": cpu,
-           "accuracy": accuracy, "n_jobs": meta["n_jobs"]},
+           "accuracy": accuracy, "n_jobs": meta["n_jobs"], "criterion": forest.criterion},
           open(os.path.join(folder, "result.json"), "w"))
 )PY";
 
 template <typename T>
 std::string_view Bytes(std::span<const T> values) {
   return {reinterpret_cast<const char*>(values.data()), values.size_bytes()};
-}
-
-std::string ShellQuote(const std::string& s) {
-  std::string quoted = "'";
-  for (char c : s) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
 }
 
 }  // namespace
@@ -88,14 +82,16 @@ ScikitLearnSummary RunScikitLearnForest(std::span<const float> train_rows,
                            {"max_features", options.max_features},
                            {"min_samples_split", options.min_samples_split},
                            {"bootstrap", options.bootstrap},
+                           {"criterion", options.criterion},
                            {"n_jobs", options.n_jobs},
                            {"seed", options.seed % (uint64_t{1} << 32)}};
   core::WriteFileAtomically(folder / "meta.json", meta.dump(), fast);
   core::WriteFileAtomically(folder / "reference.py", kScript, fast);
   const std::filesystem::path log = folder / "log.txt";
-  const std::string command = core::StrCat(
-      ShellQuote(options.python), " -I ", ShellQuote((folder / "reference.py").string()), " ",
-      ShellQuote(folder.path().string()), " >", ShellQuote(log.string()), " 2>&1");
+  const std::string command = core::StrCat(core::ShellQuote(options.python), " -I ",
+                                           core::ShellQuote((folder / "reference.py").string()),
+                                           " ", core::ShellQuote(folder.path().string()), " >",
+                                           core::ShellQuote(log.string()), " 2>&1");
   const int status = std::system(command.c_str());
   const int code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::string output;
@@ -115,6 +111,7 @@ ScikitLearnSummary RunScikitLearnForest(std::span<const float> train_rows,
   summary.train_cpu_s = result.at("train_cpu_s").get<double>();
   summary.accuracy = result.at("accuracy").get<double>();
   summary.n_jobs = result.at("n_jobs").get<int>();
+  summary.criterion = result.at("criterion").get<std::string>();
   return summary;
 }
 

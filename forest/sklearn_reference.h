@@ -17,6 +17,9 @@ struct ScikitLearnOptions {
   int max_features = 8;        // max_features: candidate features per node
   int min_samples_split = 10;  // min_samples_split
   bool bootstrap = true;
+  // criterion: "entropy" scores splits by Shannon information gain, as ShannonObjective does
+  // (scikit-learn's own default is "gini").
+  std::string criterion = "entropy";
   int n_jobs = 2;
   uint64_t seed = 1;  // random_state (taken modulo 2^32)
 };
@@ -29,6 +32,7 @@ struct ScikitLearnSummary {
   double train_cpu_s = 0.0;  // Process CPU time of fit() (all its threads).
   double accuracy = 0.0;     // On the test rows.
   int n_jobs = 0;
+  std::string criterion;  // As run.
 };
 
 // Rows are sample-major (num_samples x features, float32), labels in [0, classes). Writes the data

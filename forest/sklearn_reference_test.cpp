@@ -35,6 +35,7 @@ TEST(ScikitLearnReference, LearnsASeparableProblemOrSaysWhyItCannot) {
   EXPECT_GT(s.accuracy, 0.99);
   EXPECT_GE(s.train_s, 0.0);
   EXPECT_EQ(s.n_jobs, 1);
+  EXPECT_EQ(s.criterion, "entropy");
 }
 
 TEST(ScikitLearnReference, AMissingInterpreterIsReportedNotThrown) {
