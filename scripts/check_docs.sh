@@ -63,5 +63,26 @@ if ((status != 0)); then
     "paths outside the repository; describe the project itself instead" >&2
 fi
 
+# Every repository path a doc names (`forest/train.h`, a link) must exist, so moved files show up.
+if ((${#docs[@]} > 0)) && ! /usr/bin/python3 - "${docs[@]}" <<'PY'; then
+import os, re, sys
+folders = "core|bodymodels|render|scenes|forest|metrics|methods|benchmarks|cli|python|scripts|cmake|docs|results"
+path = re.compile(r"(?<![\w/.<-])((?:" + folders + r")/[\w./-]*\w\.(?:h|cpp|md|yaml|sh|cmake|json|py|supp|dict))\b")
+link = re.compile(r"\]\(([^)#:]+)(?:#[^)]*)?\)")
+bad = 0
+for doc in sys.argv[1:]:
+    here = os.path.dirname(doc)
+    for number, line in enumerate(open(doc, encoding="utf-8"), 1):
+        names = [m.group(1) for m in path.finditer(line)]
+        names += [os.path.normpath(os.path.join(here, m.group(1))) for m in link.finditer(line)]
+        for name in names:
+            if not os.path.exists(name) and not os.path.exists(os.path.join(here, name)):
+                print(f"{doc}:{number}: names {name}, which does not exist")
+                bad = 1
+sys.exit(bad)
+PY
+  status=1
+fi
+
 /usr/bin/python3 scripts/doc_tables.py --check || status=1
 exit "$status"
