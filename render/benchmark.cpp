@@ -1,9 +1,9 @@
 #include "render/benchmark.h"
 
-#include <chrono>
 #include <cmath>
 
 #include "core/thread_pool.h"
+#include "core/timing.h"
 #include "render/internal/backends.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
@@ -61,7 +61,6 @@ double DistanceForCoverage(const core::TriangleMesh& body, const Eigen::Vector3d
 
 std::vector<RenderBenchmarkCase> RunRenderBenchmark(const core::TriangleMesh& body,
                                                     const RenderBenchmarkOptions& options) {
-  using Clock = std::chrono::steady_clock;
   const Eigen::AlignedBox3f bounds = body.Bounds();
   // Aim at the chest (70% of the height), so a close camera frames the torso, not the knees.
   const Eigen::Vector3d target_point(bounds.center().x(),
@@ -112,11 +111,10 @@ std::vector<RenderBenchmarkCase> RunRenderBenchmark(const core::TriangleMesh& bo
         result.distance_m = distance_m;
         // Batch size: about a twentieth of the measurement time per batch; in the frame-parallel
         // mode that many frames per renderer.
-        const auto batch_start = Clock::now();
+        const auto batch_start = core::SteadyClock::now();
         renderers[0]->UpdatePositions(0, poses[1]);
         renderers[0]->Render(camera, request, gbuffers[0]);
-        const double one_frame_s =
-            std::chrono::duration<double>(Clock::now() - batch_start).count();
+        const double one_frame_s = core::SecondsSince(batch_start);
         const int batch =
             num_renderers * std::max(1, static_cast<int>(0.05 * options.min_time_s / one_frame_s));
         double backend_s = 0;
@@ -128,7 +126,7 @@ std::vector<RenderBenchmarkCase> RunRenderBenchmark(const core::TriangleMesh& bo
         while (frames < options.min_frames || backend_s < options.min_time_s) {
           if (frame_parallel) {
             raw_s += raw.TimeFramesInParallel(camera, batch);
-            const auto backend_start = Clock::now();
+            const auto backend_start = core::SteadyClock::now();
             core::ParallelFor(0, batch, 1, [&](int64_t begin, int64_t end) {
               const int r = core::ThreadPool::CurrentThreadIndex();
               for (int64_t i = begin; i < end; ++i) {
@@ -138,17 +136,17 @@ std::vector<RenderBenchmarkCase> RunRenderBenchmark(const core::TriangleMesh& bo
                 render_s[r] += renderers[r]->last_timings().render_s;
               }
             });
-            backend_s += std::chrono::duration<double>(Clock::now() - backend_start).count();
+            backend_s += core::SecondsSince(backend_start);
           } else {
             raw_s += raw.TimeFrames(camera, batch);
-            const auto backend_start = Clock::now();
+            const auto backend_start = core::SteadyClock::now();
             for (int i = 0; i < batch; ++i) {
               renderers[0]->UpdatePositions(0, poses[(frames + i) % kPoses]);
               renderers[0]->Render(camera, request, gbuffers[0]);
               update_s[0] += renderers[0]->last_timings().update_s;
               render_s[0] += renderers[0]->last_timings().render_s;
             }
-            backend_s += std::chrono::duration<double>(Clock::now() - backend_start).count();
+            backend_s += core::SecondsSince(backend_start);
           }
           frames += batch;
         }

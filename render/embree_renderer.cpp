@@ -3,7 +3,6 @@
 // one Embree triangle geometry sharing SceneData's vertex and index arrays; changed positions
 // refit the BVH (RTC_BUILD_QUALITY_REFIT, dynamic scene) instead of rebuilding it; a scene whose
 // positions never change keeps a static Morton-built BVH.
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "core/timing.h"
 #include "render/internal/backends.h"
 #include "render/internal/resolver.h"
 #include "render/internal/scene_data.h"
@@ -240,17 +240,17 @@ void CastImage(RTCScene scene, const core::Camera& camera, float* t) {
 double RawRaycaster::TimeFrames(const core::Camera& camera, int frames) {
   const size_t pixels = static_cast<size_t>(camera.intrinsics.width) * camera.intrinsics.height;
   impl_->t.resize(pixels);
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = core::SteadyClock::now();
   for (int frame = 0; frame < frames; ++frame) {
     CastImage(impl_->embree_scene->get(), camera, impl_->t.data());
   }
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return core::SecondsSince(start);
 }
 
 double RawRaycaster::TimeFramesInParallel(const core::Camera& camera, int frames) {
   const size_t pixels = static_cast<size_t>(camera.intrinsics.width) * camera.intrinsics.height;
   impl_->t.resize(pixels * static_cast<size_t>(core::DefaultThreadCount()));
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = core::SteadyClock::now();
   // One image per chunk; the TracePackets inside runs inline on the thread that took it.
   core::ParallelFor(0, frames, 1, [&](int64_t begin, int64_t end) {
     float* t =
@@ -259,7 +259,7 @@ double RawRaycaster::TimeFramesInParallel(const core::Camera& camera, int frames
       CastImage(impl_->embree_scene->get(), camera, t);
     }
   });
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return core::SecondsSince(start);
 }
 
 }  // namespace posebench::render::internal

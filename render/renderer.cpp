@@ -1,13 +1,13 @@
 #include "render/renderer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <mutex>
 
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/timing.h"
 #include "render/internal/backends.h"
 #include "render/internal/resolver.h"
 #include "render/internal/scene_data.h"
@@ -387,10 +387,9 @@ void Renderer::UpdatePositions(size_t mesh_index, std::span<const Eigen::Vector3
 }
 
 void Renderer::Render(const core::Camera& camera, const RenderRequest& request, GBuffer& out) {
-  using Clock = std::chrono::steady_clock;
   if (scene_ == nullptr) throw core::Error::BadInput("Render", "no scene was set");
   camera.intrinsics.Validate("Render: camera");
-  const auto t0 = Clock::now();
+  const auto t0 = core::SteadyClock::now();
   if (scene_dirty_) {
     OnSceneChanged();
     scene_dirty_ = false;
@@ -400,12 +399,12 @@ void Renderer::Render(const core::Camera& camera, const RenderRequest& request, 
   dirty_begin_ = dirty_end_ = 0;
   const BufferSet& b = request.buffers;
   if (b.normal || b.rgb) scene_->RefreshNormals();
-  const auto t1 = Clock::now();
+  const auto t1 = core::SteadyClock::now();
   internal::Resolver resolver(*scene_, camera, request, out);
   RenderVisibility(camera, resolver);
-  const auto t2 = Clock::now();
-  timings_.update_s = std::chrono::duration<double>(t1 - t0).count();
-  timings_.render_s = std::chrono::duration<double>(t2 - t1).count();
+  const auto t2 = core::SteadyClock::now();
+  timings_.update_s = core::Seconds(t0, t1);
+  timings_.render_s = core::Seconds(t1, t2);
 }
 
 std::vector<std::string> KnownBackends() {
