@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <numbers>
 #include <span>
@@ -18,6 +19,8 @@
 #include "render/renderer.h"
 #include "render/sensors.h"
 #include "render/shapes.h"
+#include "render/silhouette.h"
+#include "scenes/bop_writer.h"
 #include "scenes/object_zoo.h"
 
 namespace posebench::scenes {
@@ -26,7 +29,6 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 using Eigen::Vector3f;
-using OrderedJson = nlohmann::ordered_json;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
@@ -256,148 +258,6 @@ core::TriangleMesh MakeTable(double size_m, double period_m,
   return mesh;
 }
 
-// Silhouette of a mesh seen by `intrinsics`: the pixels whose centre lies inside a projected
-// triangle (so exactly the pixels whose centre ray hits the mesh, as the renderer samples them).
-// Every vertex must be in front of the camera. Also returns the bounding box of the silhouette
-// beyond the image border (BOP's bbox_obj includes the truncated part), searched within the image
-// enlarged by its size on each side.
-struct Silhouette {
-  int64_t px_count = 0;
-  std::array<int, 4> bbox = {-1, -1, -1, -1};  // x, y, w, h as bop_toolkit (w = x_max - x_min).
-  // The pixels of the mask that were set lie in rows [row_begin, row_end) and columns
-  // [col_begin, col_end) (empty when none was).
-  int row_begin = 0, row_end = 0, col_begin = 0, col_end = 0;
-};
-
-// floor and ceil for |v| < 2^31 without libm's calls (the truncation is exact in that range).
-inline int FloorToInt(double v) {
-  const int t = static_cast<int>(v);
-  return t - (static_cast<double>(t) > v);
-}
-inline int CeilToInt(double v) {
-  const int t = static_cast<int>(v);
-  return t + (static_cast<double>(t) < v);
-}
-
-// Whether pixel x of a row lies on the inner side of the edge from e0 with direction (e.x, e_y):
-// sign ((e1 - e0).x (p - e0).y - (e1 - e0).y (p - e0).x) >= 0, with row_e the row's product
-// (e.x (y - e0.y)).
-inline bool InsideEdge(double sign, double row_e, double e_y, double e0_x, int x) {
-  return !(sign * (row_e - e_y * (x - e0_x)) < 0);
-}
-
-// Narrows [lo, hi] to the pixels of the row inside the edge (InsideEdge's arguments). Each IEEE
-// operation in the edge value is monotone in x, so those pixels are an interval: its end is
-// guessed from the real crossing and then moved until InsideEdge holds inside and fails just
-// outside, so the span is exactly InsideEdge's (when the edge values are finite).
-inline void ClipSpan(double sign, double row_e, double e_y, double e0_x, int& lo, int& hi) {
-  if (lo > hi) return;
-  auto inside = [&](int x) { return InsideEdge(sign, row_e, e_y, e0_x, x); };
-  const double slope = -sign * e_y;
-  if (slope == 0) {
-    if (!inside(lo)) hi = lo - 1;
-    return;
-  }
-  const double cross = e0_x + row_e / e_y;
-  if (slope > 0) {  // Inside from some x on.
-    int g = cross <= lo ? lo : cross > hi ? hi + 1 : CeilToInt(cross);
-    while (g > lo && inside(g - 1)) --g;
-    while (g <= hi && !inside(g)) ++g;
-    lo = g;
-  } else {  // Inside up to some x.
-    int g = cross >= hi ? hi : cross < lo ? lo - 1 : FloorToInt(cross);
-    while (g < hi && inside(g + 1)) ++g;
-    while (g >= lo && !inside(g)) --g;
-    hi = g;
-  }
-}
-
-// Sets the silhouette's pixels of `mask` (k's size, all 0 on entry) to 255; callers reuse one
-// mask for every instance, clearing the returned rows and columns after use. `p_camera` holds
-// the model's vertices in the camera frame.
-Silhouette Rasterize(std::span<const Vector3d> p_camera,
-                     const std::vector<core::TriangleMesh::Triangle>& triangles,
-                     const core::PinholeIntrinsics& k, core::Image<uint8_t>& mask) {
-  Silhouette s;
-  thread_local std::vector<Vector2d> uv;  // Kept per thread: no allocation per call.
-  uv.resize(p_camera.size());
-  for (size_t i = 0; i < p_camera.size(); ++i) uv[i] = k.Project(p_camera[i]);
-  const int x_lo = -k.width, x_hi = 2 * k.width - 1, y_lo = -k.height, y_hi = 2 * k.height - 1;
-  int bx0 = x_hi + 1, by0 = y_hi + 1, bx1 = x_lo - 1, by1 = y_lo - 1;
-  for (const auto& tri : triangles) {
-    if (p_camera[tri[0]].z() <= 0 || p_camera[tri[1]].z() <= 0 || p_camera[tri[2]].z() <= 0)
-      continue;  // Only if no camera of kCameraAttempts cleared every object.
-    const Vector2d& a = uv[tri[0]];
-    const Vector2d& b = uv[tri[1]];
-    const Vector2d& c = uv[tri[2]];
-    // Pixel centres are the integer points. Most model triangles are smaller than a pixel, so
-    // the ones whose bounding box holds no pixel centre of the search range are skipped first
-    // (they set nothing; NaN boxes go on to the area test, which drops them).
-    const double min_x = std::min({a.x(), b.x(), c.x()}), max_x = std::max({a.x(), b.x(), c.x()});
-    const double min_y = std::min({a.y(), b.y(), c.y()}), max_y = std::max({a.y(), b.y(), c.y()});
-    if (max_x < x_lo || min_x > x_hi || max_y < y_lo || min_y > y_hi) continue;
-    // ceil and floor of the box clamped to the search range (as ints: the same as std::ceil and
-    // std::floor there; a NaN coordinate clamps to the range's end).
-    const int x0 = std::max(x_lo, CeilToInt(std::max(x_lo - 1.0, min_x)));
-    const int x1 = std::min(x_hi, FloorToInt(std::min(x_hi + 1.0, max_x)));
-    const int y0 = std::max(y_lo, CeilToInt(std::max(y_lo - 1.0, min_y)));
-    const int y1 = std::min(y_hi, FloorToInt(std::min(y_hi + 1.0, max_y)));
-    if (x0 > x1 || y0 > y1) continue;
-    const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-    if (area == 0.0 || !std::isfinite(area)) continue;
-    const double sign = area > 0 ? 1.0 : -1.0;
-    const Vector2d ab = b - a, bc = c - b, ca = a - c;
-    // Rows of 4 or more candidate pixels go by spans (the coordinate bound keeps every edge value
-    // finite, so the spans are exact).
-    constexpr double kSpanBound = 1e7;
-    const bool wide =
-        x1 - x0 >= 3 && std::max({std::abs(a.x()), std::abs(a.y()), std::abs(b.x()),
-                                  std::abs(b.y()), std::abs(c.x()), std::abs(c.y())}) < kSpanBound;
-    for (int y = y0; y <= y1; ++y) {
-      // Edge functions sign ((e1 - e0).x (p - e0).y - (e1 - e0).y (p - e0).x) with the row's
-      // product taken out of the loop (the same arithmetic per pixel).
-      const double row_ab = ab.x() * (y - a.y()), row_bc = bc.x() * (y - b.y()),
-                   row_ca = ca.x() * (y - c.y());
-      uint8_t* row = y >= 0 && y < k.height ? &mask(0, y) : nullptr;
-      int first = x1 + 1, last = x0 - 1;
-      if (wide) {
-        // The row's pixels inside all three edges, found edge by edge from the real crossing
-        // and checked at the ends with the per-pixel test.
-        first = x0, last = x1;
-        ClipSpan(sign, row_ab, ab.y(), a.x(), first, last);
-        ClipSpan(sign, row_bc, bc.y(), b.x(), first, last);
-        ClipSpan(sign, row_ca, ca.y(), c.x(), first, last);
-        const int begin = std::max(first, 0), end = std::min(last, k.width - 1);
-        if (row != nullptr && begin <= end)
-          std::memset(row + begin, 255, static_cast<size_t>(end - begin + 1));
-      } else {
-        for (int x = x0; x <= x1; ++x) {
-          if (!InsideEdge(sign, row_ab, ab.y(), a.x(), x) ||
-              !InsideEdge(sign, row_bc, bc.y(), b.x(), x) ||
-              !InsideEdge(sign, row_ca, ca.y(), c.x(), x))
-            continue;
-          first = std::min(first, x), last = x;
-          if (row != nullptr && x >= 0 && x < k.width) row[x] = 255;
-        }
-      }
-      if (last >= first) {
-        bx0 = std::min(bx0, first), bx1 = std::max(bx1, last), by0 = std::min(by0, y),
-        by1 = std::max(by1, y);
-      }
-    }
-  }
-  if (bx1 >= bx0) {
-    s.bbox = {bx0, by0, bx1 - bx0, by1 - by0};
-    s.col_begin = std::clamp(bx0, 0, k.width), s.col_end = std::clamp(bx1 + 1, 0, k.width);
-    s.row_begin = std::clamp(by0, 0, k.height), s.row_end = std::clamp(by1 + 1, 0, k.height);
-  }
-  for (int y = s.row_begin; y < s.row_end; ++y) {
-    const uint8_t* row = &mask(0, y);
-    for (int x = s.col_begin; x < s.col_end; ++x) s.px_count += row[x] != 0;
-  }
-  return s;
-}
-
 // Zeroes rows [row_begin, row_end) x columns [col_begin, col_end) of `mask`.
 void ClearBox(core::Image<uint8_t>& mask, int row_begin, int row_end, int col_begin, int col_end) {
   for (int y = row_begin; y < row_end; ++y)
@@ -421,36 +281,6 @@ struct PixelBox {
 inline int64_t RoundNonNegative(double v) {
   const auto t = static_cast<int64_t>(v);
   return t + (v - static_cast<double>(t) >= 0.5);
-}
-
-OrderedJson RowMajor(const Eigen::Matrix3d& r) {
-  OrderedJson a = OrderedJson::array();
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) a.push_back(r(i, j));
-  return a;
-}
-OrderedJson Vector(const Vector3d& v) {
-  return OrderedJson::array({v.x(), v.y(), v.z()});
-}
-
-// bop_toolkit's layout: one line per image id (in increasing order), its list items one per line.
-std::string FormatPerImageJson(const std::vector<std::pair<int, OrderedJson>>& entries) {
-  std::string out = "{\n";
-  for (size_t i = 0; i < entries.size(); ++i) {
-    const auto& [id, value] = entries[i];
-    out += core::StrCat("  \"", id, "\": ");
-    if (value.is_array()) {
-      out += "[\n";
-      for (size_t j = 0; j < value.size(); ++j)
-        out += core::StrCat("    ", value[j].dump(), j + 1 < value.size() ? ",\n" : "\n");
-      out += "  ]";
-    } else {
-      out += value.dump();
-    }
-    out += i + 1 < entries.size() ? ",\n" : "\n";
-  }
-  out += "}\n";
-  return out;
 }
 
 // Binary little-endian PLY in millimetres with normals and vertex colours, as BOP's models
@@ -506,22 +336,6 @@ std::string EncodeModelPly(const ZooObject& object) {
   return out;
 }
 
-std::string SceneDir(const Options& o, int64_t scene) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "%06lld", static_cast<long long>(scene));
-  return core::StrCat(o.split, "/", name);
-}
-std::string ImageName(int im_id) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "%06d.png", im_id);
-  return name;
-}
-std::string MaskName(int im_id, int gt_id) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "%06d_%06d.png", im_id, gt_id);
-  return name;
-}
-
 class ObjectRgbdGenerator final : public KindGenerator {
  public:
   ObjectRgbdGenerator(Options options, uint64_t seed,
@@ -539,52 +353,29 @@ class ObjectRgbdGenerator final : public KindGenerator {
 
   std::vector<OutputFile> DatasetFiles() const override {
     std::vector<OutputFile> files;
-    OrderedJson camera = {
-        {"cx", intrinsics_.cx},      {"cy", intrinsics_.cy}, {"depth_scale", o_.depth_scale_mm},
-        {"fx", intrinsics_.fx},      {"fy", intrinsics_.fy}, {"height", intrinsics_.height},
-        {"width", intrinsics_.width}};
-    files.push_back({"camera.json", camera.dump(2) + "\n"});
-    std::vector<std::pair<int, OrderedJson>> info;
-    std::vector<std::pair<int, OrderedJson>> names;
+    files.push_back({"camera.json", BopCameraJson({intrinsics_, o_.depth_scale_mm})});
+    std::vector<BopModelInfo> info;
+    std::vector<std::pair<int, std::string>> names;
     for (size_t i = 0; i < objects_.size(); ++i) {
       const ZooObject& object = *objects_[i];
       const int obj_id = static_cast<int>(i) + 1;
-      char ply[32];
-      std::snprintf(ply, sizeof(ply), "models/obj_%06d.ply", obj_id);
-      files.push_back({ply, EncodeModelPly(object)});
+      files.push_back({BopModelPath(obj_id), EncodeModelPly(object)});
       const Eigen::AlignedBox3f box = object.mesh.Bounds();
-      const Vector3d min_mm = box.min().cast<double>() * 1000.0;
-      const Vector3d size_mm = box.sizes().cast<double>() * 1000.0;
-      OrderedJson entry = {{"diameter", object.diameter_m * 1000.0},
-                           {"min_x", min_mm.x()},
-                           {"min_y", min_mm.y()},
-                           {"min_z", min_mm.z()},
-                           {"size_x", size_mm.x()},
-                           {"size_y", size_mm.y()},
-                           {"size_z", size_mm.z()}};
-      if (!object.symmetries_discrete.empty()) {
-        OrderedJson list = OrderedJson::array();
-        for (const auto& t : object.symmetries_discrete) {
-          Eigen::Matrix4d m = t.matrix();
-          m.block<3, 1>(0, 3) *= 1000.0;
-          OrderedJson flat = OrderedJson::array();
-          for (int r = 0; r < 4; ++r)
-            for (int c = 0; c < 4; ++c) flat.push_back(m(r, c));
-          list.push_back(flat);
-        }
-        entry["symmetries_discrete"] = list;
+      BopModelInfo& model = info.emplace_back();
+      model.obj_id = obj_id;
+      model.diameter_mm = object.diameter_m * 1000.0;
+      model.min_mm = box.min().cast<double>() * 1000.0;
+      model.size_mm = box.sizes().cast<double>() * 1000.0;
+      for (Eigen::Isometry3d t : object.symmetries_discrete) {
+        t.translation() *= 1000.0;
+        model.symmetries_discrete_mm.push_back(t);
       }
-      if (!object.symmetries_continuous.empty()) {
-        OrderedJson list = OrderedJson::array();
-        for (const auto& s : object.symmetries_continuous)
-          list.push_back({{"axis", Vector(s.axis)}, {"offset", Vector(s.offset_m * 1000.0)}});
-        entry["symmetries_continuous"] = list;
-      }
-      info.emplace_back(obj_id, entry);
-      names.emplace_back(obj_id, OrderedJson(object.name));
+      for (const ContinuousSymmetry& s : object.symmetries_continuous)
+        model.symmetries_continuous.push_back({s.axis, s.offset_m * 1000.0});
+      names.emplace_back(obj_id, object.name);
     }
-    files.push_back({"models/models_info.json", FormatPerImageJson(info)});
-    files.push_back({"models/models_names.json", FormatPerImageJson(names)});
+    files.push_back({"models/models_info.json", BopModelsInfoJson(info)});
+    files.push_back({"models/models_names.json", BopModelsNamesJson(names)});
     return files;
   }
 
@@ -624,7 +415,7 @@ class ObjectRgbdGenerator final : public KindGenerator {
     render::Renderer& renderer = ThreadRenderer();
     renderer.SetScene(std::span(meshes.data(), layout.instances.size() + 1));
 
-    const std::string dir = SceneDir(o_, frame);
+    const std::string dir = BopSceneDir(o_.split, frame);
     // Sub filter for RGB and depth, run-length zlib for masks: smaller and cheaper than libpng's
     // adaptive filters on these images; libdeflate compresses RGB and depth 2.5x faster than
     // zlib at level 1, and smaller (measured, docs/datasets.md).
@@ -638,7 +429,9 @@ class ObjectRgbdGenerator final : public KindGenerator {
                                          .run_length = true,
                                          .fixed_huffman_runs = o_.png_encoder == "libdeflate"};
     std::vector<OutputFile> files;
-    std::vector<std::pair<int, OrderedJson>> scene_camera, scene_gt, scene_gt_info;
+    std::map<int, BopImageCamera> scene_camera;
+    std::map<int, std::vector<BopGtPose>> scene_gt;
+    std::map<int, std::vector<BopGtInfo>> scene_gt_info;
     int num_annotated = 0;
     for (const Instance& instance : layout.instances) num_annotated += instance.obj_id > 0;
 
@@ -707,12 +500,14 @@ class ObjectRgbdGenerator final : public KindGenerator {
         }
       }
 
-      files.push_back({core::StrCat(dir, "/rgb/", ImageName(im)), core::EncodePng(g.rgb, png)});
       files.push_back(
-          {core::StrCat(dir, "/depth/", ImageName(im)), core::EncodePng(depth_png, png)});
+          {core::StrCat(dir, "/rgb/", BopImageFileName(im)), core::EncodePng(g.rgb, png)});
+      files.push_back(
+          {core::StrCat(dir, "/depth/", BopImageFileName(im)), core::EncodePng(depth_png, png)});
 
       const Eigen::Isometry3d T_camera_from_world = camera.T_world_from_camera.inverse();
-      OrderedJson gt = OrderedJson::array(), gt_info = OrderedJson::array();
+      std::vector<BopGtPose>& gt = scene_gt[im];
+      std::vector<BopGtInfo>& gt_info = scene_gt_info[im];
       for (int gt_id = 0; gt_id < num_annotated; ++gt_id) {
         const Instance& instance = layout.instances[static_cast<size_t>(gt_id)];
         const Eigen::Isometry3d T_camera_from_model =
@@ -722,7 +517,8 @@ class ObjectRgbdGenerator final : public KindGenerator {
         p_camera.resize(model.num_vertices());
         for (size_t v = 0; v < model.num_vertices(); ++v)
           p_camera[v] = T_camera_from_model * model.positions[v].cast<double>();
-        const Silhouette full = Rasterize(p_camera, model.triangles, intrinsics_, full_mask);
+        const render::Silhouette full =
+            render::RasterizeSilhouette(p_camera, model.triangles, intrinsics_, full_mask);
         int64_t valid = 0;
         for (int y = full.row_begin; y < full.row_end; ++y) {
           const uint8_t* in_mask = &full_mask(0, y);
@@ -740,39 +536,36 @@ class ObjectRgbdGenerator final : public KindGenerator {
           for (int x = box.x0; x <= box.x1; ++x)
             if (ids[x] > first_id && ids[x] <= last_id) visible_mask(x, y) = 255;
         }
-        gt.push_back({{"cam_R_m2c", RowMajor(T_camera_from_model.linear())},
-                      {"cam_t_m2c", Vector(T_camera_from_model.translation() * 1000.0)},
-                      {"obj_id", instance.obj_id}});
+        gt.push_back({.obj_id = instance.obj_id,
+                      .R_m2c = T_camera_from_model.linear(),
+                      .t_m2c_mm = T_camera_from_model.translation() * 1000.0});
         const std::array<int, 4> bbox_obj =
             visib_px > 0 ? full.bbox : std::array<int, 4>{-1, -1, -1, -1};
         const std::array<int, 4> bbox_visib = visible_box[static_cast<size_t>(gt_id)].Bop();
-        gt_info.push_back(
-            {{"bbox_obj", bbox_obj},
-             {"bbox_visib", bbox_visib},
-             {"px_count_all", full.px_count},
-             {"px_count_valid", valid},
-             {"px_count_visib", visib_px},
-             {"visib_fract",
-              full.px_count > 0 ? static_cast<double>(visib_px) / static_cast<double>(full.px_count)
-                                : 0.0}});
-        files.push_back({core::StrCat(dir, "/mask/", MaskName(im, gt_id)),
+        gt_info.push_back({.bbox_obj = bbox_obj,
+                           .bbox_visib = bbox_visib,
+                           .px_count_all = full.px_count,
+                           .px_count_valid = valid,
+                           .px_count_visib = visib_px,
+                           .visib_fract = full.px_count > 0 ? static_cast<double>(visib_px) /
+                                                                  static_cast<double>(full.px_count)
+                                                            : 0.0});
+        files.push_back({core::StrCat(dir, "/mask/", BopMaskFileName(im, gt_id)),
                          core::EncodePng(full_mask, mask_png)});
-        files.push_back({core::StrCat(dir, "/mask_visib/", MaskName(im, gt_id)),
+        files.push_back({core::StrCat(dir, "/mask_visib/", BopMaskFileName(im, gt_id)),
                          core::EncodePng(visible_mask, mask_png)});
         ClearBox(full_mask, full.row_begin, full.row_end, full.col_begin, full.col_end);
         ClearBox(visible_mask, box.y0, box.y1 + 1, box.x0, box.x1 + 1);
       }
       const Eigen::Isometry3d& T_cw = T_camera_from_world;
-      scene_camera.emplace_back(im, OrderedJson{{"cam_K", RowMajor(intrinsics_.K())},
-                                                {"cam_R_w2c", RowMajor(T_cw.linear())},
-                                                {"cam_t_w2c", Vector(T_cw.translation() * 1000.0)},
-                                                {"depth_scale", o_.depth_scale_mm}});
-      scene_gt.emplace_back(im, gt);
-      scene_gt_info.emplace_back(im, gt_info);
+      scene_camera[im] = {.K = intrinsics_.K(),
+                          .depth_scale = o_.depth_scale_mm,
+                          .R_w2c = T_cw.linear(),
+                          .t_w2c_mm = T_cw.translation() * 1000.0};
     }
-    files.push_back({dir + "/scene_camera.json", FormatPerImageJson(scene_camera)});
-    files.push_back({dir + "/scene_gt.json", FormatPerImageJson(scene_gt)});
-    files.push_back({dir + "/scene_gt_info.json", FormatPerImageJson(scene_gt_info)});
+    files.push_back({dir + "/scene_camera.json", BopSceneCameraJson(scene_camera)});
+    files.push_back({dir + "/scene_gt.json", BopSceneGtJson(scene_gt)});
+    files.push_back({dir + "/scene_gt_info.json", BopSceneGtInfoJson(scene_gt_info)});
     return files;
   }
 
