@@ -1,6 +1,5 @@
 #include "methods/mean_pose.h"
 
-#include <chrono>
 #include <limits>
 
 #include "core/error.h"
@@ -8,6 +7,7 @@
 #include "core/json.h"
 #include "core/strings.h"
 #include "core/thread_pool.h"
+#include "core/timing.h"
 #include "methods/internal/human_frames.h"
 #include "metrics/prediction_files.h"
 #include "scenes/human_dataset.h"
@@ -18,18 +18,9 @@ namespace {
 constexpr std::string_view kFormatName = "posebench.mean_pose";
 constexpr int kJoints = 20;
 
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 // Centroid of the foreground points; false when the frame has no foreground.
 bool Centroid(const scenes::HumanFrame& frame, Eigen::Vector3d* centroid) {
-  const internal::Foreground fg = internal::ExtractForeground(frame);
-  if (fg.points_m.empty()) return false;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : fg.points_m) sum += p;
-  *centroid = sum / static_cast<double>(fg.points_m.size());
-  return true;
+  return internal::ForegroundCentroid(internal::ExtractForeground(frame), centroid);
 }
 
 class MeanPoseMethod final : public Method {
@@ -45,7 +36,7 @@ class MeanPoseMethod final : public Method {
 
   TrainSummary Train(const std::filesystem::path& dataset_dir, const core::Json& /*params*/,
                      const std::filesystem::path& model_path) const override {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = core::SteadyClock::now();
     const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
     const int64_t frames = data.frames();
     std::vector<std::array<Eigen::Vector3d, kJoints>> offsets(static_cast<size_t>(frames));
@@ -84,7 +75,7 @@ class MeanPoseMethod final : public Method {
                                      {"offsets_m", rows},
                                      {"train_frames", count}});
     TrainSummary summary;
-    summary.elapsed_s = Seconds(start);
+    summary.elapsed_s = core::SecondsSince(start);
     summary.train_frames = count;
     return summary;
   }
@@ -94,7 +85,7 @@ class MeanPoseMethod final : public Method {
                          const std::filesystem::path& predictions_path,
                          std::string_view task) const override {
     RequireTask(*this, task);
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = core::SteadyClock::now();
     const std::array<Eigen::Vector3d, kJoints> offsets = LoadMeanPoseModel(model_path);
     const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
     const int64_t frames = data.frames();
@@ -114,7 +105,7 @@ class MeanPoseMethod final : public Method {
     std::map<int64_t, metrics::JointPredictionFrame> file;
     for (int64_t f = 0; f < frames; ++f) file[f] = std::move(predicted[static_cast<size_t>(f)]);
     metrics::WriteJointPredictions(predictions_path, file);
-    return {Seconds(start), frames};
+    return {core::SecondsSince(start), frames};
   }
 };
 

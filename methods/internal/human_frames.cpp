@@ -29,4 +29,12 @@ Foreground ExtractForeground(const scenes::HumanFrame& frame) {
   return fg;
 }
 
+bool ForegroundCentroid(const Foreground& fg, Eigen::Vector3d* centroid_m) {
+  if (fg.points_m.empty()) return false;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : fg.points_m) sum += p;
+  *centroid_m = sum / static_cast<double>(fg.points_m.size());
+  return true;
+}
+
 }  // namespace posebench::methods::internal

@@ -1,5 +1,5 @@
 // Helpers shared by the human-pose methods: the foreground of a frame as pixels and camera-frame
-// points, and writing joint predictions.
+// points, and its centroid.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +21,8 @@ struct Foreground {
   std::vector<Eigen::Vector3d> points_m;    // Back-projected, camera frame.
 };
 Foreground ExtractForeground(const scenes::HumanFrame& frame);
+// Mean of the foreground points (metres, camera frame); false without foreground.
+bool ForegroundCentroid(const Foreground& fg, Eigen::Vector3d* centroid_m);
 
 // Segmented depth only (0 off the mask), for training images.
 core::Image<float> SegmentedDepth(const scenes::HumanFrame& frame);
