@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/mesh_io.h"
+#include "core/strings.h"
 #include "core/temp_dir.h"
 #include "core/thread_pool.h"
 #include "core/version.h"
@@ -70,12 +71,6 @@ struct BenchRenderArgs {
   bool in_process = false;
 };
 
-std::string ShellQuote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
 // Runs the cases of the current process (one thread count) and returns them as JSON.
 core::Json RunInProcess(const BenchRenderArgs& args, const std::vector<std::string>& backends) {
   const core::TriangleMesh body = core::LoadMesh(core::RequireDataFile("makehuman"));
@@ -112,10 +107,10 @@ int RunBenchRender(const BenchRenderArgs& args) {
     for (const std::string& backend : backends) {
       const std::filesystem::path part = temp.path() / core::StrCat(backend, "_", threads, ".json");
       const std::string command = core::StrCat(
-          "LP_NUM_THREADS=", threads == 1 ? 0 : threads, " ", ShellQuote(exe.string()),
+          "LP_NUM_THREADS=", threads == 1 ? 0 : threads, " ", core::ShellQuote(exe.string()),
           " --threads ", threads, core::GetLogLevel() < core::LogLevel::kInfo ? " --quiet" : "",
-          " bench render --in-process --backends ", ShellQuote(backend), " --min-time ",
-          args.min_time_s, " --json ", ShellQuote(part.string()));
+          " bench render --in-process --backends ", core::ShellQuote(backend), " --min-time ",
+          args.min_time_s, " --json ", core::ShellQuote(part.string()));
       if (std::system(command.c_str()) != 0) {
         throw core::Error::Internal(core::StrCat("bench render: the case ", backend, " with ",
                                                  threads, " thread(s) failed"));

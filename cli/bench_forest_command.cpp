@@ -31,8 +31,8 @@ void AddBenchForestCommand(CLI::App& app, CommandRegistry& registry,
   auto skip = std::make_shared<std::vector<std::string>>();
   command
       ->add_option("--skip", *skip,
-                   "Parts to leave out (shorter runs): dense, dense-1-thread, shannon, msig, "
-                   "inference")
+                   "Parts to leave out (shorter runs): dense, dense-1-thread (on more than one "
+                   "thread, then no like-for-like speedup_vs_opencv), shannon, msig, inference")
       ->check(CLI::IsMember({"dense", "dense-1-thread", "shannon", "msig", "inference"}));
   command->add_option("--save-model", options->save_model,
                       "Also save the 3-tree depth-feature forest to this model file");
