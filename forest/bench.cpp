@@ -635,7 +635,7 @@ core::Json BenchNotes() {
       {"split_search",
        "posebench scores at most posebench_thresholds_per_feature thresholds per candidate "
        "feature, 'at evenly spaced order statistics of a random subsample of responses' "
-       "(forest/train.h, ThresholdMode::kQuantiles): 'order statistics of a subsample of 4 * "
+       "(ThresholdMode::kQuantiles): 'order statistics of a subsample of 4 * "
        "count responses (all of them when the node is small)' (ChooseThresholds, count = "
        "posebench_thresholds_per_feature), by Shannon information gain (ShannonObjective); each "
        "candidate feature is drawn on its own, so a node can draw one twice. OpenCV's RTrees "
