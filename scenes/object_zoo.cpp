@@ -19,28 +19,15 @@ using Eigen::Vector3f;
 constexpr double kPi = std::numbers::pi;
 constexpr double kCm = 0.01;  // The shapes below are specified in centimetres.
 
-Eigen::Matrix3d RotX(double deg) {
-  return Eigen::AngleAxisd(deg * kPi / 180.0, Vector3d::UnitX()).toRotationMatrix();
-}
-Eigen::Matrix3d RotY(double deg) {
-  return Eigen::AngleAxisd(deg * kPi / 180.0, Vector3d::UnitY()).toRotationMatrix();
-}
-Eigen::Matrix3d RotZ(double deg) {
-  return Eigen::AngleAxisd(deg * kPi / 180.0, Vector3d::UnitZ()).toRotationMatrix();
-}
-// Rotations by exact multiples of 90 degrees come out of AngleAxis with 1e-17 residues; rounding
+// The rotation by `deg` degrees about the unit `axis`, for the exact multiples of 90 degrees the
+// zoo uses: Eigen's AngleAxis leaves 1e-17 residues where cos and sin are 0 or +-1, and rounding
 // them keeps symmetry matrices and resting rotations exact.
-Eigen::Matrix3d Clean(Eigen::Matrix3d r) {
-  for (int i = 0; i < 9; ++i) {
-    const double rounded = std::round(r.data()[i]);
-    if (std::abs(r.data()[i] - rounded) < 1e-12) r.data()[i] = rounded;
-  }
-  return r;
-}
-Eigen::Isometry3d Rotation(const Eigen::Matrix3d& r) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Clean(r);
-  return t;
+Eigen::Matrix3d Turn(double deg, const Vector3d& axis) {
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(deg * kPi / 180.0, axis).toRotationMatrix();
+  return r.unaryExpr([](double v) {
+    const double rounded = std::round(v);
+    return std::abs(v - rounded) < 1e-12 ? rounded : v;
+  });
 }
 
 // Builds procedural meshes part by part; coordinates in centimetres until Finish().
@@ -216,11 +203,11 @@ ZooObject MakeProcedural(const std::string& name) {
     o.description = "milk carton: 7 x 7 x 19.5 cm box with gable top and fin (symmetry Rz 180)";
     b.UseMaterial(b.AddMaterial("carton", {0.92f, 0.92f, 0.88f}));
     AddCarton(b, 3.5, 3.5, 19.5, 3.0, 0.8);
-    o.symmetries_discrete = {Rotation(RotZ(180))};
-    o.resting_rotations.push_back(Clean(RotY(90)));
-    o.resting_rotations.push_back(Clean(RotY(-90)));
-    o.resting_rotations.push_back(Clean(RotX(90)));
-    o.resting_rotations.push_back(Clean(RotX(-90)));
+    o.symmetries_discrete = {Eigen::Isometry3d(Turn(180, Vector3d::UnitZ()))};
+    o.resting_rotations.push_back(Turn(90, Vector3d::UnitY()));
+    o.resting_rotations.push_back(Turn(-90, Vector3d::UnitY()));
+    o.resting_rotations.push_back(Turn(90, Vector3d::UnitX()));
+    o.resting_rotations.push_back(Turn(-90, Vector3d::UnitX()));
   } else if (name == "juice_carton") {
     // 1.5 l carton with a screw cap on one roof slope, which breaks every symmetry.
     o.description = "juice carton: 9 x 6 x 20 cm box with gable top and screw cap (no symmetry)";
@@ -231,9 +218,9 @@ ZooObject MakeProcedural(const std::string& name) {
     cap.translation() = Vector3d(2.2, -1.5, 0.0);
     b.AddRevolution(CylinderProfile(1.4, 20.0, 22.8), 24, cap);
     centre_xy = true;
-    o.resting_rotations.push_back(Clean(RotY(90)));
-    o.resting_rotations.push_back(Clean(RotY(-90)));
-    o.resting_rotations.push_back(Clean(RotX(-90)));
+    o.resting_rotations.push_back(Turn(90, Vector3d::UnitY()));
+    o.resting_rotations.push_back(Turn(-90, Vector3d::UnitY()));
+    o.resting_rotations.push_back(Turn(-90, Vector3d::UnitX()));
   } else if (name == "cup") {
     // Coffee cup: tapered hollow wall 0.4 cm thick, 9.5 cm high, and a handle (mirror symmetry
     // only, which is not a rigid motion: no BOP symmetry).
@@ -244,7 +231,7 @@ ZooObject MakeProcedural(const std::string& name) {
     handle.translation() = Vector3d(3.7, 0.0, 5.0);
     b.AddTubeArc(2.6, 0.55, -80.0, 80.0, 16, 12, handle);
     centre_xy = true;
-    o.resting_rotations.push_back(Clean(RotX(180)));
+    o.resting_rotations.push_back(Turn(180, Vector3d::UnitX()));
   } else if (name == "shampoo") {
     // Elliptic bottle (6.4 x 3.6 cm) with a shoulder and a cap: Rz(180) maps it onto itself.
     o.description = "shampoo bottle: elliptic 6.4 x 3.6 x 16 cm body and cap (symmetry Rz 180)";
@@ -260,9 +247,9 @@ ZooObject MakeProcedural(const std::string& name) {
                     48, Eigen::Isometry3d::Identity(), 3.2, 1.8);
     b.UseMaterial(b.AddMaterial("cap", {0.95f, 0.95f, 0.95f}));
     b.AddRevolution({{0, 15.8}, {1.1, 15.8}, {1.1, 18.6}, {0.9, 19.0}, {0, 19.0}}, 48);
-    o.symmetries_discrete = {Rotation(RotZ(180))};
-    o.resting_rotations.push_back(Clean(RotX(90)));
-    o.resting_rotations.push_back(Clean(RotX(-90)));
+    o.symmetries_discrete = {Eigen::Isometry3d(Turn(180, Vector3d::UnitZ()))};
+    o.resting_rotations.push_back(Turn(90, Vector3d::UnitX()));
+    o.resting_rotations.push_back(Turn(-90, Vector3d::UnitX()));
   } else if (name == "camera") {
     // Compact system camera: body, offset lens, viewfinder hump, grip and shutter button.
     o.description = "camera: 13 x 7 x 10 cm body with 6 cm lens, grip and button (no symmetry)";
@@ -272,7 +259,7 @@ ZooObject MakeProcedural(const std::string& name) {
     b.AddBox({4.0, -4.8, 0.5}, {6.5, -3.5, 7.5});
     b.UseMaterial(b.AddMaterial("lens", {0.25f, 0.25f, 0.27f}));
     Eigen::Isometry3d lens = Eigen::Isometry3d::Identity();
-    lens.linear() = Clean(RotX(90));  // Lens axis (local +z) along the body's -y.
+    lens.linear() = Turn(90, Vector3d::UnitX());  // Lens axis (local +z) along the body's -y.
     lens.translation() = Vector3d(-1.5, -3.5, 4.0);
     b.AddRevolution({{0, -0.5},
                      {3.0, -0.5},
@@ -288,7 +275,7 @@ ZooObject MakeProcedural(const std::string& name) {
     button.translation() = Vector3d(4.6, -1.0, 0.0);
     b.AddRevolution(CylinderProfile(0.8, 7.9, 8.7), 16, button);
     centre_xy = true;
-    o.resting_rotations.push_back(Clean(RotX(-90)));
+    o.resting_rotations.push_back(Turn(-90, Vector3d::UnitX()));
   } else if (name == "joystick") {
     // Square base, rubber gaiter, stick and ball knob, all centred: 4-fold symmetry about z.
     o.description = "joystick: 15 x 15 cm base, 18 cm high stick with ball knob (symmetry Rz 90)";
@@ -304,14 +291,16 @@ ZooObject MakeProcedural(const std::string& name) {
       knob.emplace_back(i == 0 || i == 12 ? 0.0 : 2.2 * std::sin(a), 15.8 - 2.2 * std::cos(a));
     }
     b.AddRevolution(knob, 32);
-    o.symmetries_discrete = {Rotation(RotZ(90)), Rotation(RotZ(180)), Rotation(RotZ(270))};
+    o.symmetries_discrete = {Eigen::Isometry3d(Turn(90, Vector3d::UnitZ())),
+                             Eigen::Isometry3d(Turn(180, Vector3d::UnitZ())),
+                             Eigen::Isometry3d(Turn(270, Vector3d::UnitZ()))};
   } else if (name == "can") {
     // Food can: a cylinder with identical bevelled rims at both ends, so any rotation about its
     // axis and the half turn about x map it onto itself.
     o.description = "can: 6.6 cm diameter, 11 cm high cylinder (continuous symmetry about z)";
     b.UseMaterial(b.AddMaterial("tin", {0.75f, 0.75f, 0.78f}));
     b.AddRevolution({{0, 0}, {3.0, 0}, {3.3, 0.35}, {3.3, 10.65}, {3.0, 11.0}, {0, 11.0}}, 64);
-    o.symmetries_discrete = {Rotation(RotX(180))};
+    o.symmetries_discrete = {Eigen::Isometry3d(Turn(180, Vector3d::UnitX()))};
     o.symmetries_continuous = {ContinuousSymmetry{}};
   } else {
     POSEBENCH_CHECK(false);
@@ -333,17 +322,21 @@ struct DebianModel {
 
 const std::vector<DebianModel>& DebianModels() {
   static const std::vector<DebianModel> models = {
-      {"duck", "duck", "rubber duck (assimp-testmodels Collada/duck.dae), textured", RotX(90),
-       0.12},
+      {"duck", "duck", "rubber duck (assimp-testmodels Collada/duck.dae), textured",
+       Turn(90, Vector3d::UnitX()), 0.12},
       // teapots.DAE holds three teapots, one material each: the first (blue, patterned) is ours.
       {"teapot", "teapots", "teapot (the blue one of assimp-testmodels Collada/teapots.DAE)",
-       RotX(90), 0.22, 0},
-      {"spider", "spider", "toy spider (assimp-testmodels OBJ/spider.obj), textured", RotX(90),
-       0.16},
-      {"wuson", "wuson", "Wuson figurine (assimp-testmodels OBJ/WusonOBJ.obj)", RotX(90), 0.14},
-      {"bunny", "bunny", "Stanford bunny (glmark2-data bunny.obj)", RotX(90), 0.15},
-      {"cat", "cat", "lying cat figurine (glmark2-data cat.3ds)", RotX(180), 0.18},
-      {"horse", "horse", "rearing horse figurine (glmark2-data horse.3ds)", RotX(180), 0.22},
+       Turn(90, Vector3d::UnitX()), 0.22, 0},
+      {"spider", "spider", "toy spider (assimp-testmodels OBJ/spider.obj), textured",
+       Turn(90, Vector3d::UnitX()), 0.16},
+      {"wuson", "wuson", "Wuson figurine (assimp-testmodels OBJ/WusonOBJ.obj)",
+       Turn(90, Vector3d::UnitX()), 0.14},
+      {"bunny", "bunny", "Stanford bunny (glmark2-data bunny.obj)", Turn(90, Vector3d::UnitX()),
+       0.15},
+      {"cat", "cat", "lying cat figurine (glmark2-data cat.3ds)", Turn(180, Vector3d::UnitX()),
+       0.18},
+      {"horse", "horse", "rearing horse figurine (glmark2-data horse.3ds)",
+       Turn(180, Vector3d::UnitX()), 0.22},
   };
   return models;
 }
@@ -386,7 +379,7 @@ ZooObject LoadDebian(const DebianModel& model) {
   o.resting_rotations = {Eigen::Matrix3d::Identity()};
   o.mesh = core::LoadMesh(core::RequireDataFile(model.data_id));
   if (model.only_material >= 0) KeepMaterial(o.mesh, static_cast<uint32_t>(model.only_material));
-  const Eigen::Matrix3f r = Clean(model.R_model_from_file).cast<float>();
+  const Eigen::Matrix3f r = model.R_model_from_file.cast<float>();
   for (auto& p : o.mesh.positions) p = r * p;
   for (auto& n : o.mesh.normals) n = r * n;
   const Eigen::AlignedBox3f box = o.mesh.Bounds();
