@@ -1,7 +1,6 @@
 #include "scenes/dataset_writer.h"
 
 #include <charconv>
-#include <chrono>
 #include <mutex>
 #include <set>
 
@@ -11,6 +10,7 @@
 #include "core/log.h"
 #include "core/sha256.h"
 #include "core/thread_pool.h"
+#include "core/timing.h"
 #include "core/version.h"
 #include "scenes/manifest.h"
 
@@ -145,7 +145,7 @@ Manifest BaseManifest(const FrameGenerator& generator, int64_t frames,
 
 GenerateSummary GenerateDataset(const FrameGenerator& generator, const fs::path& out_dir,
                                 const GenerateOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const core::SteadyClock::time_point start = core::SteadyClock::now();
   if (options.frames < 0) throw core::Error::BadInput("--frames", "must not be negative");
   const std::string config_yaml = generator.ResolvedConfigYaml();
   const std::string config_sha = core::Sha256Hex(config_yaml);
@@ -252,8 +252,7 @@ GenerateSummary GenerateDataset(const FrameGenerator& generator, const fs::path&
   WriteManifest(out_dir, manifest);
 
   summary.frames_generated = summary.frames_in_shard - summary.frames_skipped;
-  summary.elapsed_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.elapsed_s = core::SecondsSince(start);
   summary.frames_per_s = summary.elapsed_s > 0
                              ? static_cast<double>(summary.frames_generated) / summary.elapsed_s
                              : 0.0;
