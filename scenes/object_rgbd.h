@@ -1,8 +1,7 @@
-// The object_rgbd dataset kind (Hough-forest paper, Sec. III; issue 5 item 4): tabletop scenes of
-// 3-8 zoo objects (scenes/object_zoo.h) resting on a textured table without interpenetration,
-// with unannotated distractors, random lighting and colours, seen by an RGB-D camera on a
-// hemisphere, written in the BOP layout (shared/reference.md section 4) so that bop_toolkit and
-// scenes/bop_dataset.h read it.
+// The object_rgbd dataset kind (Hough-forest paper, Sec. III): tabletop scenes of 3-8 zoo objects
+// (scenes/object_zoo.h) resting on a textured table without interpenetration, with unannotated
+// distractors, random lighting and colours, seen by an RGB-D camera on a hemisphere, written in
+// the BOP layout (scenes/bop_writer.h) so that bop_toolkit and scenes/bop_dataset.h read it.
 //
 // One dataset frame is one BOP scene: frame k writes DIR/<split>/<k:06d>/ with images_per_scene
 // camera views of one table arrangement and the scene's three JSON files, so every file has one
