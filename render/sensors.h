@@ -2,7 +2,9 @@
 // equation it implements (docs/render.md, shared/reference.md section 6), and deterministic given
 // (seed, frame): noise comes from core::Rng streams keyed by frame and image row, so results do
 // not depend on the thread count. A sensor renders what it needs itself (a projector view for
-// structured light, a second camera for stereo) through the Renderer it is given.
+// structured light, a second camera for stereo) through the Renderer it is given. Each model is
+// one file, render/internal/<name>_sensor.cpp, which lists its options once (OptionTable) for
+// both CreateSensor's YAML reading and Parameters().
 //
 //   ideal      the rendered depth as it is;
 //   kinect_v1  structured light: lateral jitter, Nguyen et al. 2012 axial noise, 1/8 px disparity
@@ -71,7 +73,8 @@ struct KinectV1Options {
   double max_depth_m = 4.5;
   double shadow_tolerance_m = 0.01;
   // The matcher's window over the dot pattern (0 or 1 disables it): depth survives where enough
-  // of the window's dots are measured and agree; see ApplyDotWindow in sensors.cpp.
+  // of the window's dots are measured and agree; see ApplyDotWindow in
+  // render/internal/kinect_v1_sensor.cpp.
   int dot_window_px = 9;                    // On an image this wide; scaled with the width.
   int dot_window_reference_width_px = 640;  // Kinect v1's IR image.
   double dot_density = 0.25;
@@ -105,7 +108,8 @@ struct StereoOptions {
 
 // The sensors' names, in documentation order.
 std::vector<std::string> KnownSensors();
-// A sensor with the given options (keys as the fields above); config may be empty.
+// A sensor with the given options (keys as the fields above; a key that is none of them is a
+// bad-input Error naming it); config may be null.
 std::unique_ptr<Sensor> CreateSensor(std::string_view name,
                                      const core::ConfigNode* config = nullptr);
 std::unique_ptr<Sensor> MakeKinectV1Sensor(const KinectV1Options& options = {});

@@ -288,5 +288,65 @@ TEST(CreateSensor, ReadsOptionsAndRefusesUnknownKeysAndNames) {
   EXPECT_THROW(CreateSensor("lidar"), core::Error);
 }
 
+// Parameters() is recorded in meta.json and dataset manifests: its keys, values and formatting
+// are part of every dataset's bytes.
+TEST(Sensor, ParametersRecordEveryOptionAsDatasetsDo) {
+  EXPECT_EQ(CreateSensor("ideal")->Parameters().dump(), "{}");
+  EXPECT_EQ(CreateSensor("kinect_v1")->Parameters().dump(),
+            R"({"axial_noise":true,"baseline_m":0.075,"disparity_step_px":0.125,)"
+            R"("dot_density":0.25,"dot_max_spread_px":0.35,)"
+            R"("dot_min_valid_fraction":0.8333333333333334,"dot_window_px":9,)"
+            R"("dot_window_reference_width_px":640,"lateral_noise":true,"max_depth_m":4.5,)"
+            R"("max_incidence_deg":80.0,"min_depth_m":0.4,"projector_shadow":true,)"
+            R"("shadow_tolerance_m":0.01})");
+  EXPECT_EQ(CreateSensor("tof")->Parameters().dump(),
+            R"({"flying_pixel_threshold_m":0.8,"noise_base_m":0.0005,"noise_onset_m":0.5,)"
+            R"("noise_slope":0.001,"pixel_shift_px":0.25})");
+  EXPECT_EQ(CreateSensor("stereo")->Parameters().dump(),
+            R"({"baseline_m":0.3,"block_size":5,"disp12_max_diff":1,"mask_background":true,)"
+            R"("min_disparity":0,"mode":"MODE_SGBM_3WAY","num_disparities":64,"p1":600,)"
+            R"("p2":2400,"speckle_range":2,"speckle_window_size":100,"uniqueness_ratio":15,)"
+            R"("vertex_noise_albedo":true})");
+  const core::ConfigNode sgbm =
+      core::ParseYamlConfig("three_way: false\nblock_size: 7\n", "stereo.yaml");
+  EXPECT_EQ(CreateSensor("stereo", &sgbm)->Parameters().dump(),
+            R"({"baseline_m":0.3,"block_size":7,"disp12_max_diff":1,"mask_background":true,)"
+            R"("min_disparity":0,"mode":"MODE_SGBM","num_disparities":64,"p1":1176,)"
+            R"("p2":4704,"speckle_range":2,"speckle_window_size":100,"uniqueness_ratio":15,)"
+            R"("vertex_noise_albedo":true})");
+}
+
+// Every key that Parameters() records is an option CreateSensor reads: a config of all of them at
+// other values gives those values back.
+TEST(CreateSensor, ReadsBackEveryRecordedParameter) {
+  for (const char* name : {"kinect_v1", "tof"}) {
+    core::Json changed = CreateSensor(name)->Parameters();
+    ASSERT_FALSE(changed.empty()) << name;
+    for (auto& [key, value] : changed.items()) {
+      if (value.is_boolean()) value = !value.get<bool>();
+      if (value.is_number_integer()) value = value.get<int>() + 2;
+      if (value.is_number_float()) value = 0.5 * value.get<double>();
+    }
+    const core::ConfigNode config = core::ParseYamlConfig(changed.dump(), "sensor.yaml");
+    EXPECT_EQ(CreateSensor(name, &config)->Parameters(), changed) << name;
+  }
+  // stereo records three_way as OpenCV's mode, and the penalties P1 and P2 it derives.
+  const core::ConfigNode sgbm = core::ParseYamlConfig("three_way: false\n", "stereo.yaml");
+  const core::Json stereo = CreateSensor("stereo", &sgbm)->Parameters();
+  EXPECT_EQ(stereo["mode"], "MODE_SGBM");
+  EXPECT_FALSE(stereo.contains("three_way"));
+}
+
+TEST(CreateSensor, AValueOfTheWrongTypeIsAnErrorNamingItsKey) {
+  const core::ConfigNode config = core::ParseYamlConfig("dot_window_px: wide\n", "kinect.yaml");
+  try {
+    CreateSensor("kinect_v1", &config);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("kinect.yaml: dot_window_px"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace posebench::render
