@@ -3,9 +3,15 @@
 // mesh of the file is merged into one TriangleMesh (node transforms applied, polygons
 // triangulated, identical vertices joined), keeping each part's material as a triangle material.
 // Writers produce binary little-endian PLY and Wavefront OBJ (+ MTL), atomically.
+// Implemented in core/internal/: mesh_load.cpp (import), assimp_guards.cpp and collada_guard.cpp
+// (input checks before assimp), texture_decode.cpp, mesh_write.cpp.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/mesh.h"
 
@@ -25,11 +31,31 @@ struct MeshLoadOptions {
 // cannot be parsed, or holds no triangle.
 TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
 
-// Binary little-endian PLY: x y z, then nx ny nz when there are normals, s t when there are UVs,
-// one int property per integer vertex attribute and one float property per float attribute
-// component (named "<name>" or "<name>_<k>" for dimension > 1); faces as "list uchar int
-// vertex_indices". Materials are not stored. Written atomically.
-void WriteMeshPly(const std::filesystem::path& path, const TriangleMesh& mesh);
+// What the PLY writer stores besides positions and faces. The defaults store everything the mesh
+// has.
+struct PlyWriteOptions {
+  // Multiplies every position (in double, then rounded to float), e.g. 1000 for a model stored in
+  // millimetres as BOP's are.
+  double position_scale = 1.0;
+  // The header's comment line, "comment <comment>"; none when empty. One line: no newline.
+  std::string comment = "written by posebench";
+  // Empty, or one 8-bit RGB colour per vertex, stored as "uchar red green blue" after the normals.
+  std::vector<std::array<uint8_t, 3>> vertex_rgb;
+  // Store the mesh's normals, UVs and vertex attributes when it has them.
+  bool normals = true;
+  bool uvs = true;
+  bool vertex_attributes = true;
+};
+
+// Binary little-endian PLY: x y z, then nx ny nz when there are normals, red green blue when
+// options.vertex_rgb is given, s t when there are UVs, one int property per integer vertex
+// attribute and one float property per float attribute component (named "<name>" or
+// "<name>_<k>" for dimension > 1); faces as "list uchar int vertex_indices". Materials are not
+// stored. Throws a bad-input Error when the mesh fails Validate or vertex_rgb has another size.
+std::string EncodeMeshPly(const TriangleMesh& mesh, const PlyWriteOptions& options = {});
+// EncodeMeshPly's bytes written atomically to `path` (errors name it).
+void WriteMeshPly(const std::filesystem::path& path, const TriangleMesh& mesh,
+                  const PlyWriteOptions& options = {});
 
 // Wavefront OBJ with positions, normals and UVs when present. When the mesh has materials, a
 // "<stem>.mtl" is written next to it (diffuse colour Kd, and map_Kd "<stem>_<i>.png" for each

@@ -3,6 +3,7 @@
 #include <array>
 #include <cctype>
 #include <cstdint>
+#include <cstring>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -438,6 +439,64 @@ TEST(WriteMeshPly, StoresVertexAttributesAsProperties) {
   const size_t header = bytes.find("end_header\n") + 11;
   EXPECT_EQ(bytes.size() - header, 3u * (3 * 4 + 4 + 3 * 4) + (1 + 3 * 4));
   EXPECT_EQ(LoadMesh(dir.path() / "tri.ply").num_triangles(), 1u);
+}
+
+TEST(WriteMeshPly, WritesTheBytesOfEncodeMeshPly) {
+  TriangleMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  mesh.normals.assign(3, Eigen::Vector3f(0, 0, 1));
+  mesh.triangles = {{0, 1, 2}};
+  ScopedTempDir dir;
+  WriteMeshPly(dir.path() / "tri.ply", mesh);
+  EXPECT_EQ(ReadFileToString(dir.path() / "tri.ply"), EncodeMeshPly(mesh));
+}
+
+// A BOP-style model (bop_toolkit's load_ply): millimetres, normals, uchar colours, no UVs.
+TEST(WriteMeshPly, OptionsScalePositionsAddColoursAndDropUvsAndAttributes) {
+  TriangleMesh mesh;
+  mesh.positions = {{0, 0, 0}, {0.25f, 0, 0}, {0, 0.5f, 0}};
+  mesh.normals.assign(3, Eigen::Vector3f(0, 0, 1));
+  mesh.uvs.assign(3, Eigen::Vector2f(0.5f, 0.5f));
+  mesh.triangles = {{0, 1, 2}};
+  mesh.vertex_int_attributes["part"] = {3, 4, 5};
+  PlyWriteOptions options;
+  options.position_scale = 1000.0;
+  options.comment = "model duck, millimetres";
+  options.vertex_rgb = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}};
+  options.uvs = false;
+  options.vertex_attributes = false;
+  const std::string bytes = EncodeMeshPly(mesh, options);
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\ncomment model duck, millimetres\nelement vertex 3\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  ASSERT_EQ(bytes.substr(0, header.size()), header);
+  ASSERT_EQ(bytes.size(), header.size() + 3 * (6 * 4 + 3) + (1 + 3 * 4));
+  float x1 = 0;  // Vertex 1's x: after vertex 0's 27 bytes.
+  std::memcpy(&x1, bytes.data() + header.size() + 27, 4);
+  EXPECT_EQ(x1, 250.0f);
+  EXPECT_EQ(static_cast<uint8_t>(bytes[header.size() + 27 + 24 + 1]), 255u);  // Vertex 1 green.
+
+  ScopedTempDir dir;
+  WriteMeshPly(dir.path() / "model.ply", mesh, options);
+  const TriangleMesh back = LoadMesh(dir.path() / "model.ply");
+  ASSERT_EQ(back.num_triangles(), 1u);
+  EXPECT_TRUE(back.uvs.empty());
+  EXPECT_TRUE(back.Bounds().max().isApprox(Eigen::Vector3f(250, 500, 0)));
+
+  options.comment.clear();
+  EXPECT_EQ(EncodeMeshPly(mesh, options).find("comment"), std::string::npos);
+  options.vertex_rgb.pop_back();
+  try {
+    EncodeMeshPly(mesh, options);
+    ADD_FAILURE() << "a colour missing was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+    EXPECT_NE(std::string(e.what()).find("2 PLY vertex colours for 3 vertices"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(WriteMeshObj, RoundTripsWithMaterialsAndTextures) {
