@@ -15,7 +15,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <span>
 #include <string>
@@ -26,6 +25,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/file.h"
 
 namespace posebench::core::internal {
 
@@ -74,9 +74,11 @@ inline const std::filesystem::path& FuzzScratchDir() {
   return dir;
 }
 
+// The bytes of a kept input or seed file; throws a bad-input Error when it cannot be read. Not
+// built from std::istreambuf_iterator: inlined at -O3, gcc 12 reports its streambuf reads as
+// potential null dereferences (-Wnull-dereference) in every file including this header.
 inline std::string ReadFuzzFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return ReadFileToString(path);
 }
 
 // Fuzz executables: with POSEBENCH_FUZZ_WRITE_SEEDS=DIR set, writes the registered seeds to
