@@ -16,7 +16,7 @@ Progress::Progress(std::string label, int64_t total, ProgressOptions options)
       total_(total),
       options_(std::move(options)),
       mode_(options_.mode),
-      start_(std::chrono::steady_clock::now()) {
+      start_(SteadyClock::now()) {
   if (mode_ == ProgressMode::kAuto) {
     if (!LogEnabled(LogLevel::kInfo)) {
       mode_ = ProgressMode::kSilent;
@@ -42,7 +42,7 @@ Progress::~Progress() {
 }
 
 double Progress::ElapsedSeconds() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return SecondsSince(start_);
 }
 
 void Progress::Advance(int64_t count) {

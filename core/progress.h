@@ -4,12 +4,13 @@
 #pragma once
 
 #include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <string_view>
+
+#include "core/timing.h"
 
 namespace posebench::core {
 
@@ -55,7 +56,7 @@ class Progress {
   int64_t total_;
   ProgressOptions options_;
   ProgressMode mode_;
-  std::chrono::steady_clock::time_point start_;
+  SteadyClock::time_point start_;
   std::atomic<int64_t> done_{0};
   std::atomic<double> next_render_s_{0.0};
   std::mutex render_mutex_;
