@@ -1,13 +1,14 @@
-// Split objectives: each aggregates per-sample statistics into a flat array of doubles (so the
-// trainer can prefix-sum them over threshold bins) and scores a set by its count-weighted impurity
-// n * H. The gain of a split is (W(parent) - W(left) - W(right)) / n. Objectives hold spans onto
-// the caller's targets, which must outlive them; sample s indexes those targets.
+// Split objectives and their contract. An objective aggregates per-sample statistics into a flat
+// array of doubles (so the trainer can prefix-sum them over threshold bins) and scores a set by
+// its count-weighted impurity W = n * H; the gain of a split is (W(parent) - W(left) - W(right)) /
+// n. Objectives hold spans onto the caller's targets, which must outlive them; sample s indexes
+// those targets. Like scikit-learn's Criterion, the contract is one required concept and named
+// optional fast paths the trainer uses when an objective has them; every objective of the engine
+// is checked against them below (MSIG in msig.h).
 #pragma once
 
-#include <bit>
-#include <cmath>
+#include <concepts>
 #include <cstdint>
-#include <limits>
 #include <span>
 #include <vector>
 
@@ -28,29 +29,46 @@ enum ObjectiveTag : uint32_t {
 // n log n - sum_c c log c = n * H for class weights c summing to n (Shannon entropy in nats).
 double WeightedClassEntropy(const double* class_weights, int num_classes);
 
-namespace internal {
-// x ln x for the integers 0..kXLogXTableSize-1 (the values WeightedClassEntropy uses for integer
-// weights), so that integer class counts score bit-identically without converting to double.
-constexpr int kXLogXTableSize = 1 << 16;
-const double* XLogXIntegerTable();
-// x ln x for any integer count, equal to the table where it has the value.
-inline double XLogXOfCount(int64_t c, const double* table) {
-  if (c < kXLogXTableSize) return table[c];
-  const auto x = static_cast<double>(c);
-  return x * std::log(x);
-}
-// WeightedClassEntropy of integer counts, bit-identical to it on the same counts (zero classes
-// add exactly 0, so they need no branch).
-inline double WeightedCountEntropy(const int32_t* counts, int num_classes, const double* table) {
-  int64_t n = 0;
-  double sum = 0.0;
-  for (int c = 0; c < num_classes; ++c) {
-    n += counts[c];
-    sum += XLogXOfCount(counts[c], table);
-  }
-  return XLogXOfCount(n, table) - sum;
-}
-}  // namespace internal
+// What every objective provides (the trainer's only calls on it).
+//   kTag: its model-file tag. stat_size(): doubles of statistics per set. Add(sample, stats): adds
+//   one sample's statistics. WeightedImpurity(stats, mode): n * H of a set. DrawMode(rng,
+//   node_stats): per node, which term it optimises (e.g. a Hough node's class or offset entropy);
+//   node_stats are the node's statistics when ModeFromNodeStatsObjective holds, else unset.
+template <typename O>
+concept ForestObjective = requires(const O o, core::Rng& rng, double* stats) {
+  { o.stat_size() } -> std::convertible_to<int>;
+  { o.DrawMode(rng, static_cast<const double*>(stats)) } -> std::convertible_to<int>;
+  o.Add(uint32_t{0}, stats);
+  { o.WeightedImpurity(static_cast<const double*>(stats), 0) } -> std::convertible_to<double>;
+  { O::kTag } -> std::convertible_to<uint32_t>;
+};
+
+// Optional: DrawMode reads the node's statistics, which the trainer then sums for every node.
+template <typename O>
+concept ModeFromNodeStatsObjective = ForestObjective<O> && requires {
+  requires O::kModeFromNodeStats;
+};
+
+// Optional fast path: every sample weighs 1 and carries a class label. UnitWeightLabels() gives
+// the labels (in [0, num_classes())) or nullptr when the weights are not all 1 after all; the
+// trainer then counts classes in integers, which scores bit for bit as the double statistics do.
+template <typename O>
+concept UnitWeightLabelObjective = ForestObjective<O> && requires(const O o) {
+  { o.UnitWeightLabels() } -> std::same_as<const int32_t*>;
+  { o.num_classes() } -> std::convertible_to<int>;
+};
+
+// Optional fast path: the objective scores all thresholds of one candidate itself, from the
+// samples and their threshold bins (bin b: between thresholds b-1 and b, num_bins = T + 1):
+// left[k] / right[k] become W of the samples left / right of threshold k, right[T] W of the whole
+// node. With prune_below > -inf it may instead return false (left / right unset) when no
+// threshold's gain per sample can reach prune_below; otherwise it returns true, with the values
+// it gives without prune_below.
+template <typename O>
+concept SweepObjective = ForestObjective<O> &&
+    requires(const O o, std::span<const uint32_t> ids, std::span<double> out) {
+  { o.SweepSamples(ids, ids, size_t{0}, out, out, 0.0) } -> std::same_as<bool>;
+};
 
 // Shannon entropy of class histograms (Shotton 2011 PARTS; Hough paper Eq. 2: U1 = -|A| sum P ln
 // P).
@@ -158,103 +176,6 @@ class GaussianEntropyObjective {
   int stat_size_;
 };
 
-// A discretised metric space U' = {u'_1..u'_V} with its sparse kernel matrix (MSIG paper Eq. 10):
-// row i lists the neighbours J_i,m of u'_i and their weights K_i,m. Any metric works; bodymodels
-// provides the body surface with geodesic distances.
-struct MetricSpaceKernel {
-  int num_points = 0;              // V
-  std::vector<int32_t> row_begin;  // V + 1 offsets into neighbour / weight.
-  std::vector<int32_t> neighbour;  // J_i,m
-  std::vector<double> weight;      // K_i,m
-  // The transpose, for scattering one bin's mass to the rows that read it.
-  std::vector<int32_t> col_begin;
-  std::vector<int32_t> col_row;
-  std::vector<double> col_weight;
-  std::vector<double>
-      col_sum;  // Per column j: sum_i K_i,j, the smoothed mass one sample at j adds.
-
-  // From rows given as (neighbour, weight) lists; builds the transpose. Weights must be >= 0.
-  static MetricSpaceKernel FromRows(int num_points, std::vector<int32_t> row_begin,
-                                    std::vector<int32_t> neighbour, std::vector<double> weight);
-  // Euclidean point set (num_points x dim), kernel of Eq. 9 k = exp(-d^2 / (2 sigma^2)) truncated
-  // at cutoff_sigmas * sigma, each row normalised to sum to one.
-  static MetricSpaceKernel FromEuclideanPoints(std::span<const float> points, int dim, double sigma,
-                                               double cutoff_sigmas = 3.0);
-};
-
-namespace internal {
-// ln x for normal x > 0, from IEEE double operations only (no libm, no table),
-// so that MSIG gains are the same on every x86-64 machine and whatever vector width the compiler
-// gives the loops that call it: x = 2^e m with m in [sqrt(1/2), sqrt(2)), and ln m = 2 atanh(s),
-// s = (m - 1) / (m + 1), |s| < 0.1716, summed to s^19 (truncation < 1e-16 relative).
-inline double MsigLog(double x) {
-  // With t = bits(x) + 2^63 - bits(sqrt(1/2)), the top 12 bits of t are e + 2048, where e is the
-  // exponent of x plus one where its mantissa is >= sqrt(2) (the carry); only 64-bit adds, masks
-  // and logical shifts, which SSE2 has for every lane.
-  constexpr uint64_t kBias = 0x8000000000000000ULL - 0x3fe6a09e667f3bcdULL;
-  constexpr uint64_t kTop12 = 0xfff0000000000000ULL;
-  const auto bits = std::bit_cast<uint64_t>(x);
-  const uint64_t t = bits + kBias;
-  const double m = std::bit_cast<double>(bits - (t & kTop12) + 0x8000000000000000ULL);
-  // e as a double, exactly: 2^52 + (e + 2048) has those integer bits as its mantissa.
-  const double e = std::bit_cast<double>((t >> 52) | 0x4330000000000000ULL) - (0x1p52 + 2048.0);
-  const double f = m - 1.0;  // Exact (Sterbenz).
-  const double s = f / (2.0 + f);
-  const double z = s * s;
-  // 2 atanh(s) = 2 s (1 + z / 3 + z^2 / 5 + ...), z = s^2 < 0.0295: to z^9 (Horner).
-  double series = 1.0 / 19.0;
-  for (double c :
-       {1.0 / 17.0, 1.0 / 15.0, 1.0 / 13.0, 1.0 / 11.0, 1.0 / 9.0, 1.0 / 7.0, 1.0 / 5.0, 1.0 / 3.0})
-    series = c + z * series;
-  const double log_m = 2.0 * s + 2.0 * s * (z * series);
-  constexpr double kLn2 = 0.6931471805599453094;
-  return e * kLn2 + log_m;
-}
-// x ln x (Eq. 14's terms) for x >= 0 with MsigLog, which is finite for 0 and subnormals (it
-// reads them as numbers in [1, 2) times 2^-1023), so 0 gives exactly 0 without a branch and loops
-// over it vectorise.
-inline double MsigXLogX(double x) {
-  return x * MsigLog(x);
-}
-}  // namespace internal
-
-// MSIG entropy, paper Eq. 14: H = -sum_i g_i ln g_i over U', where g_i = (1/N) sum_m
-// pi_{J_i,m} K_i,m (Eq. 12) smooths the histogram pi of the N samples over U'. Returns N * H;
-// costs V + (nonzero bins) * M. `g` is scratch of size V, all zeros on entry and on return.
-double MsigWeightedEntropy(const double* histogram, const MetricSpaceKernel& kernel,
-                           std::vector<double>& g, std::vector<int32_t>& touched);
-
-// Metric Space Information Gain (MSIG paper Eq. 5 with Eq. 14): the statistics are the histogram
-// over U' of the samples' discretised targets alpha(u) (Eq. 13).
-class MsigObjective {
- public:
-  static constexpr uint32_t kTag = kMsigTag;
-  // bins[s] = alpha(u_s) in [0, V); the kernel must outlive the objective.
-  MsigObjective(std::span<const int32_t> bins, const MetricSpaceKernel& kernel);
-  int stat_size() const { return kernel_->num_points; }
-  int DrawMode(core::Rng& /*rng*/, const double* /*node_stats*/) const { return 0; }
-  void Add(uint32_t sample, double* stats) const { stats[bins_[sample]] += 1.0; }
-  double WeightedImpurity(const double* stats, int mode) const;
-  // All thresholds of one candidate at once: sample_bins[i] in [0, num_bins) is the threshold bin
-  // of samples[i] (bin b: between thresholds b-1 and b); left[k] / right[k] become N * H of the
-  // samples left / right of threshold k (right[T], T = num_bins - 1, is the whole node). Each
-  // side is built up bin by bin: a bin changes g (Eq. 12) only in the rows its occupied (bin,
-  // U' point) cells reach through the kernel, so the entropies (Eq. 14) are updated
-  // incrementally, O(n + cells * M) per candidate, with no O(V) or O(T V) term.
-  // With prune_below > -inf, returns false (left / right unset) when an upper bound on every
-  // threshold's gain per sample is below prune_below (the best gain the caller has already):
-  // the candidate cannot win, and the bound skips the logarithms of the exact sweep. Otherwise
-  // fills left / right, the same values as without prune_below, and returns true.
-  bool SweepSamples(std::span<const uint32_t> samples, std::span<const uint32_t> sample_bins,
-                    size_t num_bins, std::span<double> left, std::span<double> right,
-                    double prune_below = -std::numeric_limits<double>::infinity()) const;
-  int32_t TargetBin(uint32_t sample) const { return bins_[sample]; }
-
- private:
-  std::span<const int32_t> bins_;
-  const MetricSpaceKernel* kernel_;
-};
-
 // Hough forest objective (Gall & Lempitsky; Hough paper Eq. 2-4): class entropy U1 and the
 // Gaussian entropy of the offsets / poses of foreground samples U2. Each node draws which one it
 // optimises (kRandom), or every node uses U1 + weight * U2 (kWeightedSum).
@@ -297,4 +218,13 @@ class HoughObjective {
   int gaussian_size_;
 };
 
+static_assert(UnitWeightLabelObjective<ShannonObjective>);
+static_assert(UnitWeightLabelObjective<ReweightedShannonObjective>);  // Always nullptr: weighted.
+static_assert(ForestObjective<VarianceObjective>);
+static_assert(ForestObjective<GaussianEntropyObjective>);
+static_assert(ModeFromNodeStatsObjective<HoughObjective>);
+
 }  // namespace posebench::forest
+
+// MSIG, the metric-space objective, has its own file; objectives.h names every objective.
+#include "forest/msig.h"  // IWYU pragma: export

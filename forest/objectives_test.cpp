@@ -10,8 +10,10 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "core/rng.h"
-#include "forest/train.h"
+#include "forest/internal/evaluate_thresholds.h"
+#include "forest/msig.h"
 
 namespace posebench::forest {
 namespace {
@@ -244,38 +246,6 @@ std::vector<float> CirclePoints(int v) {
     points.push_back(static_cast<float>(std::sin(a)));
   }
   return points;
-}
-
-TEST(Msig, LogMatchesStdLogAndIsExactAtZero) {
-  // Log-uniform over the normal range, plus the edges of the mantissa reduction (1, sqrt(2)).
-  core::Rng rng = core::Rng::ForItem(13, core::RngStream::kTest, 0);
-  std::vector<double> xs = {1.0,
-                            2.0,
-                            0.5,
-                            std::sqrt(2.0),
-                            std::nextafter(std::sqrt(2.0), 0.0),
-                            std::nextafter(1.0, 0.0),
-                            std::nextafter(1.0, 2.0),
-                            0x1p-1022,
-                            1e308};
-  for (int i = 0; i < 20000; ++i) xs.push_back(std::exp(rng.Uniform(-700.0, 700.0)));
-  for (int i = 0; i < 20000; ++i) xs.push_back(rng.Uniform(0.5, 2.0));
-  double worst = 0.0;
-  for (double x : xs) {
-    const double want = std::log(x);
-    worst = std::max(worst, std::abs(internal::MsigLog(x) - want) / std::max(std::abs(want), 1.0));
-  }
-  EXPECT_LT(worst, 1e-15);
-  EXPECT_EQ(internal::MsigXLogX(0.0), 0.0);
-  EXPECT_EQ(internal::MsigLog(1.0), 0.0);
-  // The same bits whether the compiler vectorises the loop (release builds) or not: one call at a
-  // time through a pointer the optimiser cannot see through.
-  std::vector<double> batch(xs.size());
-  for (size_t i = 0; i < xs.size(); ++i) batch[i] = internal::MsigXLogX(xs[i]);
-  double (*volatile one)(double) = internal::MsigXLogX;
-  size_t differ = 0;
-  for (size_t i = 0; i < xs.size(); ++i) differ += batch[i] != one(xs[i]);
-  EXPECT_EQ(differ, 0u);
 }
 
 TEST(Msig, SparseEntropyMatchesDenseEquations12And14) {
