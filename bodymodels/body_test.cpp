@@ -163,19 +163,24 @@ TEST(GeodesicKernel, RowsSumToOneAndKeepOnlyNeighboursWithinTheCutoff) {
     double sum = 0.0;
     bool self = false;
     float largest = 0.0f;
-    for (uint32_t e = k.row_offsets[i]; e < k.row_offsets[i + 1]; ++e) {
-      sum += k.values[e];
-      self |= k.neighbours[e] == i;
-      largest = std::max(largest, k.values[e]);
-      if (e > k.row_offsets[i]) {
-        ASSERT_LT(k.neighbours[e - 1], k.neighbours[e]);
+    const auto& row_offsets = k.matrix.row_begin;
+    const auto& neighbours = k.matrix.neighbour;
+    auto values = [&](size_t e) { return static_cast<float>(k.matrix.weight[e]); };
+    const auto row_begin = static_cast<size_t>(row_offsets[i]);
+    const auto row_end = static_cast<size_t>(row_offsets[i + 1]);
+    for (size_t e = row_begin; e < row_end; ++e) {
+      sum += values(e);
+      self |= static_cast<size_t>(neighbours[e]) == i;
+      largest = std::max(largest, values(e));
+      if (e > row_begin) {
+        ASSERT_LT(neighbours[e - 1], neighbours[e]);
       }
     }
     ASSERT_NEAR(sum, 1.0, 1e-5);
     ASSERT_TRUE(self);
     // The smallest kept entry relative to the self entry (kernel value 1) is above exp(-4.5).
-    for (uint32_t e = k.row_offsets[i]; e < k.row_offsets[i + 1]; ++e)
-      ASSERT_GE(k.values[e] / largest, min_value_unnormalised * 0.999);
+    for (size_t e = row_begin; e < row_end; ++e)
+      ASSERT_GE(values(e) / largest, min_value_unnormalised * 0.999);
   }
   // Alpha maps each discretisation vertex to itself.
   for (size_t i = 0; i < k.num_points(); ++i) ASSERT_EQ(k.alpha[k.point_vertices[i]], i);

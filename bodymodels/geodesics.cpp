@@ -133,14 +133,17 @@ GeodesicKernel BuildGeodesicKernel(const core::TriangleMesh& mesh,
       for (const auto& [j, k] : entries) row.emplace_back(j, static_cast<float>(k / z));
     }
   });
-  kernel.row_offsets.push_back(0);
+  std::vector<int32_t> row_begin = {0}, neighbour;
+  std::vector<double> weight;  // Float-rounded, as the kernel files store them.
   for (const auto& row : rows) {
     for (const auto& [j, k] : row) {
-      kernel.neighbours.push_back(j);
-      kernel.values.push_back(k);
+      neighbour.push_back(static_cast<int32_t>(j));
+      weight.push_back(k);
     }
-    kernel.row_offsets.push_back(static_cast<uint32_t>(kernel.neighbours.size()));
+    row_begin.push_back(static_cast<int32_t>(neighbour.size()));
   }
+  kernel.matrix = core::SparseKernel::FromRows(static_cast<int>(m), std::move(row_begin),
+                                               std::move(neighbour), std::move(weight));
   for (uint32_t v : kernel.point_vertices) kernel.embedding_m.push_back(mesh.positions[v]);
   return kernel;
 }
@@ -171,9 +174,10 @@ std::string EncodeGeodesicKernel(const GeodesicKernel& kernel, uint64_t key) {
   w.Put(kernel.max_vertex_to_point_m);
   PutVector(w, kernel.point_vertices);
   PutVector(w, kernel.alpha);
-  PutVector(w, kernel.row_offsets);
-  PutVector(w, kernel.neighbours);
-  PutVector(w, kernel.values);
+  const core::SparseKernel& k = kernel.matrix;
+  PutVector(w, std::vector<uint32_t>(k.row_begin.begin(), k.row_begin.end()));
+  PutVector(w, std::vector<uint32_t>(k.neighbour.begin(), k.neighbour.end()));
+  PutVector(w, std::vector<float>(k.weight.begin(), k.weight.end()));  // Exact: float-valued.
   std::vector<float> embedding;
   for (const auto& p : kernel.embedding_m) embedding.insert(embedding.end(), {p.x(), p.y(), p.z()});
   PutVector(w, embedding);
@@ -189,17 +193,30 @@ bool DecodeGeodesicKernel(const std::string& bytes, uint64_t key, GeodesicKernel
   if (!r.Get(file_key) || file_key != key) return false;
   GeodesicKernel out;
   int64_t num_points = 0;
-  std::vector<float> embedding;
+  std::vector<float> embedding, values;
+  std::vector<uint32_t> row_offsets, neighbours;
   if (!r.Get(num_points) || !r.Get(out.options.sigma_m) || !r.Get(out.options.cutoff_sigmas) ||
       !r.Get(out.options.first_point) || !r.Get(out.max_vertex_to_point_m) ||
-      !GetVector(r, out.point_vertices) || !GetVector(r, out.alpha) ||
-      !GetVector(r, out.row_offsets) || !GetVector(r, out.neighbours) ||
-      !GetVector(r, out.values) || !GetVector(r, embedding) || !r.AtEnd())
+      !GetVector(r, out.point_vertices) || !GetVector(r, out.alpha) || !GetVector(r, row_offsets) ||
+      !GetVector(r, neighbours) || !GetVector(r, values) || !GetVector(r, embedding) || !r.AtEnd())
     return false;
   out.options.num_points = static_cast<int>(num_points);
   if (embedding.size() != 3 * out.point_vertices.size() ||
-      out.row_offsets.size() != out.point_vertices.size() + 1)
+      row_offsets.size() != out.point_vertices.size() + 1 || out.point_vertices.empty() ||
+      out.point_vertices.size() > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
     return false;
+  for (const uint32_t x : row_offsets)
+    if (x > static_cast<uint32_t>(std::numeric_limits<int32_t>::max())) return false;
+  try {
+    // A damaged file's rows are refused like any other damage: the kernel is then rebuilt.
+    out.matrix =
+        core::SparseKernel::FromRows(static_cast<int>(out.point_vertices.size()),
+                                     std::vector<int32_t>(row_offsets.begin(), row_offsets.end()),
+                                     std::vector<int32_t>(neighbours.begin(), neighbours.end()),
+                                     std::vector<double>(values.begin(), values.end()));
+  } catch (const core::Error&) {
+    return false;
+  }
   for (size_t i = 0; i < out.point_vertices.size(); ++i)
     out.embedding_m.emplace_back(embedding[3 * i], embedding[3 * i + 1], embedding[3 * i + 2]);
   kernel = std::move(out);

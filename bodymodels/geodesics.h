@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "core/mesh.h"
+#include "core/sparse_kernel.h"
 
 namespace posebench::bodymodels {
 
@@ -42,23 +43,23 @@ struct GeodesicKernel {
   GeodesicKernelOptions options;
   std::vector<uint32_t> point_vertices;  // U': vertex index of each discretisation point.
   std::vector<uint32_t> alpha;           // Per vertex: index of its nearest point (geodesically).
-  // K in compressed rows (Eq. 10 with a variable neighbour count): row i holds the points j with
-  // d(u'_i, u'_j) <= cutoff, values exp(-d^2 / (2 sigma^2)) / Z_i with Z_i making the row sum 1.
-  std::vector<uint32_t> row_offsets;
-  std::vector<uint32_t> neighbours;
-  std::vector<float> values;
+  // K (Eq. 10 with a variable neighbour count): row i holds the points j with d(u'_i, u'_j) <=
+  // cutoff, in increasing j, weights exp(-d^2 / (2 sigma^2)) / Z_i rounded to float, Z_i making
+  // the row sum 1. The matrix forest::MsigObjective scores with, alpha giving each sample's bin.
+  core::SparseKernel matrix;
   // The Vitruvian embedding: rest-pose position (metres) of each discretisation point.
   std::vector<Eigen::Vector3f> embedding_m;
   double max_vertex_to_point_m = 0.0;  // Covering radius of the discretisation.
 
   size_t num_points() const { return point_vertices.size(); }
-  size_t num_nonzeros() const { return values.size(); }
+  size_t num_nonzeros() const { return matrix.num_nonzeros(); }
 };
 
 GeodesicKernel BuildGeodesicKernel(const core::TriangleMesh& mesh,
                                    const GeodesicKernelOptions& options = {});
 
-// Kernel files: "PBKERN" magic, version, key, then the arrays. Same kernel -> same bytes.
+// Kernel files: "PBKERN" magic, version, key, then the arrays (K's rows as uint32 offsets,
+// uint32 neighbours and float weights). Same kernel -> same bytes.
 std::string EncodeGeodesicKernel(const GeodesicKernel& kernel, uint64_t key);
 bool DecodeGeodesicKernel(const std::string& bytes, uint64_t key, GeodesicKernel& kernel);
 
