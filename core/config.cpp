@@ -11,6 +11,7 @@
 
 #include "core/file.h"
 #include "core/internal/one_line.h"
+#include "core/internal/value_type_name.h"
 
 namespace posebench::core {
 namespace internal {
@@ -93,20 +94,6 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& source_name,
 }
 
 template <typename T>
-constexpr const char* TypeName() {
-  if constexpr (std::is_same_v<T, bool>)
-    return "a boolean (true or false)";
-  else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>)
-    return "a non-negative integer";
-  else if constexpr (std::is_integral_v<T>)
-    return "an integer";
-  else if constexpr (std::is_floating_point_v<T>)
-    return "a finite number";
-  else
-    return "a string";
-}
-
-template <typename T>
 struct IsVector : std::false_type {};
 template <typename T>
 struct IsVector<std::vector<T>> : std::true_type {};
@@ -125,13 +112,13 @@ T Convert(const YAML::Node& node, const std::string& where) {
     return values;
   } else {
     if (!node.IsScalar()) {
-      throw BadInput(where,
-                     StrCat("expected ", TypeName<T>(), ", got ", KindName(node), LineOf(node)));
+      throw BadInput(where, StrCat("expected ", internal::ValueTypeName<T>(), ", got ",
+                                   KindName(node), LineOf(node)));
     }
     const std::string& text = node.Scalar();
     auto fail = [&]() -> Error {
-      return BadInput(where,
-                      StrCat("expected ", TypeName<T>(), ", got '", text, "'", LineOf(node)));
+      return BadInput(where, StrCat("expected ", internal::ValueTypeName<T>(), ", got '", text, "'",
+                                    LineOf(node)));
     };
     if constexpr (std::is_same_v<T, std::string>) {
       return text;

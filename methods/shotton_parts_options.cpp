@@ -3,13 +3,13 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "methods/internal/json_params.h"
+#include "core/json_params.h"
 
 namespace posebench::methods {
 namespace {
 
 // A non-empty list of finite values >= 0 (> 0 unless allow_zero). Params: core::ConfigNode or
-// internal::JsonParams.
+// core::JsonParams.
 template <typename Params>
 std::vector<double> GridValues(const Params& node, std::string_view key,
                                const std::vector<double>& defaults, bool allow_zero) {
@@ -64,7 +64,7 @@ ShottonPartsOptions ShottonPartsOptionsFromConfig(const core::ConfigNode& node) 
 
 ShottonPartsOptions ShottonPartsOptionsFromJson(const core::Json& params,
                                                 std::string_view source_name) {
-  const internal::JsonParams reader(params, source_name);
+  const core::JsonParams reader(params, source_name);
   ShottonPartsOptions options = ReadOptions(reader);
   reader.RejectUnknownKeys();
   return options;

@@ -58,7 +58,7 @@ TEST(ShottonPartsOptions, JsonErrorsNameTheKey) {
   EXPECT_EQ(FromJsonMessage({{"seed", -1}}),
             "params: seed: expected a non-negative integer, got -1");
   EXPECT_EQ(FromJsonMessage({{"fill_missing_joints", 1}}),
-            "params: fill_missing_joints: expected true or false, got 1");
+            "params: fill_missing_joints: expected a boolean (true or false), got 1");
   EXPECT_EQ(FromJsonMessage({{"grid", {{"bandwidths_m", {0.1, 0.0}}}}}),
             "params: grid.bandwidths_m: values must be > 0");
   EXPECT_EQ(FromJsonMessage({{"grid", {{"push_backs_m", {0.1, "x"}}}}}),
