@@ -1,7 +1,7 @@
 find_package(assimp 5 REQUIRED CONFIG)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
-find_package(ZLIB REQUIRED)  # mesh_io.cpp inflates Collada documents inside .zae archives
+find_package(ZLIB REQUIRED)  # internal/zip_entries.cpp inflates Collada documents inside .zae archives
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET GLOBAL libdeflate)  # png.cpp's fast encoder
 posebench_add_module(NAME core

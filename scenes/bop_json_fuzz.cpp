@@ -69,29 +69,35 @@ POSEBENCH_FUZZ_TARGET(bop_json_fuzz, data) {
   });
 }
 
+// A seed: the file selector byte, then the file's text. Built by append, not `char + string`,
+// whose inlined copy gcc 12 reports at -O3 as out of bounds (-Warray-bounds, a false positive).
+namespace {
+std::string Seed(size_t file, std::string_view json) {
+  std::string seed(1, static_cast<char>(file));
+  seed.append(json);
+  return seed;
+}
+}  // namespace
+
 POSEBENCH_FUZZ_SEEDS(bop_json_fuzz) {
   std::vector<std::string> seeds;
   for (size_t i = 0; i < kFiles.size(); ++i) {
-    if (*kFiles[i].valid != '\0')
-      seeds.push_back(static_cast<char>(i) + std::string(kFiles[i].valid));
+    if (*kFiles[i].valid != '\0') seeds.push_back(Seed(i, kFiles[i].valid));
   }
   // What bop_toolkit and BlenderProc write beyond the minimum: symmetries, world poses, GT info.
-  seeds.push_back(
-      '\1' +
-      std::string(R"({"1": {"diameter": 102.1, "min_x": -37.9, "min_y": -38.8, )"
-                  R"("min_z": -45.9, "size_x": 75.9, "size_y": 77.6, "size_z": 91.8, )"
-                  R"("symmetries_discrete": [[-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0, )"
-                  R"(0, 0, 0, 1]]}, "2": {"diameter": 60.0, "min_x": -30, "min_y": -30, )"
-                  R"("min_z": -10, "size_x": 60, "size_y": 60, "size_z": 20, )"
-                  R"("symmetries_continuous": [{"axis": [0, 0, 1], "offset": [0, 0, 0]}]}})"));
-  seeds.push_back(
-      '\2' + std::string(R"({"0": {"cam_K": [572.4, 0.0, 325.3, 0.0, 573.6, 242.0, 0.0, 0.0, )"
-                         R"(1.0], "cam_R_w2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_w2c": )"
-                         R"([0, 0, 0], "depth_scale": 0.1}, "3": {"cam_K": [572.4, 0.0, 325.3, )"
-                         R"(0.0, 573.6, 242.0, 0.0, 0.0, 1.0], "depth_scale": 1.0}})"));
-  seeds.push_back('\4' +
-                  std::string(R"({"0": [{"bbox_obj": [10, 20, 30, 40], "bbox_visib": [12, 20, 28, )"
-                              R"(40], "px_count_all": 1200, "px_count_valid": 1100, )"
-                              R"("px_count_visib": 1000, "visib_fract": 0.83}]})"));
+  seeds.push_back(Seed(1,
+                       R"({"1": {"diameter": 102.1, "min_x": -37.9, "min_y": -38.8, )"
+                       R"("min_z": -45.9, "size_x": 75.9, "size_y": 77.6, "size_z": 91.8, )"
+                       R"("symmetries_discrete": [[-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0, )"
+                       R"(0, 0, 0, 1]]}, "2": {"diameter": 60.0, "min_x": -30, "min_y": -30, )"
+                       R"("min_z": -10, "size_x": 60, "size_y": 60, "size_z": 20, )"
+                       R"("symmetries_continuous": [{"axis": [0, 0, 1], "offset": [0, 0, 0]}]}})"));
+  seeds.push_back(Seed(2, R"({"0": {"cam_K": [572.4, 0.0, 325.3, 0.0, 573.6, 242.0, 0.0, 0.0, )"
+                          R"(1.0], "cam_R_w2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_w2c": )"
+                          R"([0, 0, 0], "depth_scale": 0.1}, "3": {"cam_K": [572.4, 0.0, 325.3, )"
+                          R"(0.0, 573.6, 242.0, 0.0, 0.0, 1.0], "depth_scale": 1.0}})"));
+  seeds.push_back(Seed(4, R"({"0": [{"bbox_obj": [10, 20, 30, 40], "bbox_visib": [12, 20, 28, )"
+                          R"(40], "px_count_all": 1200, "px_count_valid": 1100, )"
+                          R"("px_count_visib": 1000, "visib_fract": 0.83}]})"));
   return seeds;
 }
