@@ -1,9 +1,12 @@
 #include "benchmarks/compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
+
+#include "core/strings.h"
 
 namespace posebench::benchmarks {
 namespace {
@@ -37,6 +40,16 @@ const char* VerdictText(const MetricComparison& row) {
   return "?";
 }
 
+struct Interval {
+  double low, high;
+};
+
+// The estimate's confidence interval; the point value where the interval is missing (NaN).
+Interval IntervalOf(const metrics::Estimate& e) {
+  if (std::isnan(e.ci_low) || std::isnan(e.ci_high)) return {e.value, e.value};
+  return {std::min(e.ci_low, e.value), std::max(e.ci_high, e.value)};
+}
+
 MetricComparison Compare(const ResultEntry& entry, const std::string& name,
                          const metrics::Estimate& base, const metrics::Estimate& current,
                          const CompareOptions& options) {
@@ -60,7 +73,16 @@ MetricComparison Compare(const ResultEntry& entry, const std::string& name,
   }
   if (row.verdict == Verdict::kBetter) return row;
   bool beyond = std::abs(diff) > options.absolute_tolerance;
-  if (options.use_confidence_intervals) {
+  if (options.ci_overlap) {
+    const Interval b = IntervalOf(base);
+    const Interval c = IntervalOf(current);
+    const bool below = c.high < b.low;
+    const bool above = c.low > b.high;
+    const bool disjoint_worse = direction == MetricDirection::kHigherIsBetter  ? below
+                                : direction == MetricDirection::kLowerIsBetter ? above
+                                                                               : (below || above);
+    beyond = beyond && disjoint_worse;
+  } else if (options.use_confidence_intervals) {
     const bool outside = direction == MetricDirection::kHigherIsBetter ? current.value < base.ci_low
                          : direction == MetricDirection::kLowerIsBetter
                              ? current.value > base.ci_high
@@ -120,7 +142,13 @@ CompareSummary CompareResults(const SuiteResults& base, const SuiteResults& curr
        << (std::isnan(row.base) || std::isnan(row.current) ? "—" : Format(row.current - row.base))
        << " | " << VerdictText(row) << " |\n";
   }
-  md << "\n"
+  md << "\nRegression: "
+     << (options.ci_overlap ? "NEW's confidence interval wholly on the worse side of BASE's"
+         : options.use_confidence_intervals ? "NEW's value outside BASE's confidence interval"
+                                            : "any worse point value")
+     << (options.absolute_tolerance > 0 ? core::StrCat(" by more than ", options.absolute_tolerance)
+                                        : std::string())
+     << ".\n"
      << summary.rows.size() << " metrics compared: " << summary.regressions << " regressed, "
      << summary.improvements << " improved.\n";
   summary.markdown = md.str();

@@ -61,6 +61,39 @@ TEST(CompareResults, WorseMetricsRegressAndBetterOnesDoNot) {
   EXPECT_EQ(CompareResults(Base(), current, tolerant).regressions, 0);
 }
 
+TEST(CompareResults, CiOverlapRegressesOnlyWhenTheIntervalsAreDisjointOnTheWorseSide) {
+  CompareOptions overlap;
+  overlap.ci_overlap = true;
+  SuiteResults current = Base();  // Base mAP 0.60 [0.55, 0.65], msJE 1.50 [1.40, 1.60].
+  current.entries[0].metrics["mAP@0.10"] = {0.50, 0.45, 0.56};  // Overlaps at [0.55, 0.56].
+  EXPECT_EQ(CompareResults(Base(), current, overlap).regressions, 0);
+  EXPECT_EQ(CompareResults(Base(), current).regressions, 1);
+  current.entries[0].metrics["mAP@0.10"] = {0.50, 0.45, 0.549};  // Wholly below.
+  const CompareSummary below = CompareResults(Base(), current, overlap);
+  EXPECT_EQ(below.regressions, 1);
+  EXPECT_THAT(below.markdown, HasSubstr("wholly on the worse side"));
+  current.entries[0].metrics["mAP@0.10"] = {0.75, 0.70, 0.80};  // Wholly above: better.
+  current.entries[0].metrics["msJE"] = {1.70, 1.61, 1.80};      // Wholly above: worse.
+  const CompareSummary msje = CompareResults(Base(), current, overlap);
+  EXPECT_EQ(msje.regressions, 1);
+  EXPECT_EQ(msje.improvements, 1);
+  current.entries[0].metrics["msJE"] = {1.30, 1.20, 1.39};  // Wholly below: better.
+  EXPECT_EQ(CompareResults(Base(), current, overlap).regressions, 0);
+  // Unknown direction: disjoint either way regresses; a missing interval is the point value.
+  current = Base();
+  current.entries[0].metrics["custom_score"] = {1.9, std::nan(""), std::nan("")};
+  EXPECT_EQ(CompareResults(Base(), current, overlap).regressions, 1);
+  current.entries[0].metrics["custom_score"] = {1.9, 1.8, 2.0};
+  EXPECT_EQ(CompareResults(Base(), current, overlap).regressions, 0);
+  // The tolerance still applies, and a missing metric still regresses.
+  current = Base();
+  current.entries[0].metrics["mAP@0.10"] = {0.50, 0.49, 0.51};
+  overlap.absolute_tolerance = 0.2;
+  EXPECT_EQ(CompareResults(Base(), current, overlap).regressions, 0);
+  current.entries[0].metrics.erase("msJE");
+  EXPECT_EQ(CompareResults(Base(), current, overlap).regressions, 1);
+}
+
 TEST(CompareResults, ChangedUnknownAndMissingMetricsRegressNewOnesDoNot) {
   SuiteResults current = Base();
   current.entries[0].metrics["custom_score"].value = 2.5;

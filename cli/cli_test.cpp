@@ -83,7 +83,9 @@ TEST(Cli, ThreadsFlagIsReported) {
 namespace posebench::cli {
 namespace {
 
-core::Json ResultsWith(double map_value) {
+core::Json ResultsWith(double map_value, double ci_half_width = 0.0) {
+  const double low = map_value - ci_half_width;
+  const double high = map_value + ci_half_width;
   return {{"suite", "smoke"},
           {"commit", "abc"},
           {"machine", core::Json::object()},
@@ -92,8 +94,7 @@ core::Json ResultsWith(double map_value) {
              {"method", "shotton_parts"},
              {"dataset", "human_depth_quick"},
              {"metrics",
-              {{"mAP@0.10",
-                {{"value", map_value}, {"ci_low", map_value}, {"ci_high", map_value}}}}}}}}};
+              {{"mAP@0.10", {{"value", map_value}, {"ci_low", low}, {"ci_high", high}}}}}}}}};
 }
 
 TEST(Cli, CompareExitsOneOnAWorseMetricAndZeroOnIdenticalFiles) {
@@ -110,6 +111,22 @@ TEST(Cli, CompareExitsOneOnAWorseMetricAndZeroOnIdenticalFiles) {
   core::WriteFileAtomically(dir / "broken.json", "{\"suite\": 1}");
   EXPECT_EQ(RunPosebench("compare " + base + " " + (dir / "broken.json").string()).exit_code, 2);
   EXPECT_EQ(RunPosebench("compare " + base).exit_code, 2);
+}
+
+TEST(Cli, CompareCiOverlapExitsOneOnlyWhenTheNewIntervalIsWhollyWorse) {
+  core::ScopedTempDir dir;
+  core::WriteJsonFile(dir / "base.json", ResultsWith(0.6, 0.05));         // [0.55, 0.65]
+  core::WriteJsonFile(dir / "overlapping.json", ResultsWith(0.5, 0.06));  // [0.44, 0.56]
+  core::WriteJsonFile(dir / "disjoint.json", ResultsWith(0.5, 0.04));     // [0.46, 0.54]
+  const std::string base = (dir / "base.json").string();
+  const std::string overlapping = (dir / "overlapping.json").string();
+  EXPECT_EQ(RunPosebench("compare " + base + " " + overlapping).exit_code, 1);
+  const Result lenient = RunPosebench("compare --ci-overlap " + base + " " + overlapping);
+  EXPECT_EQ(lenient.exit_code, 0) << lenient.output;
+  EXPECT_EQ(RunPosebench("compare --ci-overlap " + base + " " + (dir / "disjoint.json").string())
+                .exit_code,
+            1);
+  EXPECT_EQ(RunPosebench("compare --ci-overlap --use-ci " + base + " " + overlapping).exit_code, 2);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// `posebench compare BASE.json NEW.json`: a markdown table of every method x metric of two suite
-// results; exit 1 when a metric regressed (benchmarks/compare.h), 0 otherwise, 2 for bad files.
+// `posebench compare [--tolerance T] [--use-ci | --ci-overlap] BASE.json NEW.json`: a markdown
+// table of every method x metric of two suite results; exit 1 when a metric regressed
+// (benchmarks/compare.h), 0 otherwise, 2 for bad files or options.
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -27,8 +28,14 @@ void AddCompareCommand(CLI::App& app, CommandRegistry& registry, const GlobalOpt
       ->add_option("--tolerance", args->options.absolute_tolerance,
                    "Absolute difference that never counts as a regression (default 0)")
       ->check(NonNegativeNumber());
-  command->add_flag("--use-ci", args->options.use_confidence_intervals,
-                    "Regress only when NEW falls outside BASE's confidence interval");
+  auto* use_ci = command->add_flag("--use-ci", args->options.use_confidence_intervals,
+                                   "Regress only when NEW's value falls outside BASE's confidence "
+                                   "interval on the worse side");
+  command
+      ->add_flag("--ci-overlap", args->options.ci_overlap,
+                 "Regress only when NEW's whole confidence interval lies on the worse side of "
+                 "BASE's (intervals disjoint): for comparing two methods, machines or runs")
+      ->excludes(use_ci);
   registry.Add(command, [args] {
     const benchmarks::SuiteResults base = benchmarks::ReadSuiteResults(args->base);
     const benchmarks::SuiteResults current = benchmarks::ReadSuiteResults(args->current);
