@@ -1,8 +1,12 @@
 #include "scenes/bop_writer.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 
 #include "core/json.h"
+#include "core/mesh_io.h"
 #include "core/strings.h"
 
 namespace posebench::scenes {
@@ -127,6 +131,45 @@ std::string BopSceneGtInfoJson(const std::map<int, std::vector<BopGtInfo>>& gt_i
                        {"px_count_visib", info.px_count_visib},
                        {"visib_fract", info.visib_fract}};
   });
+}
+
+std::string BopModelPly(const core::TriangleMesh& mesh_m, std::string_view comment) {
+  std::vector<Eigen::Vector3f> colour(mesh_m.num_vertices(), Eigen::Vector3f::Constant(0.8f));
+  std::vector<bool> coloured(mesh_m.num_vertices(), false);
+  std::vector<Eigen::Vector3f> material_rgb;
+  for (const auto& m : mesh_m.materials) {
+    Eigen::Vector3f rgb = m.diffuse_rgb;
+    if (m.diffuse_texture != nullptr && !m.diffuse_texture->empty()) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      const auto& t = *m.diffuse_texture;
+      for (int y = 0; y < t.height(); ++y)
+        for (int x = 0; x < t.width(); ++x)
+          for (int c = 0; c < 3; ++c) mean[c] += t(x, y, t.channels() >= 3 ? c : 0);
+      rgb = rgb.cwiseProduct((mean / (255.0 * t.width() * t.height())).cast<float>());
+    }
+    material_rgb.push_back(rgb);
+  }
+  for (size_t t = 0; t < mesh_m.num_triangles(); ++t) {
+    const size_t m = mesh_m.triangle_materials.empty() ? 0 : mesh_m.triangle_materials[t];
+    if (m >= material_rgb.size()) continue;
+    for (const uint32_t v : mesh_m.triangles[t]) {
+      if (!coloured[v]) colour[v] = material_rgb[m], coloured[v] = true;
+    }
+  }
+  // Millimetres; BOP models have no UVs.
+  core::PlyWriteOptions options;
+  options.position_scale = 1000.0;
+  options.comment = std::string(comment);
+  options.uvs = false;
+  options.vertex_attributes = false;
+  options.vertex_rgb.resize(mesh_m.num_vertices());
+  for (size_t i = 0; i < mesh_m.num_vertices(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      options.vertex_rgb[i][static_cast<size_t>(c)] =
+          static_cast<uint8_t>(std::lround(255.0f * std::clamp(colour[i][c], 0.0f, 1.0f)));
+    }
+  }
+  return core::EncodeMeshPly(mesh_m, options);
 }
 
 std::string BopSceneDir(std::string_view split, int64_t scene_id) {

@@ -37,6 +37,13 @@ std::string BopSceneCameraJson(const std::map<int, BopImageCamera>& cameras);
 std::string BopSceneGtJson(const std::map<int, std::vector<BopGtPose>>& gt);
 std::string BopSceneGtInfoJson(const std::map<int, std::vector<BopGtInfo>>& gt_info);
 
+// A model file (models/obj_<obj_id:06d>.ply) of `mesh_m` (metres): binary little-endian PLY in
+// millimetres with normals and 8-bit vertex colours, as bop_toolkit's load_ply reads it (x y z
+// nx ny nz red green blue, "vertex_indices" faces), with the header line "comment <comment>".
+// A vertex takes the colour of the first triangle that uses it: its material's diffuse colour
+// times its texture's mean; vertices of no material's triangle are 0.8 grey.
+std::string BopModelPly(const core::TriangleMesh& mesh_m, std::string_view comment);
+
 // "<split>/<scene_id:06d>": a scene's folder, relative to the dataset.
 std::string BopSceneDir(std::string_view split, int64_t scene_id);
 // "<im_id:06d>.png", in the scene's rgb/ and depth/ folders.

@@ -1,5 +1,7 @@
 #include "scenes/bop_writer.h"
 
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include "core/file.h"
@@ -154,6 +156,46 @@ TEST(BopWriter, FilesReadBackThroughBopDataset) {
       EXPECT_EQ(read[i].visib_fract, written[i].visib_fract);
     }
   }
+}
+
+// Two triangles in metres: vertices 0-2 take the first triangle's red material, vertex 3 the
+// second's blue; positions in millimetres, UVs not stored.
+TEST(BopWriter, ModelPlyIsMillimetresWithVertexColours) {
+  core::TriangleMesh mesh;
+  mesh.positions = {{0.1f, 0, 0}, {0, 0.2f, 0}, {0, 0, 0.3f}, {1, 1, 1}};
+  mesh.normals.assign(4, Eigen::Vector3f::UnitZ());
+  mesh.uvs.assign(4, Eigen::Vector2f::Zero());
+  mesh.triangles = {{0, 1, 2}, {1, 3, 2}};
+  mesh.triangle_materials = {0, 1};
+  mesh.materials.resize(2);
+  mesh.materials[0].diffuse_rgb = {1.0f, 0.5f, 0.0f};
+  mesh.materials[1].diffuse_rgb = {0.0f, 0.0f, 1.0f};
+  const std::string ply = BopModelPly(mesh, "a test model");
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\ncomment a test model\nelement vertex 4\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  ASSERT_EQ(ply.substr(0, header.size()), header);
+  const size_t vertex_bytes = 6 * 4 + 3;
+  ASSERT_EQ(ply.size(), header.size() + 4 * vertex_bytes + 2 * 13);
+  auto position = [&](int v, int k) {
+    float value;
+    std::memcpy(&value, ply.data() + header.size() + v * vertex_bytes + 4 * k, 4);
+    return value;
+  };
+  EXPECT_EQ(position(0, 0), static_cast<float>(0.1f * 1000.0));
+  EXPECT_EQ(position(2, 2), static_cast<float>(0.3f * 1000.0));
+  EXPECT_EQ(position(3, 1), 1000.0f);
+  auto rgb = [&](int v) {
+    const size_t at = header.size() + v * vertex_bytes + 24;
+    return std::array<int, 3>{static_cast<uint8_t>(ply[at]), static_cast<uint8_t>(ply[at + 1]),
+                              static_cast<uint8_t>(ply[at + 2])};
+  };
+  EXPECT_EQ(rgb(0), (std::array<int, 3>{255, 128, 0}));
+  EXPECT_EQ(rgb(2), (std::array<int, 3>{255, 128, 0}));
+  EXPECT_EQ(rgb(3), (std::array<int, 3>{0, 0, 255}));
 }
 
 }  // namespace

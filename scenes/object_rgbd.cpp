@@ -4,7 +4,6 @@
 #include <array>
 #include <cctype>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -283,59 +282,6 @@ inline int64_t RoundNonNegative(double v) {
   return t + (v - static_cast<double>(t) >= 0.5);
 }
 
-// Binary little-endian PLY in millimetres with normals and vertex colours, as BOP's models
-// (bop_toolkit's load_ply reads x y z nx ny nz red green blue and "vertex_indices" faces).
-std::string EncodeModelPly(const ZooObject& object) {
-  const core::TriangleMesh& mesh = object.mesh;
-  std::vector<Vector3f> colour(mesh.num_vertices(), Vector3f::Constant(0.8f));
-  std::vector<bool> coloured(mesh.num_vertices(), false);
-  std::vector<Vector3f> material_rgb;
-  for (const auto& m : mesh.materials) {
-    Vector3f rgb = m.diffuse_rgb;
-    if (m.diffuse_texture != nullptr && !m.diffuse_texture->empty()) {
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      const auto& t = *m.diffuse_texture;
-      for (int y = 0; y < t.height(); ++y)
-        for (int x = 0; x < t.width(); ++x)
-          for (int c = 0; c < 3; ++c) mean[c] += t(x, y, t.channels() >= 3 ? c : 0);
-      rgb = rgb.cwiseProduct((mean / (255.0 * t.width() * t.height())).cast<float>());
-    }
-    material_rgb.push_back(rgb);
-  }
-  for (size_t t = 0; t < mesh.num_triangles(); ++t) {
-    const size_t m = mesh.triangle_materials.empty() ? 0 : mesh.triangle_materials[t];
-    if (m >= material_rgb.size()) continue;
-    for (const uint32_t v : mesh.triangles[t]) {
-      if (!coloured[v]) colour[v] = material_rgb[m], coloured[v] = true;
-    }
-  }
-  const bool normals = mesh.normals.size() == mesh.num_vertices();
-  std::string out =
-      core::StrCat("ply\nformat binary_little_endian 1.0\ncomment posebench object_rgbd model ",
-                   object.name, ", millimetres\nelement vertex ", mesh.num_vertices(),
-                   "\nproperty float x\nproperty float y\nproperty float z\n",
-                   normals ? "property float nx\nproperty float ny\nproperty float nz\n" : "",
-                   "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face ",
-                   mesh.num_triangles(), "\nproperty list uchar int vertex_indices\nend_header\n");
-  auto put = [&out](const auto& value) {
-    char bytes[sizeof(value)];
-    std::memcpy(bytes, &value, sizeof(value));
-    out.append(bytes, sizeof(value));
-  };
-  for (size_t i = 0; i < mesh.num_vertices(); ++i) {
-    for (int c = 0; c < 3; ++c) put(static_cast<float>(mesh.positions[i][c] * 1000.0));
-    if (normals)
-      for (int c = 0; c < 3; ++c) put(mesh.normals[i][c]);
-    for (int c = 0; c < 3; ++c)
-      put(static_cast<uint8_t>(std::lround(255.0f * std::clamp(colour[i][c], 0.0f, 1.0f))));
-  }
-  for (const auto& tri : mesh.triangles) {
-    put(uint8_t{3});
-    for (const uint32_t v : tri) put(static_cast<int32_t>(v));
-  }
-  return out;
-}
-
 class ObjectRgbdGenerator final : public KindGenerator {
  public:
   ObjectRgbdGenerator(Options options, uint64_t seed,
@@ -359,7 +305,9 @@ class ObjectRgbdGenerator final : public KindGenerator {
     for (size_t i = 0; i < objects_.size(); ++i) {
       const ZooObject& object = *objects_[i];
       const int obj_id = static_cast<int>(i) + 1;
-      files.push_back({BopModelPath(obj_id), EncodeModelPly(object)});
+      files.push_back({BopModelPath(obj_id),
+                       BopModelPly(object.mesh, core::StrCat("posebench object_rgbd model ",
+                                                             object.name, ", millimetres"))});
       const Eigen::AlignedBox3f box = object.mesh.Bounds();
       BopModelInfo& model = info.emplace_back();
       model.obj_id = obj_id;
