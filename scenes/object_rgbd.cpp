@@ -20,6 +20,7 @@
 #include "render/shapes.h"
 #include "render/silhouette.h"
 #include "scenes/bop_writer.h"
+#include "scenes/internal/table.h"
 #include "scenes/object_zoo.h"
 
 namespace posebench::scenes {
@@ -171,92 +172,6 @@ double BoundingRadius(const core::TriangleMesh& mesh) {
   return r;
 }
 
-// Periodic value noise in [0, 1] on a lattice of `cells` x `cells` (wraps at u, v = 1).
-class PeriodicNoise {
- public:
-  PeriodicNoise(core::Rng& rng, int cells) : cells_(cells), values_(cells * cells) {
-    for (auto& v : values_) v = rng.Uniform();
-  }
-  double operator()(double u, double v) const {
-    const double x = u * cells_, y = v * cells_;
-    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-    const double ax = Smooth(x - x0), ay = Smooth(y - y0);
-    auto at = [&](int i, int j) {
-      return values_[static_cast<size_t>(((j % cells_) + cells_) % cells_ * cells_ +
-                                         ((i % cells_) + cells_) % cells_)];
-    };
-    const double top = (1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0);
-    const double bottom = (1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1);
-    return (1 - ay) * top + ay * bottom;
-  }
-
- private:
-  static double Smooth(double t) { return t * t * (3 - 2 * t); }
-  int cells_;
-  std::vector<double> values_;
-};
-
-// A tileable table texture (wood grain, checker, cloth or stone), RGB 8-bit, from kTexture.
-std::shared_ptr<const core::Image<uint8_t>> MakeTableTexture(uint64_t seed, int64_t frame,
-                                                             int size_px) {
-  core::Rng rng = core::Rng::ForItem(seed, core::RngStream::kTexture, static_cast<uint64_t>(frame));
-  auto colour = [&] {
-    return Vector3d(rng.Uniform(0.15, 0.95), rng.Uniform(0.15, 0.95), rng.Uniform(0.15, 0.95));
-  };
-  const Vector3d a = colour(), b = colour();
-  const auto pattern = rng.UniformInt(4);
-  const PeriodicNoise coarse(rng, 4), medium(rng, 8), fine(rng, 32);
-  const int checks = 2 * static_cast<int>(rng.UniformInt(1, 4));
-  auto image = std::make_shared<core::Image<uint8_t>>(size_px, size_px, 3);
-  for (int y = 0; y < size_px; ++y) {
-    for (int x = 0; x < size_px; ++x) {
-      const double u = (x + 0.5) / size_px, v = (y + 0.5) / size_px;
-      double t = 0.0;
-      switch (pattern) {
-        case 0:  // Wood: rings along u bent by noise.
-          t = 0.5 + 0.5 * std::sin(2 * kPi * (6 * v + 1.5 * coarse(u, v) + 0.3 * medium(u, v)));
-          t = 0.7 * t + 0.3 * fine(u, v);
-          break;
-        case 1:  // Checker with a little noise.
-          t = ((static_cast<int>(u * checks) + static_cast<int>(v * checks)) % 2 == 0) ? 0.15
-                                                                                       : 0.85;
-          t = 0.85 * t + 0.15 * fine(u, v);
-          break;
-        case 2:  // Cloth: a fine weave.
-          t = 0.5 + 0.25 * std::sin(2 * kPi * 32 * u) * std::sin(2 * kPi * 32 * v) +
-              0.25 * (medium(u, v) - 0.5);
-          break;
-        default:  // Stone: fractal noise.
-          t = 0.5 * coarse(u, v) + 0.3 * medium(u, v) + 0.2 * fine(u, v);
-          break;
-      }
-      t = std::clamp(t, 0.0, 1.0);
-      const Vector3d c = (1 - t) * a + t * b;
-      for (int k = 0; k < 3; ++k)
-        (*image)(x, y, k) = static_cast<uint8_t>(std::lround(255.0 * std::clamp(c[k], 0.0, 1.0)));
-    }
-  }
-  return image;
-}
-
-// The table: a textured square at z = 0 facing +z.
-core::TriangleMesh MakeTable(double size_m, double period_m,
-                             std::shared_ptr<const core::Image<uint8_t>> texture) {
-  core::TriangleMesh mesh;
-  const auto h = static_cast<float>(0.5 * size_m);
-  const auto tiles = static_cast<float>(size_m / period_m);
-  mesh.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
-  mesh.normals.assign(4, Vector3f::UnitZ());
-  mesh.uvs = {{0, 0}, {tiles, 0}, {tiles, tiles}, {0, tiles}};
-  mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
-  core::Material material;
-  material.name = "table";
-  material.diffuse_rgb = Vector3f::Ones();
-  material.diffuse_texture = std::move(texture);
-  mesh.materials.push_back(std::move(material));
-  return mesh;
-}
-
 // Zeroes rows [row_begin, row_end) x columns [col_begin, col_end) of `mask`.
 void ClearBox(core::Image<uint8_t>& mask, int row_begin, int row_end, int col_begin, int col_end) {
   for (int y = row_begin; y < row_end; ++y)
@@ -329,7 +244,7 @@ class ObjectRgbdGenerator final : public KindGenerator {
 
   std::vector<OutputFile> GenerateFrame(int64_t frame) const override {
     const SceneLayout layout = Layout(frame);
-    const auto texture = MakeTableTexture(seed_, frame, o_.texture_px);
+    const auto texture = internal::MakeTableTexture(seed_, frame, o_.texture_px);
 
     // The render scene: every instance posed in the world, then the table. The meshes are kept
     // per thread from frame to frame, so their arrays are refilled rather than allocated afresh.
@@ -359,7 +274,8 @@ class ObjectRgbdGenerator final : public KindGenerator {
       triangles += static_cast<uint32_t>(model.num_triangles());
       triangle_end.push_back(triangles);
     }
-    meshes[layout.instances.size()] = MakeTable(o_.table_size_m, o_.texture_period_m, texture);
+    meshes[layout.instances.size()] =
+        internal::MakeTable(o_.table_size_m, o_.texture_period_m, texture);
     render::Renderer& renderer = ThreadRenderer();
     renderer.SetScene(std::span(meshes.data(), layout.instances.size() + 1));
 
