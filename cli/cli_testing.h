@@ -13,12 +13,13 @@
 #include <unistd.h>
 
 #include "core/file.h"
+#include "core/strings.h"
 
 namespace posebench::cli::testing {
 
-// A path as one shell word for the command lines above (test paths hold no single quote).
+// A path as one shell word for the command lines below.
 inline std::string Quote(const std::filesystem::path& path) {
-  return "'" + path.string() + "'";
+  return core::ShellQuote(path.string());
 }
 
 struct CliResult {

@@ -59,7 +59,7 @@ TEST(Generate, ThreadsAndShardsGiveTheSameManifest) {
     ASSERT_EQ(
         RunPosebenchCommand(core::StrCat(base, "--shard ", i, "/3 --out ", Quote(shard))).exit_code,
         0);
-    shards += " " + Quote(shard);
+    shards += core::StrCat(" ", Quote(shard));
   }
   const auto merged = RunPosebenchCommand("merge" + shards + " --out " + Quote(temp.path() / "m"));
   ASSERT_EQ(merged.exit_code, 0) << merged.error;

@@ -41,7 +41,7 @@ Result Shell(const std::string& command) {
 }
 
 Result RunCli(const std::string& arguments) {
-  return Shell(std::string(POSEBENCH_CLI_PATH) + " --quiet " + arguments);
+  return Shell(core::StrCat(POSEBENCH_CLI_PATH, " --quiet ", arguments));
 }
 
 constexpr std::string_view kTinyConfig = R"(kind: human_depth

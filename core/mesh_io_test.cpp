@@ -188,8 +188,8 @@ TEST(LoadMesh, ThreeDsTrackWithMoreKeysThanBytesIsBadInput) {
     for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((length >> (8 * i)) & 0xff));
     return out + body;
   };
-  const std::string track = std::string(10, '\0') + std::string("\0\0\0\x80", 4) +
-                            std::string(12, '\0');  // 2^31 keys, room for 2.
+  std::string track(10, '\0');  // 2^31 keys, room for 2 (appended: gcc 12 -O3 misreads +).
+  track.append("\0\0\0\x80", 4).append(12, '\0');
   const std::string file = chunk(0x4d4d, chunk(0xb000, chunk(0xb002, chunk(0xb021, track))));
   const std::string error = LoadError("track.3ds", file);
   EXPECT_NE(

@@ -126,17 +126,17 @@ std::array<Eigen::Vector3d, 20> LoadMeanPoseModel(const std::filesystem::path& p
     throw core::Error::BadInput(
         where, core::StrCat("mean_pose model version ", model.value("version", 0), ", expected ",
                             kMeanPoseModelVersion));
-  const auto it = model.find("offsets_m");
-  if (it == model.end() || !it->is_array() || it->size() != kJoints)
+  const core::Json rows = model.value("offsets_m", core::Json());
+  if (!rows.is_array() || rows.size() != kJoints)
     throw core::Error::BadInput(where, "offsets_m must list 20 joints");
   std::array<Eigen::Vector3d, kJoints> offsets;
-  for (int j = 0; j < kJoints; ++j) {
-    const core::Json& row = (*it)[static_cast<size_t>(j)];
+  int j = 0;
+  for (const core::Json& row : rows) {
     if (!row.is_array() || row.size() != 3 || !row[0].is_number() || !row[1].is_number() ||
         !row[2].is_number())
       throw core::Error::BadInput(where, core::StrCat("offsets_m[", j, "] must be [x, y, z]"));
-    offsets[static_cast<size_t>(j)] = {row[0].get<double>(), row[1].get<double>(),
-                                       row[2].get<double>()};
+    offsets[static_cast<size_t>(j++)] = {row[0].get<double>(), row[1].get<double>(),
+                                         row[2].get<double>()};
   }
   return offsets;
 }
