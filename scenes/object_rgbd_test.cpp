@@ -11,6 +11,7 @@
 #include "core/file.h"
 #include "core/json.h"
 #include "core/png.h"
+#include "core/strings.h"
 #include "core/temp_dir.h"
 #include "core/thread_pool.h"
 #include "render/visualize.h"
@@ -302,7 +303,7 @@ TEST(ObjectRgbd, IdenticalForAnyThreadCountAndSharding) {
   const std::string yaml = SmallConfig();
   Generate(yaml, tmp / "t1", 1);
   Generate(yaml, tmp / "t2", 2);
-  for (int i = 0; i < 3; ++i) Generate(yaml, tmp / ("s" + std::to_string(i)), 2, Shard{i, 3});
+  for (int i = 0; i < 3; ++i) Generate(yaml, tmp / core::StrCat("s", i), 2, Shard{i, 3});
   MergeDatasets({tmp / "s0", tmp / "s1", tmp / "s2"}, tmp / "merged");
   const std::string m1 = core::ReadFileToString(tmp / "t1" / "manifest.json");
   EXPECT_EQ(m1, core::ReadFileToString(tmp / "t2" / "manifest.json"));
