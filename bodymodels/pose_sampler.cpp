@@ -20,32 +20,48 @@ double MeanJointDistance(const std::array<Eigen::Vector3d, kNumJoints>& a,
   return sum / kNumJoints;
 }
 
-std::vector<int> SelectDistinctFrames(const Rig& rig, const MotionClip& clip,
-                                      double min_distance_m) {
-  const auto n = static_cast<int64_t>(clip.poses.size());
+bool InFrameRange(int frame, size_t num_frames, double begin_fraction, double end_fraction) {
+  if (frame < 0 || static_cast<size_t>(frame) >= num_frames) return false;
+  const double t = static_cast<double>(frame) / static_cast<double>(num_frames);
+  return t >= begin_fraction && t < end_fraction;
+}
+
+std::vector<int> SelectDistinctFrames(const Rig& rig, const MotionClip& clip, double min_distance_m,
+                                      double begin_fraction, double end_fraction) {
+  std::vector<int> candidates;
+  for (size_t f = 0; f < clip.poses.size(); ++f) {
+    if (InFrameRange(static_cast<int>(f), clip.poses.size(), begin_fraction, end_fraction))
+      candidates.push_back(static_cast<int>(f));
+  }
+  const auto n = static_cast<int64_t>(candidates.size());
   if (n == 0) return {};
   std::vector<std::array<Eigen::Vector3d, kNumJoints>> joints(static_cast<size_t>(n));
   core::ParallelFor(0, n, 256, [&](int64_t b, int64_t e) {
-    for (int64_t f = b; f < e; ++f)
-      joints[static_cast<size_t>(f)] = PoseJoints(rig, clip.poses[static_cast<size_t>(f)]);
+    for (int64_t i = b; i < e; ++i) {
+      joints[static_cast<size_t>(i)] =
+          PoseJoints(rig, clip.poses[static_cast<size_t>(candidates[static_cast<size_t>(i)])]);
+    }
   });
   std::vector<double> nearest(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
-  std::vector<int> kept = {0};
+  std::vector<int> kept_slots = {0};
   for (;;) {
-    const auto& last = joints[static_cast<size_t>(kept.back())];
+    const auto& last = joints[static_cast<size_t>(kept_slots.back())];
     int best = -1;
     double best_distance = -1.0;
-    for (int64_t f = 0; f < n; ++f) {
-      double& d = nearest[static_cast<size_t>(f)];
-      d = std::min(d, MeanJointDistance(joints[static_cast<size_t>(f)], last));
+    for (int64_t i = 0; i < n; ++i) {
+      double& d = nearest[static_cast<size_t>(i)];
+      d = std::min(d, MeanJointDistance(joints[static_cast<size_t>(i)], last));
       if (d > best_distance) {
         best_distance = d;
-        best = static_cast<int>(f);
+        best = static_cast<int>(i);
       }
     }
     if (best < 0 || best_distance < min_distance_m) break;
-    kept.push_back(best);
+    kept_slots.push_back(best);
   }
+  std::vector<int> kept;
+  kept.reserve(kept_slots.size());
+  for (const int slot : kept_slots) kept.push_back(candidates[static_cast<size_t>(slot)]);
   return kept;
 }
 
@@ -309,8 +325,8 @@ Eigen::Quaterniond RandomRotation(core::Rng& rng, double max_angle_rad) {
 std::vector<PoseSample> SamplePoses(const Rig& rig, const MotionClip& clip,
                                     const JointLimits& limits, const PoseSamplerOptions& options,
                                     PoseSamplerSummary* summary) {
-  const std::vector<int> frames =
-      SelectDistinctFrames(rig, clip, options.min_mean_joint_distance_m);
+  const std::vector<int> frames = SelectDistinctFrames(rig, clip, options.min_mean_joint_distance_m,
+                                                       options.frame_begin, options.frame_end);
   const uint64_t clip_key = HashBytes(clip.name);
   const double max_angle = options.perturbation_deg * M_PI / 180.0;
   std::vector<PoseSample> samples;

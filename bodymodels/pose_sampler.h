@@ -19,11 +19,18 @@ namespace posebench::bodymodels {
 double MeanJointDistance(const std::array<Eigen::Vector3d, kNumJoints>& a,
                          const std::array<Eigen::Vector3d, kNumJoints>& b);
 
-// Furthest-point selection over the clip's frames: starts from frame 0, repeatedly keeps the
-// frame furthest (MeanJointDistance of posed joints) from every kept frame, and stops when that
-// distance drops below min_distance_m. Returns kept frame indices in selection order.
-std::vector<int> SelectDistinctFrames(const Rig& rig, const MotionClip& clip,
-                                      double min_distance_m);
+// Whether frame f of a clip of `num_frames` frames lies in the range [begin, end) of fractions of
+// the clip's length: begin <= f / num_frames < end. Ranges [0, a) and [a, 1) of one clip split its
+// frames into two disjoint sets (a train and a test motion), and [0, 1) keeps every frame.
+bool InFrameRange(int frame, size_t num_frames, double begin_fraction, double end_fraction);
+
+// Furthest-point selection over the clip's frames in [begin_fraction, end_fraction)
+// (InFrameRange): starts from the range's first frame, repeatedly keeps the frame furthest
+// (MeanJointDistance of posed joints) from every kept frame, and stops when that distance drops
+// below min_distance_m. Returns kept frame indices (of the whole clip) in selection order; empty
+// when no frame lies in the range.
+std::vector<int> SelectDistinctFrames(const Rig& rig, const MotionClip& clip, double min_distance_m,
+                                      double begin_fraction = 0.0, double end_fraction = 1.0);
 
 // θ of the mirror image (x -> -x in the body frame): left and right joints (and clavicles) swap,
 // each quaternion (w, x, y, z) becomes (w, x, -y, -z), the translation's x flips. Exact for a
@@ -88,6 +95,10 @@ struct PoseSamplerOptions {
   double perturbation_deg = 8.0;
   int perturbations_per_pose = 0;  // Extra perturbed copies of each kept frame.
   bool mirror = true;              // Also add the mirror image of every pose.
+  // Only the clip's frames in [frame_begin, frame_end) (fractions of its length, InFrameRange) are
+  // selected from; perturbed and mirrored copies come from those frames only.
+  double frame_begin = 0.0;
+  double frame_end = 1.0;
 };
 
 struct PoseSample {

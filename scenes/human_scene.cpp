@@ -104,6 +104,22 @@ core::TriangleMesh FloorMesh(double half_m) {
   return mesh;
 }
 
+// pose.frame_range, recorded in the resolved config only when it differs from [0, 1]: the
+// resolved config.yaml is hashed into each dataset's manifest and the suites' cache keys, so
+// datasets made before the key existed stay byte-identical.
+void ReadFrameRange(GeneratorConfig& config, HumanSceneOptions* o) {
+  constexpr std::string_view kKey = "pose.frame_range";
+  const std::vector<double> fallback = {o->frame_begin, o->frame_end};
+  const auto range = config.node().Get<std::vector<double>>(kKey, fallback);
+  if (range.size() != 2 || !(range[0] >= 0.0) || !(range[0] < range[1]) || !(range[1] <= 1.0)) {
+    throw core::Error::BadInput(config.Where(kKey),
+                                "must be [begin, end] with 0 <= begin < end <= 1");
+  }
+  o->frame_begin = range[0];
+  o->frame_end = range[1];
+  if (range[0] != 0.0 || range[1] != 1.0) config.Record(kKey, core::Json(range));
+}
+
 }  // namespace
 
 std::string HumanFramePath(int64_t frame, std::string_view file) {
@@ -154,6 +170,7 @@ HumanSceneOptions ReadHumanSceneOptions(GeneratorConfig& config,
   o.perturbations_per_pose =
       config.GetInRange("pose.perturbations_per_pose", o.perturbations_per_pose, 0, 100);
   o.mirror = config.Get("pose.mirror", o.mirror);
+  ReadFrameRange(config, &o);
 
   o.width = config.GetInRange("camera.width", o.width, 16, 8192);
   o.height = config.GetInRange("camera.height", o.height, 16, 8192);
@@ -238,8 +255,24 @@ HumanScene::HumanScene(const HumanSceneOptions& options, uint64_t seed)
 
   std::vector<bodymodels::MotionClip> clips;
   for (const auto& id : options_.clips) clips.push_back(bodymodels::LoadMocapClip(id, base_.rig));
+  // The perturbation limits from the frames in pose.frame_range only, so that a train range's
+  // poses do not depend on a test range's frames.
+  const bool whole_clips = options_.frame_begin == 0.0 && options_.frame_end == 1.0;
+  std::vector<bodymodels::MotionClip> in_range;
+  if (!whole_clips) {
+    for (const auto& clip : clips) {
+      bodymodels::MotionClip part;
+      part.name = clip.name;
+      for (size_t f = 0; f < clip.poses.size(); ++f) {
+        if (bodymodels::InFrameRange(static_cast<int>(f), clip.poses.size(), options_.frame_begin,
+                                     options_.frame_end))
+          part.poses.push_back(clip.poses[f]);
+      }
+      in_range.push_back(std::move(part));
+    }
+  }
   std::vector<const bodymodels::MotionClip*> clip_pointers;
-  for (const auto& clip : clips) clip_pointers.push_back(&clip);
+  for (const auto& clip : whole_clips ? clips : in_range) clip_pointers.push_back(&clip);
   const bodymodels::JointLimits limits = bodymodels::JointLimitsFromClips(clip_pointers);
   bodymodels::PoseSamplerOptions sampler;
   sampler.seed = seed_;
@@ -247,12 +280,18 @@ HumanScene::HumanScene(const HumanSceneOptions& options, uint64_t seed)
   sampler.perturbation_deg = options_.perturbation_deg;
   sampler.perturbations_per_pose = options_.perturbations_per_pose;
   sampler.mirror = options_.mirror;
+  sampler.frame_begin = options_.frame_begin;
+  sampler.frame_end = options_.frame_end;
   for (const auto& clip : clips) {
     auto samples = bodymodels::SamplePoses(base_.rig, clip, limits, sampler);
     poses_.insert(poses_.end(), std::make_move_iterator(samples.begin()),
                   std::make_move_iterator(samples.end()));
   }
-  POSEBENCH_CHECK(!poses_.empty());
+  if (poses_.empty()) {
+    throw core::Error::BadInput("pose.frame_range",
+                                core::StrCat("[", options_.frame_begin, ", ", options_.frame_end,
+                                             "] selects no frame of the clips"));
+  }
 }
 
 core::PinholeIntrinsics HumanScene::intrinsics() const {
@@ -482,6 +521,9 @@ core::Json HumanScene::DatasetJson(const std::string& kind) const {
   j["discretisation_points"] = options_.correspondences ? options_.kernel_points : 0;
   j["correspondences"] = options_.correspondences;
   j["poses"] = poses_.size();
+  // Only when not the default, so that datasets made without the key stay byte-identical.
+  if (options_.frame_begin != 0.0 || options_.frame_end != 1.0)
+    j["pose_frame_range"] = {options_.frame_begin, options_.frame_end};
   return j;
 }
 

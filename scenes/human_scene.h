@@ -44,6 +44,12 @@ struct HumanSceneOptions {
   double perturbation_deg = 8.0;
   int perturbations_per_pose = 1;
   bool mirror = true;
+  // pose.frame_range: [frame_begin, frame_end), fractions of each clip's length; only the frames f
+  // with frame_begin <= f / num_frames < frame_end are selected from (bodymodels::InFrameRange), so
+  // [0, 0.8] and [0.8, 1] of one clip share no mocap frame. The perturbation limits come from those
+  // frames too.
+  double frame_begin = 0.0;
+  double frame_end = 1.0;
   // camera.*
   int width = 320;
   int height = 240;
