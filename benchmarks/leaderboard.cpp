@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "benchmarks/split.h"
 #include "core/file.h"
 #include "core/strings.h"
 
@@ -99,6 +100,35 @@ std::string Timing(const ResultEntry& e, const std::string& name) {
   return it == e.timings_s.end() ? "" : Format(it->second, 1);
 }
 
+bool Flagged(const ResultEntry& e) {
+  return e.leakage.is_object() && e.leakage.value("flagged", false);
+}
+
+// The method cell: flagged runs (test poses within 1 cm of training poses) are marked.
+std::string MethodCell(const ResultEntry& e) {
+  return Flagged(e) ? core::StrCat(e.method, " (LEAKAGE)") : e.method;
+}
+
+// One line per entry of the protocol section: split, leakage, resolved parameters.
+std::string ProtocolLine(const ResultEntry& e) {
+  std::string split = "split not recorded";
+  if (e.split.is_object()) {
+    const bool disjoint = e.split.value("disjoint", false);
+    split = core::StrCat("trained on ", e.split.value("train", "?"), ", tested on ",
+                         e.split.value("test", "?"), ": ",
+                         disjoint ? "disjoint split" : "NOT a disjoint split",
+                         e.split.value("declared", false) ? " (declared test_of)" : "");
+  }
+  return core::StrCat(e.method, " ", e.task, ": ", split, "; ", LeakageLine(e.leakage),
+                      e.params.is_null() ? "" : core::StrCat("; params ", e.params.dump()));
+}
+
+bool HasProtocol(const SuiteResults& results) {
+  for (const auto& e : results.entries)
+    if (!e.split.is_null() || !e.leakage.is_null() || !e.params.is_null()) return true;
+  return false;
+}
+
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                     "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
@@ -125,7 +155,7 @@ std::string LeaderboardMarkdown(const SuiteResults& results) {
       md << "\n";
       for (const auto& e : results.entries) {
         if (e.task != task) continue;
-        md << "| " << e.method << " | " << e.dataset << " |";
+        md << "| " << MethodCell(e) << " | " << e.dataset << " |";
         for (const auto& c : columns) md << " " << (timing ? Timing(e, c) : Cell(e, c)) << " |";
         md << "\n";
       }
@@ -134,6 +164,14 @@ std::string LeaderboardMarkdown(const SuiteResults& results) {
     table(metrics, false);
     md << "Timings (seconds; not compared):\n\n";
     table(timings, true);
+  }
+  if (HasProtocol(results)) {
+    md << "## Protocol\n\nPer run: the split, the distribution of each test frame's nearest "
+          "training pose (mean joint distance in the world frame after aligning the hip centre; "
+          "docs/benchmarks.md) and the resolved method parameters. (LEAKAGE) marks a run whose "
+          "test poses come within 1 cm of a training pose.\n\n";
+    for (const auto& e : results.entries) md << "- " << ProtocolLine(e) << "\n";
+    md << "\n";
   }
   std::set<std::string> methods;
   for (const auto& e : results.entries) methods.insert(e.method);
@@ -262,7 +300,8 @@ std::string LeaderboardHtml(const SuiteResults& results) {
     html << "</tr>\n";
     for (const auto& e : results.entries) {
       if (e.task != task) continue;
-      html << "<tr><td>" << EscapeHtml(e.method) << "</td><td>" << EscapeHtml(e.dataset) << "</td>";
+      html << "<tr><td>" << EscapeHtml(MethodCell(e)) << "</td><td>" << EscapeHtml(e.dataset)
+           << "</td>";
       for (const auto& m : metrics) html << "<td>" << EscapeHtml(Cell(e, m)) << "</td>";
       html << "</tr>\n";
     }
@@ -277,6 +316,16 @@ std::string LeaderboardHtml(const SuiteResults& results) {
       html << "</tr>\n";
     }
     html << "</table>\n";
+  }
+  if (HasProtocol(results)) {
+    html << "<h2>Protocol</h2>\n<p class=\"note\">Per run: the split, the distribution of each "
+            "test frame's nearest training pose (mean joint distance in the world frame after "
+            "aligning the hip centre) and the resolved method parameters. (LEAKAGE) marks a run "
+            "whose test poses come within 1 cm of a training pose.</p>\n<ul>\n";
+    for (const auto& e : results.entries)
+      html << "<li" << (Flagged(e) ? " style=\"color:#b00\"" : "") << ">"
+           << EscapeHtml(ProtocolLine(e)) << "</li>\n";
+    html << "</ul>\n";
   }
   std::set<std::string> methods;
   for (const auto& e : results.entries) methods.insert(e.method);

@@ -74,6 +74,15 @@ SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where
       for (const auto& [name, value] : curves->items())
         entry.curves[name] = CurveFromJson(value, core::StrCat(entry_where, ".curves.", name));
     }
+    for (auto [key, member] :
+         {std::pair{"split", &entry.split}, std::pair{"leakage", &entry.leakage},
+          std::pair{"params", &entry.params}}) {
+      const auto it = e.find(key);
+      if (it == e.end() || it->is_null()) continue;
+      if (!it->is_object())
+        throw core::Error::BadInput(core::StrCat(entry_where, ".", key), "must be an object");
+      *member = *it;
+    }
     results.entries.push_back(std::move(entry));
   }
   return results;
@@ -104,6 +113,11 @@ core::Json SuiteResultsToJson(const SuiteResults& results) {
       for (const auto& [name, curve] : entry.curves) curves[name] = CurveToJson(curve);
       json["curves"] = curves;
     }
+    if (!entry.split.is_null()) {
+      json["split"] = entry.split;
+      json["leakage"] = entry.leakage;  // null: no training set known.
+    }
+    if (!entry.params.is_null()) json["params"] = entry.params;
     entries.push_back(std::move(json));
   }
   return {{"suite", results.suite},

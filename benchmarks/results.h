@@ -5,7 +5,10 @@
 //    "entries": [{"task": "human_joints", "method": "shotton_parts", "dataset":
 //    "human_depth_quick",
 //                 "metrics": {"mAP@0.10": {"value": 0.61, "ci_low": 0.58, "ci_high": 0.64}, ...},
-//                 "timings": {"train_s": 12.5, ...}}]}
+//                 "timings": {"train_s": 12.5, ...},
+//                 "split": {"train": ..., "test": ..., "disjoint": true, ...},
+//                 "leakage": {"nearest_train_pose_m": {"p5": ..., "p50": ..., "p95": ...}, ...},
+//                 "params": {...}}]}
 #pragma once
 
 #include <filesystem>
@@ -35,6 +38,12 @@ struct ResultEntry {
   std::map<std::string, metrics::Estimate> metrics;
   std::map<std::string, double> timings_s;  // Wall-clock timings; never compared (machines differ).
   std::map<std::string, Curve> curves;      // Optional "curves" member; never compared.
+  // Optional members, null when absent; never compared. split: {train, test, declared, disjoint,
+  // shared_shapes, shared_clip_frames, camera_overlap}; leakage: benchmarks/split.h LeakageJson;
+  // params: the method's resolved parameters.
+  core::Json split = nullptr;
+  core::Json leakage = nullptr;
+  core::Json params = nullptr;
 };
 
 struct SuiteResults {

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "benchmarks/leaderboard.h"
+#include "benchmarks/split.h"
 #include "benchmarks/tasks.h"
 #include "bodymodels/cache.h"
 #include "core/config.h"
@@ -45,17 +46,37 @@ struct PreparedDataset {
   double generate_s = 0.0;
 };
 
+std::string DatasetWhere(const Suite& suite, const SuiteDataset& d) {
+  return core::StrCat(suite.file.string(), ": datasets.", d.name);
+}
+
+std::string DatasetConfigText(const Suite& suite, const SuiteDataset& d) {
+  return ApplyConfigOverrides(core::ReadFileToString(d.config), d.set, DatasetWhere(suite, d));
+}
+
+PoseMaterial DatasetMaterial(const Suite& suite, const SuiteDataset& d) {
+  return ReadPoseMaterial(DatasetConfigText(suite, d), DatasetWhere(suite, d));
+}
+
+const SuiteDataset& FindDataset(const Suite& suite, const std::string& name) {
+  for (const SuiteDataset& d : suite.datasets)
+    if (d.name == name) return d;
+  throw core::Error::Internal(core::StrCat("no dataset ", name));
+}
+
+// `split_key`: empty, or what a test set's cache key adds (its training set's hash), so that the
+// split record beside it always describes the training set it was prepared with.
 PreparedDataset PrepareDataset(const Suite& suite, const SuiteDataset& d, const fs::path& cache,
-                               RunSuiteSummary& summary) {
-  const std::string where = core::StrCat(suite.file.string(), ": datasets.", d.name);
-  const std::string text = ApplyConfigOverrides(core::ReadFileToString(d.config), d.set, where);
+                               RunSuiteSummary& summary, const std::string& split_key) {
+  const std::string where = DatasetWhere(suite, d);
+  const std::string text = DatasetConfigText(suite, d);
   const scenes::LoadedGenerator loaded =
       scenes::LoadGeneratorFromText(text, core::StrCat(d.config.string(), " (", where, ")"),
                                     d.frames > 0 ? std::optional<int64_t>(d.frames) : std::nullopt);
   PreparedDataset prepared;
   prepared.hash = core::Sha256Hex(core::StrCat(CacheKeyPrefix(), loaded.generator->kind(), "\n",
                                                loaded.generator->seed(), "\n", loaded.frames, "\n",
-                                               loaded.generator->ResolvedConfigYaml()));
+                                               loaded.generator->ResolvedConfigYaml(), split_key));
   prepared.dir = cache / "datasets" / core::StrCat(d.name, "-", prepared.hash.substr(0, 16));
   std::error_code ec;
   if (fs::exists(prepared.dir / scenes::kManifestFile, ec) &&
@@ -81,6 +102,25 @@ PreparedDataset PrepareDataset(const Suite& suite, const SuiteDataset& d, const 
   core::LogInfo("bench ", suite.name, ": dataset ", d.name, " (", loaded.frames, " frames) in ",
                 prepared.generate_s, " s");
   return prepared;
+}
+
+// The results entry's split: which datasets, whether the test set declares this training set
+// (test_of) and what CheckSplit finds for the pair.
+core::Json RunSplitJson(const Suite& suite, const SuiteRun& run) {
+  const SuiteDataset& test = FindDataset(suite, run.test);
+  const SplitCheck check = CheckSplit(DatasetMaterial(suite, FindDataset(suite, run.train)),
+                                      DatasetMaterial(suite, test));
+  core::Json json = {
+      {"train", run.train},
+      {"test", run.test},
+      {"declared", test.test_of == run.train},
+      {"disjoint", check.disjoint},
+      {"shared_shapes", check.shared_shapes},
+      // Unknown without the clips' lengths when ranges overlap.
+      {"shared_clip_frames", check.overlapping_clips.empty() ? core::Json(0) : core::Json(nullptr)},
+      {"camera_overlap", check.camera_overlap}};
+  if (!check.disjoint) json["problem"] = check.problem;
+  return json;
 }
 
 }  // namespace
@@ -149,6 +189,7 @@ Suite LoadSuite(const fs::path& path) {
   const fs::path base = path.parent_path();
   const core::ConfigNode datasets = root.Child("datasets");
   std::set<std::string> names;
+  std::map<std::string, std::string> test_of_where;
   for (const std::string& name : datasets.Keys()) {
     const core::ConfigNode d = datasets.Child(name);
     SuiteDataset dataset;
@@ -160,10 +201,29 @@ Suite LoadSuite(const fs::path& path) {
                                   core::StrCat("no such file ", dataset.config.string()));
     dataset.frames = d.GetInRange<int64_t>("frames", 0, 0, int64_t{1} << 40);
     dataset.set = d.Get<std::vector<std::string>>("set", {});
+    dataset.test_of = d.Get<std::string>("test_of", "");
+    if (!dataset.test_of.empty()) test_of_where[name] = d.Where("test_of");
     names.insert(name);
     suite.datasets.push_back(std::move(dataset));
   }
   if (suite.datasets.empty()) throw core::Error::BadInput(root.Where("datasets"), "no datasets");
+  for (const SuiteDataset& test : suite.datasets) {
+    if (test.test_of.empty()) continue;
+    const std::string& where = test_of_where.at(test.name);
+    if (!names.contains(test.test_of) || test.test_of == test.name)
+      throw core::Error::BadInput(
+          where, core::StrCat("no other dataset '", test.test_of, "' in datasets"));
+    const SuiteDataset& train = FindDataset(suite, test.test_of);
+    if (!train.test_of.empty())
+      throw core::Error::BadInput(
+          where, core::StrCat("'", train.name, "' is itself a test set (test_of ", train.test_of,
+                              "); name a training set"));
+    const SplitCheck check =
+        CheckSplit(DatasetMaterial(suite, train), DatasetMaterial(suite, test));
+    if (!check.disjoint)
+      throw core::Error::BadInput(
+          where, core::StrCat("not disjoint from '", train.name, "': ", check.problem));
+  }
   const std::vector<core::ConfigNode> runs = root.Sequence("runs");
   if (runs.empty()) throw core::Error::BadInput(root.Where("runs"), "no runs");
   for (const core::ConfigNode& r : runs) {
@@ -188,6 +248,12 @@ Suite LoadSuite(const fs::path& path) {
       if (!names.contains(*n))
         throw core::Error::BadInput(r.Where(n == &run.train ? "train" : "test"),
                                     core::StrCat("no dataset '", *n, "' in datasets"));
+    if (const SuiteDataset& test = FindDataset(suite, run.test);
+        !test.test_of.empty() && test.test_of != run.train)
+      throw core::Error::BadInput(
+          r.Where("train"),
+          core::StrCat("'", run.test, "' is the test set of '", test.test_of, "' (datasets.",
+                       run.test, ".test_of); a run on it trains on that"));
     run.metrics = r.Get<std::vector<std::string>>("metrics", {});
     const std::vector<std::string>& known = TaskMetricNames(run.task);
     for (const std::string& m : run.metrics) {
@@ -209,9 +275,23 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
       options.cache_dir.empty() ? bodymodels::CacheDirectory() : options.cache_dir;
   fs::create_directories(options.out_dir);
 
+  // Training sets first: a test set's cache key and split record name its training set's hash.
   std::map<std::string, PreparedDataset> datasets;
   for (const SuiteDataset& d : suite.datasets)
-    datasets[d.name] = PrepareDataset(suite, d, cache, summary);
+    if (d.test_of.empty()) datasets[d.name] = PrepareDataset(suite, d, cache, summary, "");
+  for (const SuiteDataset& d : suite.datasets) {
+    if (d.test_of.empty()) continue;
+    const PreparedDataset& train = datasets.at(d.test_of);
+    const PreparedDataset& test = datasets[d.name] =
+        PrepareDataset(suite, d, cache, summary, core::StrCat("test_of ", train.hash, "\n"));
+    const SuiteDataset& train_d = FindDataset(suite, d.test_of);
+    WriteSplitRecord(
+        test.dir,
+        SplitJson({train_d.name, train.dir, train.hash}, {d.name, test.dir, test.hash},
+                  DatasetMaterial(suite, train_d), DatasetMaterial(suite, d),
+                  CheckSplit(DatasetMaterial(suite, train_d), DatasetMaterial(suite, d))));
+  }
+  std::map<std::pair<std::string, std::string>, core::Json> leakage;  // By (train, test).
 
   SuiteResults& results = summary.results;
   results.suite = suite.name;
@@ -267,6 +347,19 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
         entry.metrics[name] = estimate;
     }
     entry.curves = std::move(evaluation.curves);
+    entry.params = run.params;
+    entry.split = RunSplitJson(suite, run);
+    auto found = leakage.find({run.train, run.test});
+    if (found == leakage.end()) {
+      const core::Json json = LeakageJson(DatasetLeakage(train.dir, test.dir), run.train);
+      found = leakage.emplace(std::pair{run.train, run.test}, json).first;
+      core::LogInfo("bench ", suite.name, ": leakage of ", run.test, " against ", run.train, ": ",
+                    LeakageLine(json));
+      if (json.value("flagged", false))
+        core::LogWarning("bench ", suite.name, ": test poses of ", run.test,
+                         " lie within 1 cm of training poses of ", run.train);
+    }
+    entry.leakage = found->second;
     std::string scores;
     for (const auto& [name, estimate] : evaluation.metrics)
       scores += core::StrCat(" ", name, " ", estimate.value);

@@ -7,7 +7,8 @@
 //   bootstrap: {resamples: 200, seed: 1}
 //   datasets:                                   # name -> a dataset config, frames, overrides
 //     train: {config: ../../scenes/configs/human_depth_quick.yaml, frames: 40, set: [seed=11]}
-//     test:  {config: ../../scenes/configs/human_depth_quick.yaml, frames: 20, set: [seed=12]}
+//     test:  {config: ../../scenes/configs/human_depth_quick.yaml, frames: 20, set: [seed=12],
+//             test_of: train}             # optional: a checked disjoint split (benchmarks/split.h)
 //   runs:
 //     - {method: shotton_parts, train: train, test: test, params: {num_trees: 1},
 //        metrics: [mAP@0.10, msJE]}          # metrics: optional, default every metric of the task
@@ -35,6 +36,9 @@ struct SuiteDataset {
   std::filesystem::path config;  // Absolute, or relative to the working directory.
   int64_t frames = 0;            // 0: the config's value.
   std::vector<std::string> set;  // "dotted.key=value" overrides.
+  // The dataset whose test set this is: LoadSuite checks that the two share no body shape and no
+  // mocap frame (benchmarks/split.h), and the runner records the split beside this dataset.
+  std::string test_of;
 };
 
 struct SuiteRun {
@@ -59,7 +63,9 @@ struct Suite {
 // working directory and then under the source tree posebench was built from.
 std::filesystem::path FindSuiteFile(const std::string& name_or_path);
 // Reads and validates a suite (unknown keys, unknown methods, undefined dataset names, unknown
-// metrics are bad-input Errors naming the file and key).
+// metrics, a `test_of` split that shares a body shape or mocap frames with its training set, a run
+// that trains a declared test set on another dataset are bad-input Errors naming the file and
+// key).
 Suite LoadSuite(const std::filesystem::path& path);
 
 struct RunSuiteOptions {

@@ -1,11 +1,14 @@
 // `posebench eval --task TASK --dataset D --predictions P [--json OUT]`: scores a prediction file
-// (ours or any external method's) with the task's metrics and bootstrap intervals;
+// (ours or any external method's) with the task's metrics and bootstrap intervals, and reports
+// leakage (benchmarks/split.h) against the training set the dataset's split record names (or
+// --train-dataset);
 // `posebench export-gt --task TASK --dataset D --out FILE`: the ground truth in the same format.
 #include <iomanip>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
+#include "benchmarks/split.h"
 #include "benchmarks/tasks.h"
 #include "cli/cli.h"
 #include "cli/validators.h"
@@ -18,7 +21,7 @@ namespace {
 
 void AddEvalCommand(CLI::App& app, CommandRegistry& registry, const GlobalOptions& /*globals*/) {
   struct Args {
-    std::string task, dataset, predictions, json;
+    std::string task, dataset, predictions, json, train_dataset;
     int resamples = 1000;
     uint64_t seed = 1;
   };
@@ -31,6 +34,9 @@ void AddEvalCommand(CLI::App& app, CommandRegistry& registry, const GlobalOption
   command->add_option("--predictions", args->predictions, "Prediction file (docs/formats.md)")
       ->required();
   command->add_option("--json", args->json, "Write every metric, interval and curve here");
+  command->add_option("--train-dataset", args->train_dataset,
+                      "Training dataset for the leakage report (default: the one the dataset's "
+                      "split record names, if any)");
   command->add_option("--bootstrap-resamples", args->resamples, "Bootstrap resamples")
       ->capture_default_str()
       ->check(PositiveNumber());
@@ -48,8 +54,28 @@ void AddEvalCommand(CLI::App& app, CommandRegistry& registry, const GlobalOption
     for (const auto& [name, e] : evaluation.metrics)
       std::cout << "| " << name << " | " << e.value << " | [" << e.ci_low << ", " << e.ci_high
                 << "] |\n";
+    // The training set: named on the command line, or by the split record the suites write.
+    core::Json split = nullptr;
+    std::filesystem::path train_dir = args->train_dataset;
+    if (train_dir.empty()) {
+      if (const auto record = benchmarks::ReadSplitRecord(args->dataset)) {
+        split = *record;
+        train_dir = benchmarks::SplitTrainDir(args->dataset, *record);
+      }
+    }
+    core::Json leakage = nullptr;
+    if (!train_dir.empty()) {
+      leakage = benchmarks::LeakageJson(benchmarks::DatasetLeakage(train_dir, args->dataset),
+                                        train_dir.string());
+      if (leakage.value("flagged", false))
+        core::LogWarning("eval: test poses lie within 1 cm of training poses of ",
+                         train_dir.string());
+    }
+    std::cout << "\nleakage: " << benchmarks::LeakageLine(leakage) << '\n';
     if (!args->json.empty()) {
       core::Json json = benchmarks::TaskEvaluationToJson(evaluation);
+      json["leakage"] = leakage;
+      json["split"] = split;
       json["dataset"] = args->dataset;
       json["predictions"] = args->predictions;
       core::WriteJsonFile(args->json, json);

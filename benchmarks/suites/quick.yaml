@@ -2,15 +2,28 @@
 # below paper scale (Shotton 2011: 3 trees of depth 20 on hundreds of thousands of images).
 name: quick
 bootstrap: {resamples: 1000, seed: 1}
+# Disjoint splits (docs/benchmarks.md, "Protocol"): the test set is declared test_of the training
+# set, which posebench checks: body shapes 0-11 train, 12-14 test (cross-validation by person, as
+# the stereo paper does); the first 80% of every clip's frames train, the last 20% test (split by
+# frame ranges within a clip, as the pose-correction paper splits its sequences).
 datasets:
   human_depth_quick_train:
     config: ../../scenes/configs/human_depth_quick.yaml
     frames: 320
-    set: [seed=201, output.correspondences=false]
+    set:
+      - "body.shapes=[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]"
+      - "pose.frame_range=[0, 0.8]"
+      - seed=201
+      - output.correspondences=false
   human_depth_quick_test:
     config: ../../scenes/configs/human_depth_quick.yaml
     frames: 100
-    set: [seed=202, output.correspondences=true]
+    set:
+      - "body.shapes=[12, 13, 14]"
+      - "pose.frame_range=[0.8, 1]"
+      - seed=202
+      - output.correspondences=true
+    test_of: human_depth_quick_train
 runs:
   # One shotton_parts model (same method, params and training set) scored under its three tasks.
   - method: shotton_parts

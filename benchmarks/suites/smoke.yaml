@@ -3,15 +3,32 @@
 # is that they do not change unnoticed.
 name: smoke
 bootstrap: {resamples: 200, seed: 1}
+# Disjoint splits (docs/benchmarks.md, "Protocol"): the test set is declared test_of the training
+# set, which posebench checks: body shapes 0-11 train, 12-14 test (cross-validation by person, as
+# the stereo paper does); the first 80% of every clip's frames train, the last 20% test (split by
+# frame ranges within a clip, as the pose-correction paper splits its sequences).
 datasets:
   human_depth_smoke_train:
     config: ../../scenes/configs/human_depth_quick.yaml
     frames: 48
-    set: [seed=101, camera.width=160, camera.height=120, output.correspondences=false]
+    set:
+      - "body.shapes=[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]"
+      - "pose.frame_range=[0, 0.8]"
+      - seed=101
+      - camera.width=160
+      - camera.height=120
+      - output.correspondences=false
   human_depth_smoke_test:
     config: ../../scenes/configs/human_depth_quick.yaml
     frames: 16
-    set: [seed=102, camera.width=160, camera.height=120, output.correspondences=true]
+    set:
+      - "body.shapes=[12, 13, 14]"
+      - "pose.frame_range=[0.8, 1]"
+      - seed=102
+      - camera.width=160
+      - camera.height=120
+      - output.correspondences=true
+    test_of: human_depth_smoke_train
 runs:
   # One shotton_parts model (same method, params and training set) scored under its three tasks.
   - method: shotton_parts

@@ -1,0 +1,292 @@
+#include "benchmarks/split.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <yaml-cpp/yaml.h>
+
+#include "bodymodels/retarget.h"
+#include "bodymodels/shapes.h"
+#include "bodymodels/skeleton.h"
+#include "core/error.h"
+#include "core/file.h"
+#include "core/strings.h"
+#include "core/thread_pool.h"
+#include "scenes/human_dataset.h"
+#include "scenes/human_scene.h"
+
+namespace posebench::benchmarks {
+namespace {
+
+namespace fs = std::filesystem;
+
+YAML::Node Lookup(const YAML::Node& root, std::string_view dotted) {
+  YAML::Node node;
+  node.reset(root);
+  for (const std::string& key : core::StrSplit(std::string(dotted), '.')) {
+    if (!node.IsMap()) return YAML::Node();
+    const YAML::Node child = node[key];
+    if (!child.IsDefined() || child.IsNull()) return YAML::Node();
+    node.reset(child);  // Not operator=, which would assign through the handle.
+  }
+  return node;
+}
+
+template <typename T>
+T Get(const YAML::Node& root, std::string_view key, T fallback, std::string_view where) {
+  const YAML::Node node = Lookup(root, key);
+  if (!node.IsDefined() || node.IsNull()) return fallback;
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception& e) {
+    throw core::Error::BadInput(core::StrCat(where, ": ", key), e.what());
+  }
+}
+
+std::string Number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g", v);
+  return buffer;
+}
+
+std::string Range(double lo, double hi, std::string_view unit) {
+  return core::StrCat("[", Number(lo), ", ", Number(hi), "] ", unit);
+}
+
+// "distance identical [1.5, 4] m" / "distance overlaps: [1.5, 4] m vs [3, 5] m" / "... disjoint".
+std::string CompareRange(std::string_view name, double a_lo, double a_hi, double b_lo, double b_hi,
+                         std::string_view unit) {
+  if (a_lo == b_lo && a_hi == b_hi)
+    return core::StrCat(name, " identical ", Range(a_lo, a_hi, unit));
+  const bool overlap = std::max(a_lo, b_lo) <= std::min(a_hi, b_hi);
+  return core::StrCat(name, overlap ? " overlaps: " : " disjoint: ", Range(a_lo, a_hi, unit),
+                      " (train) vs ", Range(b_lo, b_hi, unit), " (test)");
+}
+
+core::Json MaterialJson(const PoseMaterial& m) {
+  return {{"kind", m.kind},
+          {"shapes", m.shapes},
+          {"clips", m.clips},
+          {"frame_range", {m.frame_begin, m.frame_end}},
+          {"procedural_fraction", m.procedural_fraction},
+          {"camera",
+           {{"distance_m", {m.distance_min_m, m.distance_max_m}},
+            {"height_m", {m.height_min_m, m.height_max_m}},
+            {"yaw_deg", {m.yaw_min_deg, m.yaw_max_deg}}}}};
+}
+
+fs::path WithoutTrailingSeparator(const fs::path& dir) {
+  return dir.has_filename() ? dir : dir.parent_path();
+}
+
+core::Json FiniteOrNull(double v) {
+  return std::isfinite(v) ? core::Json(v) : core::Json(nullptr);
+}
+
+// Every frame's 20 joints in the world frame, flattened (metrics/leakage.h's layout).
+std::vector<double> WorldJoints(const fs::path& dir) {
+  const scenes::HumanDataset data = scenes::HumanDataset::Open(dir);
+  constexpr int kJoints = bodymodels::kNumJoints;
+  std::vector<double> poses(static_cast<size_t>(data.frames() * kJoints * 3));
+  core::ParallelFor(0, data.frames(), 16, [&](int64_t b, int64_t e) {
+    for (int64_t f = b; f < e; ++f) {
+      const scenes::HumanFrame frame =
+          data.Read(f, {.depth = false, .parts = false, .mask = false});
+      if (frame.joints_camera_m.size() != static_cast<size_t>(kJoints))
+        throw core::Error::BadInput(dir.string(),
+                                    core::StrCat("frame ", f, " has ", frame.joints_camera_m.size(),
+                                                 " joints, expected ", kJoints));
+      for (int j = 0; j < kJoints; ++j) {
+        const Eigen::Vector3d p =
+            frame.camera.T_world_from_camera * frame.joints_camera_m[static_cast<size_t>(j)];
+        const auto at = static_cast<size_t>((f * kJoints + j) * 3);
+        poses[at] = p.x();
+        poses[at + 1] = p.y();
+        poses[at + 2] = p.z();
+      }
+    }
+  });
+  return poses;
+}
+
+}  // namespace
+
+PoseMaterial ReadPoseMaterial(const std::string& config_yaml, std::string_view where) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(config_yaml);
+  } catch (const YAML::Exception& e) {
+    throw core::Error::BadInput(where, core::StrCat("config: ", e.what()));
+  }
+  PoseMaterial m;
+  m.kind = Get<std::string>(root, "kind", "", where);
+  if (m.kind != "human_depth" && m.kind != "human_stereo")
+    throw core::Error::BadInput(
+        where, core::StrCat("test_of needs human_depth or human_stereo datasets, not kind '",
+                            m.kind, "'"));
+  std::vector<int> all_shapes;
+  for (int i = 0; i < static_cast<int>(bodymodels::StandardBodyShapes().size()); ++i)
+    all_shapes.push_back(i);
+  m.shapes = Get<std::vector<int>>(root, "body.shapes", all_shapes, where);
+  m.clips = Get<std::vector<std::string>>(root, "pose.clips", bodymodels::MocapClipIds(), where);
+  const std::vector<double> range =
+      Get<std::vector<double>>(root, "pose.frame_range", {0.0, 1.0}, where);
+  if (range.size() != 2)
+    throw core::Error::BadInput(core::StrCat(where, ": pose.frame_range"), "must be [begin, end]");
+  m.frame_begin = range[0];
+  m.frame_end = range[1];
+  m.procedural_fraction = Get<double>(root, "pose.procedural_fraction", 0.0, where);
+  const scenes::HumanSceneOptions d;
+  m.distance_min_m = Get<double>(root, "camera.distance_min_m", d.distance_min_m, where);
+  m.distance_max_m = Get<double>(root, "camera.distance_max_m", d.distance_max_m, where);
+  m.height_min_m = Get<double>(root, "camera.height_min_m", d.height_min_m, where);
+  m.height_max_m = Get<double>(root, "camera.height_max_m", d.height_max_m, where);
+  m.yaw_min_deg = Get<double>(root, "camera.yaw_min_deg", d.yaw_min_deg, where);
+  m.yaw_max_deg = Get<double>(root, "camera.yaw_max_deg", d.yaw_max_deg, where);
+  return m;
+}
+
+SplitCheck CheckSplit(const PoseMaterial& train, const PoseMaterial& test) {
+  SplitCheck check;
+  for (int s : test.shapes)
+    if (std::find(train.shapes.begin(), train.shapes.end(), s) != train.shapes.end() &&
+        std::find(check.shared_shapes.begin(), check.shared_shapes.end(), s) ==
+            check.shared_shapes.end())
+      check.shared_shapes.push_back(s);
+  std::sort(check.shared_shapes.begin(), check.shared_shapes.end());
+  const bool ranges_overlap =
+      std::max(train.frame_begin, test.frame_begin) < std::min(train.frame_end, test.frame_end);
+  // With no mocap in a side (procedural only), its clips contribute no frame.
+  const bool train_mocap = train.procedural_fraction < 1.0;
+  const bool test_mocap = test.procedural_fraction < 1.0;
+  if (ranges_overlap && train_mocap && test_mocap) {
+    for (const std::string& c : test.clips)
+      if (std::find(train.clips.begin(), train.clips.end(), c) != train.clips.end())
+        check.overlapping_clips.push_back(c);
+  }
+  check.test_procedural = test.procedural_fraction > 0.0;
+  std::vector<std::string> problems;
+  if (!check.shared_shapes.empty()) {
+    std::vector<std::string> ids;
+    for (int s : check.shared_shapes) ids.push_back(std::to_string(s));
+    problems.push_back(core::StrCat("body.shapes share ", core::StrJoin(ids, ", ")));
+  }
+  if (!check.overlapping_clips.empty())
+    problems.push_back(
+        core::StrCat("pose.frame_range ", Range(test.frame_begin, test.frame_end, ""),
+                     "overlaps the training ", Range(train.frame_begin, train.frame_end, ""),
+                     "in clip(s) ", core::StrJoin(check.overlapping_clips, ", ")));
+  if (check.test_procedural)
+    problems.push_back(
+        "pose.procedural_fraction must be 0 in a test set (procedural poses are "
+        "allowed in training only)");
+  check.disjoint = problems.empty();
+  check.problem = core::StrJoin(problems, "; ");
+  check.camera_overlap =
+      core::StrCat(CompareRange("distance", train.distance_min_m, train.distance_max_m,
+                                test.distance_min_m, test.distance_max_m, "m"),
+                   "; ",
+                   CompareRange("height", train.height_min_m, train.height_max_m, test.height_min_m,
+                                test.height_max_m, "m"),
+                   "; ",
+                   CompareRange("yaw", train.yaw_min_deg, train.yaw_max_deg, test.yaw_min_deg,
+                                test.yaw_max_deg, "deg"),
+                   " (allowed: every frame draws its view independently)");
+  return check;
+}
+
+fs::path SplitRecordPath(const fs::path& dataset_dir) {
+  const fs::path dir = WithoutTrailingSeparator(dataset_dir);
+  return dir.parent_path() / (dir.filename().string() + ".split.json");
+}
+
+core::Json SplitJson(const SplitSide& train, const SplitSide& test, const PoseMaterial& train_m,
+                     const PoseMaterial& test_m, const SplitCheck& check) {
+  const fs::path record_dir = SplitRecordPath(test.dir).parent_path();
+  const fs::path train_dir = WithoutTrailingSeparator(train.dir);
+  const fs::path relative = train_dir.lexically_relative(record_dir.empty() ? "." : record_dir);
+  return {{"format", kSplitFormat},
+          {"train",
+           {{"name", train.name},
+            {"dir", relative.empty() ? train_dir.generic_string() : relative.generic_string()},
+            {"hash", train.hash}}},
+          {"test", {{"name", test.name}, {"hash", test.hash}}},
+          {"disjoint", check.disjoint},
+          {"shared_shapes", check.shared_shapes},
+          {"shared_clip_frames", 0},
+          {"overlapping_clips", check.overlapping_clips},
+          {"camera_overlap", check.camera_overlap},
+          {"train_material", MaterialJson(train_m)},
+          {"test_material", MaterialJson(test_m)}};
+}
+
+void WriteSplitRecord(const fs::path& test_dir, const core::Json& split) {
+  core::WriteJsonFile(SplitRecordPath(test_dir), split);
+}
+
+std::optional<core::Json> ReadSplitRecord(const fs::path& dataset_dir) {
+  const fs::path path = SplitRecordPath(dataset_dir);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return std::nullopt;
+  core::Json json = core::ReadJsonFile(path);
+  if (!json.is_object() || json.value("format", "") != kSplitFormat || !json.contains("train") ||
+      !json["train"].is_object() || !json["train"].contains("dir") ||
+      !json["train"]["dir"].is_string())
+    throw core::Error::BadInput(path.string(),
+                                core::StrCat("not a ", kSplitFormat, " record with train.dir"));
+  return json;
+}
+
+fs::path SplitTrainDir(const fs::path& dataset_dir, const core::Json& split) {
+  const fs::path dir = split["train"]["dir"].get<std::string>();
+  return dir.is_absolute() ? dir : SplitRecordPath(dataset_dir).parent_path() / dir;
+}
+
+metrics::LeakageSummary DatasetLeakage(const fs::path& train_dir, const fs::path& test_dir) {
+  const std::vector<double> train = WorldJoints(train_dir);
+  const std::vector<double> test = WorldJoints(test_dir);
+  metrics::PoseDistanceOptions options;
+  options.num_joints = bodymodels::kNumJoints;
+  options.root_joint = bodymodels::Index(bodymodels::Joint::kHipCenter);
+  const std::vector<double> nearest = metrics::NearestPoseDistances(train, test, options);
+  return metrics::SummariseLeakage(
+      nearest, static_cast<int64_t>(train.size() / (3 * bodymodels::kNumJoints)), 0.01);
+}
+
+core::Json LeakageJson(const metrics::LeakageSummary& s, std::string_view train_dataset) {
+  return {{"train_dataset", train_dataset},
+          {"train_frames", s.train_poses},
+          {"test_frames", s.test_poses},
+          {"nearest_train_pose_m",
+           {{"p5", FiniteOrNull(s.p5_m)},
+            {"p50", FiniteOrNull(s.p50_m)},
+            {"p95", FiniteOrNull(s.p95_m)},
+            {"min", FiniteOrNull(s.min_m)},
+            {"mean", FiniteOrNull(s.mean_m)}}},
+          {"within_m", s.within_m},
+          {"fraction_within_1cm", s.fraction_within},
+          {"flagged", s.flagged},
+          {"alignment",
+           "mean joint distance in the world frame after subtracting the hip centre (translation "
+           "only, no rotation)"}};
+}
+
+std::string LeakageLine(const core::Json& leakage) {
+  if (!leakage.is_object()) return "no training set recorded";
+  const core::Json& d = leakage["nearest_train_pose_m"];
+  const auto cell = [&](const char* key) {
+    if (!d.contains(key) || !d[key].is_number()) return std::string("n/a");
+    char buffer[32];
+    std::snprintf(buffer, sizeof(buffer), "%.3f", d[key].get<double>());
+    return std::string(buffer);
+  };
+  char percent[32];
+  std::snprintf(percent, sizeof(percent), "%.1f%%",
+                100.0 * leakage.value("fraction_within_1cm", 0.0));
+  return core::StrCat("nearest training pose p5/p50/p95 ", cell("p5"), "/", cell("p50"), "/",
+                      cell("p95"), " m; ", percent, " within 1 cm",
+                      leakage.value("flagged", false) ? " FLAGGED" : "");
+}
+
+}  // namespace posebench::benchmarks
