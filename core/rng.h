@@ -41,6 +41,7 @@ enum class RngStream : uint64_t {
   kPixelSampler = 7,
   kTexture = 8,
   kEstimatorSimulator = 9,
+  kProceduralPose = 10,      // bodymodels' procedural poses, per pose (item)
   kForestLeaf = 100,         // leaf models' own draws (reservoir sampling), per (tree, node)
   kForestCandidate = 101,    // split candidates' feature parameters, per (tree, node, candidate)
   kBenchForestDense = 110,   // bench forest: the dense synthetic classification set

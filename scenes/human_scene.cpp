@@ -9,8 +9,10 @@
 #include "bodymodels/capsule_body.h"
 #include "bodymodels/geodesics.h"
 #include "bodymodels/parts.h"
+#include "bodymodels/procedural_poses.h"
 #include "bodymodels/retarget.h"
 #include "bodymodels/shapes.h"
+#include "bodymodels/spheres.h"
 #include "core/error.h"
 #include "core/png.h"
 #include "core/rng.h"
@@ -120,6 +122,26 @@ void ReadFrameRange(GeneratorConfig& config, HumanSceneOptions* o) {
   if (range[0] != 0.0 || range[1] != 1.0) config.Record(kKey, core::Json(range));
 }
 
+// pose.procedural_fraction and pose.procedural_poses, recorded only when the fraction is not 0
+// (as pose.frame_range, for byte-identical datasets without them).
+void ReadProceduralKeys(GeneratorConfig& config, HumanSceneOptions* o) {
+  constexpr std::string_view kFraction = "pose.procedural_fraction";
+  constexpr std::string_view kCount = "pose.procedural_poses";
+  o->procedural_fraction =
+      config.node().GetInRange<double>(kFraction, o->procedural_fraction, 0.0, 1.0);
+  if (o->procedural_fraction == 1.0) {
+    o->procedural_poses = config.node().GetInRange<int>(kCount, o->procedural_poses, 1, 1000000);
+  } else if (config.node().Has(kCount)) {
+    throw core::Error::BadInput(config.Where(kCount),
+                                "is only used with pose.procedural_fraction 1 (below 1 the count "
+                                "follows from the fraction and the mocap poses)");
+  }
+  if (o->procedural_fraction != 0.0) {
+    config.Record(kFraction, core::Json(o->procedural_fraction));
+    if (o->procedural_fraction == 1.0) config.Record(kCount, core::Json(o->procedural_poses));
+  }
+}
+
 }  // namespace
 
 std::string HumanFramePath(int64_t frame, std::string_view file) {
@@ -171,6 +193,7 @@ HumanSceneOptions ReadHumanSceneOptions(GeneratorConfig& config,
       config.GetInRange("pose.perturbations_per_pose", o.perturbations_per_pose, 0, 100);
   o.mirror = config.Get("pose.mirror", o.mirror);
   ReadFrameRange(config, &o);
+  ReadProceduralKeys(config, &o);
 
   o.width = config.GetInRange("camera.width", o.width, 16, 8192);
   o.height = config.GetInRange("camera.height", o.height, 16, 8192);
@@ -253,6 +276,16 @@ HumanScene::HumanScene(const HumanSceneOptions& options, uint64_t seed)
     vertex_regions_ = kernel.alpha;
   }
 
+  if (options_.procedural_fraction < 1.0) AddMocapPoses();
+  AddProceduralPoses();
+  if (poses_.empty()) {
+    throw core::Error::BadInput("pose.frame_range",
+                                core::StrCat("[", options_.frame_begin, ", ", options_.frame_end,
+                                             "] selects no frame of the clips"));
+  }
+}
+
+void HumanScene::AddMocapPoses() {
   std::vector<bodymodels::MotionClip> clips;
   for (const auto& id : options_.clips) clips.push_back(bodymodels::LoadMocapClip(id, base_.rig));
   // The perturbation limits from the frames in pose.frame_range only, so that a train range's
@@ -287,11 +320,21 @@ HumanScene::HumanScene(const HumanSceneOptions& options, uint64_t seed)
     poses_.insert(poses_.end(), std::make_move_iterator(samples.begin()),
                   std::make_move_iterator(samples.end()));
   }
-  if (poses_.empty()) {
-    throw core::Error::BadInput("pose.frame_range",
-                                core::StrCat("[", options_.frame_begin, ", ", options_.frame_end,
-                                             "] selects no frame of the clips"));
-  }
+}
+
+void HumanScene::AddProceduralPoses() {
+  const double f = options_.procedural_fraction;
+  if (f <= 0.0) return;
+  bodymodels::ProceduralPoseOptions procedural;
+  procedural.seed = seed_;
+  procedural.num_poses =
+      f >= 1.0 ? options_.procedural_poses
+               : static_cast<int>(std::llround(f * static_cast<double>(poses_.size()) / (1.0 - f)));
+  procedural.leg_spheres = bodymodels::LegIntersectionSpheres(base_.rest_mesh, base_.rig);
+  auto samples =
+      bodymodels::SampleProceduralPoses(base_.rig, bodymodels::AnatomicalJointLimits(), procedural);
+  poses_.insert(poses_.end(), std::make_move_iterator(samples.begin()),
+                std::make_move_iterator(samples.end()));
 }
 
 core::PinholeIntrinsics HumanScene::intrinsics() const {
@@ -524,6 +567,11 @@ core::Json HumanScene::DatasetJson(const std::string& kind) const {
   // Only when not the default, so that datasets made without the key stay byte-identical.
   if (options_.frame_begin != 0.0 || options_.frame_end != 1.0)
     j["pose_frame_range"] = {options_.frame_begin, options_.frame_end};
+  if (options_.procedural_fraction > 0.0) {
+    j["procedural_poses"] = static_cast<int64_t>(std::count_if(
+        poses_.begin(), poses_.end(),
+        [](const bodymodels::PoseSample& p) { return p.clip == bodymodels::kProceduralClip; }));
+  }
   return j;
 }
 

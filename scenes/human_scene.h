@@ -50,6 +50,13 @@ struct HumanSceneOptions {
   // frames too.
   double frame_begin = 0.0;
   double frame_end = 1.0;
+  // pose.procedural_fraction: the fraction of the pose library drawn by
+  // bodymodels::SampleProceduralPoses (anatomical limits, self-intersection rejected) instead of
+  // taken from the clips. 0: mocap only; 1: procedural only, pose.procedural_poses of them (the
+  // clips are not used); in between, P = round(f M / (1 - f)) procedural poses join the M mocap
+  // samples, so that P / (P + M) = f up to rounding (pose.procedural_poses is then refused).
+  double procedural_fraction = 0.0;
+  int procedural_poses = 2000;
   // camera.*
   int width = 320;
   int height = 240;
@@ -187,6 +194,8 @@ class HumanScene {
   std::vector<uint8_t> vertex_parts_;
   std::vector<uint32_t> vertex_regions_;
   std::vector<bodymodels::PoseSample> poses_;
+  void AddMocapPoses();       // The clips' samples (pose.clips, pose.frame_range, ...).
+  void AddProceduralPoses();  // pose.procedural_fraction's share.
   mutable std::mutex renderers_mutex_;
   mutable std::vector<std::unique_ptr<ThreadRenderer>> renderers_;
 };

@@ -110,5 +110,49 @@ TEST(HumanScenePose, BadFrameRangesAreRefused) {
         << range;
 }
 
+size_t CountProcedural(const HumanScene& scene) {
+  size_t n = 0;
+  for (size_t i = 0; i < scene.num_poses(); ++i) n += scene.pose(i).clip == "procedural";
+  return n;
+}
+
+TEST(HumanScenePose, ProceduralFractionOfThePoseLibraryIsRespected) {
+  const Read mocap = ReadOptions(Config("min_mean_joint_distance_m: 0.2"));
+  const HumanScene only_mocap(mocap.options, 9);
+  EXPECT_EQ(CountProcedural(only_mocap), 0u);
+  EXPECT_THAT(mocap.resolved_yaml, Not(HasSubstr("procedural")));
+  EXPECT_FALSE(only_mocap.DatasetJson("human_depth").contains("procedural_poses"));
+  const size_t m = only_mocap.num_poses();
+  for (const double f : {0.25, 0.5, 0.8}) {
+    const Read mixed = ReadOptions(
+        Config(core::StrCat("min_mean_joint_distance_m: 0.2, procedural_fraction: ", f)));
+    EXPECT_THAT(mixed.resolved_yaml, HasSubstr(core::StrCat("procedural_fraction: ", f)));
+    const HumanScene scene(mixed.options, 9);
+    const size_t p = CountProcedural(scene);
+    ASSERT_EQ(scene.num_poses(), m + p) << f;
+    // The mocap part is unchanged, the procedural share exact up to rounding one pose.
+    for (size_t i = 0; i < m; ++i) EXPECT_EQ(scene.pose(i).theta, only_mocap.pose(i).theta);
+    EXPECT_NEAR(static_cast<double>(p), f * static_cast<double>(m) / (1.0 - f), 0.5) << f;
+    EXPECT_EQ(scene.DatasetJson("human_depth")["procedural_poses"], p);
+  }
+  const Read all = ReadOptions(Config("procedural_fraction: 1, procedural_poses: 40"));
+  EXPECT_THAT(all.resolved_yaml, HasSubstr("procedural_poses: 40"));
+  const HumanScene procedural(all.options, 9);
+  EXPECT_EQ(procedural.num_poses(), 40u);
+  EXPECT_EQ(CountProcedural(procedural), 40u);
+  // Frames draw from it as from mocap poses.
+  const HumanFrameDraw draw = procedural.Draw(3);
+  EXPECT_EQ(procedural.pose(draw.pose_index).clip, "procedural");
+}
+
+TEST(HumanScenePose, BadProceduralKeysAreRefused) {
+  EXPECT_THAT(BadInputMessage(Config("procedural_fraction: 1.5")),
+              HasSubstr("pose.procedural_fraction"));
+  EXPECT_THAT(BadInputMessage(Config("procedural_fraction: 0.5, procedural_poses: 10")),
+              HasSubstr("pose.procedural_poses"));
+  EXPECT_THAT(BadInputMessage(Config("procedural_fraction: 1, procedural_poses: 0")),
+              HasSubstr("pose.procedural_poses"));
+}
+
 }  // namespace
 }  // namespace posebench::scenes
