@@ -18,11 +18,16 @@ double DrawAngle(core::Rng& rng, double lo, double hi, double amplitude, double 
   return u >= 0.0 ? w * std::max(hi, 0.0) : w * std::min(lo, 0.0);
 }
 
-bool IsExtremity(int rotation) {
-  const int left =
-      MirrorPoseRotation(rotation) < rotation ? MirrorPoseRotation(rotation) : rotation;
-  return left == Index(Joint::kWristLeft) || left == Index(Joint::kHandLeft) ||
-         left == Index(Joint::kAnkleLeft) || left == Index(Joint::kFootLeft);
+// The scale of a rotation's angles (see ProceduralPoseOptions).
+double RotationScale(int rotation, const ProceduralPoseOptions& options) {
+  const int left = std::min(rotation, MirrorPoseRotation(rotation));
+  if (left == Index(Joint::kWristLeft) || left == Index(Joint::kHandLeft) ||
+      left == Index(Joint::kAnkleLeft) || left == Index(Joint::kFootLeft))
+    return options.extremity_scale;
+  if (left == Index(Joint::kSpine) || left == Index(Joint::kShoulderCenter) ||
+      left == Index(Joint::kHead) || left == kClavicleLeft)
+    return options.trunk_scale;
+  return 1.0;
 }
 
 // The draw for one attempt: every rotation but HipCenter within `limits` (a composed rotation
@@ -33,7 +38,7 @@ PoseVector DrawPose(core::Rng& rng, const JointLimits& limits,
   const double amplitude = rng.Uniform(options.min_amplitude, 1.0);
   for (int r = 1; r < kNumPoseRotations; ++r) {
     const JointRange& range = limits[static_cast<size_t>(r)];
-    const double scale = IsExtremity(r) ? options.extremity_scale : 1.0;
+    const double scale = RotationScale(r, options);
     Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
     for (int attempt = 0; attempt < 100; ++attempt) {
       JointAngles a;

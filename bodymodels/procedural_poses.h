@@ -29,11 +29,15 @@ struct ProceduralPoseOptions {
   // within the limits gives mostly extreme, contorted poses; this one puts the median at the rest
   // pose and still reaches every limit. Twists (about the bone) are scaled by twist_scale, the
   // extremities (hands, fingers, feet, toes) by extremity_scale: large values there look broken
-  // more than they add pose variety.
+  // more than they add pose variety. The trunk (Spine, ShoulderCenter, Head, whose bends add up
+  // along the chain) and the clavicles (whose elevation range is widened to absorb the neck's bend)
+  // are scaled by trunk_scale: at full range a pose often had its head bent sideways by 100
+  // degrees or more, or a shoulder shrugged to the ear.
   double exponent = 1.5;
   double min_amplitude = 0.3;
   double twist_scale = 0.5;
   double extremity_scale = 0.5;
+  double trunk_scale = 0.6;
   // Self-intersection tests. Leg spheres (LegIntersectionSpheres of the body's rest mesh; empty:
   // not tested): no sphere of the left leg may overlap one of the right. Capsules about the
   // skeleton: forearms, hands and shins must keep limb_radius_m + torso_radius_m from the torso

@@ -6,13 +6,20 @@
 //       --gtest_filter='HumanSheets.*'
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "bodymodels/body_model.h"
+#include "bodymodels/lbs.h"
+#include "bodymodels/procedural_poses.h"
+#include "bodymodels/spheres.h"
 #include "core/json.h"
 #include "core/png.h"
 #include "core/temp_dir.h"
+#include "render/renderer.h"
 #include "render/visualize.h"
 #include "scenes/generators.h"
 #include "scenes/human_dataset.h"
@@ -284,6 +291,62 @@ TEST(HumanSheets, DISABLED_WriteSkeletonPairsSheet) {
     rows[static_cast<size_t>(k / 4)].push_back(std::move(tile));
   }
   WriteSheet(rows, kOut / "skeleton_pairs.png");
+}
+
+// Procedural poses (bodymodels/procedural_poses.h) for docs/bodymodels_motion.md: the first 16 of
+// seed 1 on the MakeHuman body, feet on the floor, seen from 30 degrees left of the front; depth
+// in grey, near = light, stretched over each body's own depth range.
+TEST(HumanSheets, DISABLED_WriteProceduralPosesSheet) {
+  const bodymodels::BodyModel body = bodymodels::LoadMakeHumanBody();
+  bodymodels::ProceduralPoseOptions options;
+  options.seed = 1;
+  options.num_poses = 16;
+  options.leg_spheres = bodymodels::LegIntersectionSpheres(body.rest_mesh, body.rig);
+  const auto poses =
+      bodymodels::SampleProceduralPoses(body.rig, bodymodels::AnatomicalJointLimits(), options);
+  auto renderer = render::CreateRenderer("embree");
+  renderer->SetScene(std::vector<core::TriangleMesh>{body.rest_mesh});
+  core::Camera camera;
+  camera.intrinsics = core::PinholeIntrinsics::FromHorizontalFov(240, 320, 45.0);
+  const double yaw = 30.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d position(2.7 * std::sin(yaw), 1.0, 2.7 * std::cos(yaw));
+  const Eigen::Vector3d z = (Eigen::Vector3d(0.0, 1.0, 0.0) - position).normalized();
+  const Eigen::Vector3d right = z.cross(Eigen::Vector3d::UnitY()).normalized();
+  camera.T_world_from_camera.linear().col(0) = right;
+  camera.T_world_from_camera.linear().col(1) = z.cross(right);
+  camera.T_world_from_camera.linear().col(2) = z;
+  camera.T_world_from_camera.translation() = position;
+  render::RenderRequest request;
+  request.buffers.triangle_id = false;
+  std::vector<std::vector<core::Image<uint8_t>>> rows(4);
+  for (size_t k = 0; k < poses.size(); ++k) {
+    std::vector<Eigen::Vector3f> v =
+        bodymodels::PoseVertices(body.rest_mesh.positions, body.rig, poses[k].theta);
+    const Eigen::Vector3f hip = bodymodels::PoseJoints(body.rig, poses[k].theta)[0].cast<float>();
+    float min_y = std::numeric_limits<float>::max();
+    for (const auto& p : v) min_y = std::min(min_y, p.y());
+    for (auto& p : v) p -= Eigen::Vector3f(hip.x(), min_y, hip.z());
+    renderer->UpdatePositions(0, v);
+    render::GBuffer g;
+    renderer->Render(camera, request, g);
+    float near = std::numeric_limits<float>::max(), far = 0.0f;
+    for (size_t i = 0; i < g.depth_m.size(); ++i) {
+      const float d = g.depth_m.data()[i];
+      if (d <= 0.0f) continue;
+      near = std::min(near, d);
+      far = std::max(far, d);
+    }
+    core::Image<uint8_t> tile(g.depth_m.width(), g.depth_m.height(), 3, 0);
+    for (int y = 0; y < tile.height(); ++y)
+      for (int x = 0; x < tile.width(); ++x) {
+        const float d = g.depth_m(x, y);
+        const float t = far > near ? (far - d) / (far - near) : 1.0f;
+        const auto grey = static_cast<uint8_t>(d > 0 ? 70 + 185 * std::clamp(t, 0.0f, 1.0f) : 0);
+        for (int c = 0; c < 3; ++c) tile(x, y, c) = grey;
+      }
+    rows[k / 4].push_back(std::move(tile));
+  }
+  WriteSheet(rows, fs::path(POSEBENCH_SOURCE_DIR) / "docs/images/procedural_poses.png");
 }
 
 }  // namespace
