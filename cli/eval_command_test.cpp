@@ -130,6 +130,45 @@ TEST(EvalCommand, ExportedGroundTruthScoresPerfectlyAndBadFilesExitTwoNamingTheL
             2);
 }
 
+TEST(EvalCommand, JsonHasLeakageNullWithoutATrainingSetAndPercentilesWithOne) {
+  core::ScopedTempDir temp("posebench-eval-test");
+  const fs::path data = GenerateTinyDataset(temp.path(), "d", 21);
+  const fs::path gt = temp.path() / "gt.jsonl";
+  ASSERT_EQ(RunCli(core::StrCat("export-gt --task human_joints --dataset ", data.string(),
+                                " --out ", gt.string()))
+                .exit_code,
+            0);
+  const fs::path out = temp.path() / "eval.json";
+  const std::string eval =
+      core::StrCat("eval --task human_joints --dataset ", data.string(), " --predictions ",
+                   gt.string(), " --json ", out.string(), " --bootstrap-resamples 20");
+  Result r = RunCli(eval);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("leakage: no training set recorded"));
+  const core::Json without = core::ReadJsonFile(out);
+  ASSERT_TRUE(without.contains("leakage"));
+  EXPECT_TRUE(without["leakage"].is_null());
+
+  // Scored against itself as the training set: every test pose is a training pose.
+  r = RunCli(core::StrCat(eval, " --train-dataset ", data.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("FLAGGED"));
+  const core::Json with = core::ReadJsonFile(out);
+  ASSERT_TRUE(with["leakage"].is_object());
+  for (const char* key : {"p5", "p50", "p95"})
+    EXPECT_NEAR(with["leakage"]["nearest_train_pose_m"][key].get<double>(), 0.0, 1e-9) << key;
+  EXPECT_EQ(with["leakage"]["flagged"], true);
+  EXPECT_EQ(with["leakage"]["fraction_within_1cm"], 1.0);
+  EXPECT_EQ(with["leakage"]["test_frames"], 6);
+
+  // Another seed of the same config is not flagged unless its poses repeat (the tiny config's
+  // single clip holds few poses, so they do): the report, not the flag, is what is checked here.
+  const fs::path other = GenerateTinyDataset(temp.path(), "other", 22);
+  r = RunCli(core::StrCat(eval, " --train-dataset ", other.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(core::ReadJsonFile(out)["leakage"]["train_frames"], 6);
+}
+
 TEST(EvalCommand, PartsAndCorrespondenceFoldersRoundTripAndBadFoldersExitTwo) {
   core::ScopedTempDir temp("posebench-eval-image-test");
   const fs::path data = GenerateTinyDataset(temp.path(), "d", 23, /*correspondences=*/true);

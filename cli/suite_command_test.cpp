@@ -120,6 +120,78 @@ TEST(SuiteCommand, RunsASuiteReusesItsCacheAndWritesTheContractFiles) {
   EXPECT_THAT(r.output, HasSubstr("typo"));
 }
 
+// The tiny config split by shape and by frame range: the test set declared test_of the training
+// set.
+constexpr std::string_view kSplitSuite = R"(name: tiny_split
+bootstrap: {resamples: 20, seed: 3}
+datasets:
+  tiny_train: {config: tiny.yaml, frames: 6, set: ["body.shapes=[3, 7]", "pose.frame_range=[0, 0.7]"]}
+  tiny_test:
+    config: tiny.yaml
+    frames: 4
+    set: ["body.shapes=[12]", "pose.frame_range=[0.7, 1]", seed=2]
+    test_of: tiny_train
+runs:
+  - {method: mean_pose, train: tiny_train, test: tiny_test}
+)";
+
+TEST(SuiteCommand, ResultsOfADisjointSplitCarryTheSplitLeakageAndParams) {
+  core::ScopedTempDir temp("posebench-suite-test");
+  core::WriteFileAtomically(temp.path() / "tiny.yaml", kTinyConfig);
+  const fs::path suite = temp.path() / "split_suite.yaml";
+  core::WriteFileAtomically(suite, kSplitSuite);
+  const fs::path cache = temp.path() / "cache", out = temp.path() / "out";
+  Result r = RunCli(core::StrCat("bench --suite ", suite.string(), " --cache ", cache.string(),
+                                 " --out ", out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const core::Json results = core::ReadJsonFile(out / "results.json");
+  ASSERT_EQ(results["entries"].size(), 1u);
+  const core::Json& entry = results["entries"][0];
+  EXPECT_EQ(entry["split"]["train"], "tiny_train");
+  EXPECT_EQ(entry["split"]["test"], "tiny_test");
+  EXPECT_EQ(entry["split"]["disjoint"], true);
+  EXPECT_EQ(entry["split"]["declared"], true);
+  EXPECT_EQ(entry["split"]["shared_shapes"], core::Json::array());
+  EXPECT_EQ(entry["split"]["shared_clip_frames"], 0);
+  EXPECT_THAT(entry["split"]["camera_overlap"].get<std::string>(), HasSubstr("distance"));
+  for (const char* key : {"p5", "p50", "p95"})
+    EXPECT_TRUE(entry["leakage"]["nearest_train_pose_m"][key].is_number()) << key;
+  EXPECT_EQ(entry["leakage"]["train_frames"], 6);
+  EXPECT_EQ(entry["leakage"]["test_frames"], 4);
+  EXPECT_TRUE(entry["params"].is_object());
+  EXPECT_THAT(core::ReadFileToString(out / "leaderboard.md"), HasSubstr("## Protocol"));
+
+  // The cached test set has its split record, so eval alone reports the same leakage.
+  fs::path test_dir;
+  for (const auto& e : fs::directory_iterator(cache / "datasets"))
+    if (e.is_directory() && e.path().filename().string().starts_with("tiny_test-"))
+      test_dir = e.path();
+  ASSERT_FALSE(test_dir.empty());
+  EXPECT_TRUE(fs::exists(test_dir.string() + ".split.json"));
+  const fs::path gt = temp.path() / "gt.jsonl", eval = temp.path() / "eval.json";
+  ASSERT_EQ(RunCli(core::StrCat("export-gt --task human_joints --dataset ", test_dir.string(),
+                                " --out ", gt.string()))
+                .exit_code,
+            0);
+  r = RunCli(core::StrCat("eval --task human_joints --dataset ", test_dir.string(),
+                          " --predictions ", gt.string(), " --json ", eval.string(),
+                          " --bootstrap-resamples 20"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const core::Json json = core::ReadJsonFile(eval);
+  EXPECT_EQ(json["leakage"]["nearest_train_pose_m"], entry["leakage"]["nearest_train_pose_m"]);
+  EXPECT_EQ(json["split"]["train"]["name"], "tiny_train");
+
+  // A split sharing a body shape is refused before anything is generated, naming the key.
+  std::string shared(kSplitSuite);
+  shared.replace(shared.find("body.shapes=[12]"), 16, "body.shapes=[7]");
+  core::WriteFileAtomically(suite, shared);
+  r = RunCli(core::StrCat("bench --suite ", suite.string(), " --cache ", cache.string(), " --out ",
+                          out.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("datasets.tiny_test.test_of"));
+  EXPECT_THAT(r.output, HasSubstr("body.shapes share 7"));
+}
+
 TEST(SuiteCommand, LeaderboardHtmlRendersInHeadlessChromiumWithoutConsoleErrors) {
   if (Shell("command -v chromium").exit_code != 0) GTEST_SKIP() << "chromium is not installed";
   core::ScopedTempDir temp("posebench-leaderboard-test");
