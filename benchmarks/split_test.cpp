@@ -138,6 +138,19 @@ runs:
   EXPECT_THAT(LoadError(path), HasSubstr("datasets.te.test_of"));
 }
 
+TEST(CommittedSuites, EveryRunTestsOnADeclaredDisjointTestSetOfItsTrainingSet) {
+  for (const char* name : {"smoke", "quick", "full"}) {
+    const Suite suite = LoadSuite(FindSuiteFile(name));  // Checks each test_of split.
+    for (const SuiteRun& run : suite.runs) {
+      for (const SuiteDataset& d : suite.datasets) {
+        if (d.name == run.test) {
+          EXPECT_EQ(d.test_of, run.train) << name << " " << run.test;
+        }
+      }
+    }
+  }
+}
+
 TEST(SplitRecord, LivesBesideTheDatasetAndNamesTheTrainingFolderRelatively) {
   core::ScopedTempDir temp("posebench-split-test");
   const fs::path test_dir = temp.path() / "cache" / "te-1";
