@@ -15,6 +15,7 @@
 #include "core/json.h"
 #include "core/log.h"
 #include "core/strings.h"
+#include "scenes/dataset_writer.h"
 
 namespace posebench::cli {
 namespace {
@@ -64,6 +65,13 @@ void AddEvalCommand(CLI::App& app, CommandRegistry& registry, const GlobalOption
       }
     }
     core::Json leakage = nullptr;
+    if (!train_dir.empty() && args->train_dataset.empty() &&
+        !std::filesystem::exists(train_dir / scenes::kManifestFile)) {
+      // A record whose training set was removed from the cache: score anyway, say why no report.
+      core::LogWarning("eval: the split record names training set ", train_dir.string(),
+                       ", which is not there; no leakage report");
+      train_dir.clear();
+    }
     if (!train_dir.empty()) {
       leakage = benchmarks::LeakageJson(benchmarks::DatasetLeakage(train_dir, args->dataset),
                                         train_dir.string());

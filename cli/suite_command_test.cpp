@@ -180,6 +180,15 @@ TEST(SuiteCommand, ResultsOfADisjointSplitCarryTheSplitLeakageAndParams) {
   const core::Json json = core::ReadJsonFile(eval);
   EXPECT_EQ(json["leakage"]["nearest_train_pose_m"], entry["leakage"]["nearest_train_pose_m"]);
   EXPECT_EQ(json["split"]["train"]["name"], "tiny_train");
+  // Without the training set the record names, eval still scores, with no leakage report.
+  for (const auto& e : fs::directory_iterator(cache / "datasets"))
+    if (e.is_directory() && e.path().filename().string().starts_with("tiny_train-"))
+      fs::remove_all(e.path());
+  r = RunCli(core::StrCat("eval --task human_joints --dataset ", test_dir.string(),
+                          " --predictions ", gt.string(), " --json ", eval.string(),
+                          " --bootstrap-resamples 20"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(core::ReadJsonFile(eval)["leakage"].is_null());
 
   // A split sharing a body shape is refused before anything is generated, naming the key.
   std::string shared(kSplitSuite);
