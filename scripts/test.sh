@@ -11,6 +11,9 @@ scripts/install-deps.sh
 cmake --preset ci >/dev/null
 cmake --build --preset ci
 cmake --build --preset ci --target format-check
+# Docs: no text about how the work was organised or paths outside the repository, and the result
+# tables in docs/*.md equal to what scripts/doc_tables.py writes from the committed JSON.
+scripts/check_docs.sh
 ctest --preset ci
 smoke_dir=$(mktemp -d)
 trap 'rm -rf "$smoke_dir"' EXIT
