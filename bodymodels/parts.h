@@ -1,4 +1,5 @@
-// The 31 body parts of Shotton et al. 2011 (reference.md §2) as one label per vertex, derived
+// The 31 body parts of Shotton et al. 2011 ("Real-Time Human Pose Recognition in Parts from
+// Single Depth Images") as one label per vertex, derived
 // deterministically from the rig: each vertex takes its nearest bone segment, the position along
 // the bone picks joint blobs (shoulder, elbow, wrist, knee, ankle) or limb parts, and midline parts
 // split at x = 0 and at heights. Islands are then merged into a neighbouring part, so every part is

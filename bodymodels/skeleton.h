@@ -1,5 +1,5 @@
-// The canonical 20-joint skeleton every body in posebench shares (Kinect v1 order, reference.md
-// §2): a kinematic tree rooted at HipCenter, plus the named evaluation subsets of the MSIG paper
+// The canonical 20-joint skeleton every body in posebench shares (the Kinect v1 SDK's joint order):
+// a kinematic tree rooted at HipCenter, plus the named evaluation subsets of the MSIG paper
 // (19 joints) and the stereo paper (Fig. 3). Joint indices are stable: files and datasets store
 // them.
 #pragma once
