@@ -16,7 +16,7 @@ def frame_json(root, k):
 
 
 def test_contract_prints_height_width_and_float32(data):
-    # docs/python.md's one-liner, run exactly as documented: a fresh interpreter, PYTHONPATH from CTest.
+    # docs/python.md's one-liner as documented: a fresh interpreter, PYTHONPATH from CTest.
     code = ("import posebench; d = posebench.Dataset(%r); f = d[0]; "
             "print(f.depth.shape, f.depth.dtype)") % str(data / "hd")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
