@@ -13,7 +13,7 @@ forbidden=(
   '\bhelper [0-9]'
   '\bthe lead\b'
   '\.\./shared'
-  'shared/reference\.md'
+  '\breference\.md'
   'notes/bin'
   'quiet\.sh'
   '/work/'
