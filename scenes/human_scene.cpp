@@ -12,13 +12,13 @@
 #include "bodymodels/procedural_poses.h"
 #include "bodymodels/retarget.h"
 #include "bodymodels/shapes.h"
-#include "bodymodels/spheres.h"
 #include "core/error.h"
 #include "core/png.h"
 #include "core/rng.h"
 #include "core/strings.h"
 #include "core/thread_pool.h"
 #include "scenes/human_dataset.h"
+#include "scenes/internal/human_pose_library.h"
 
 namespace posebench::scenes {
 namespace {
@@ -106,42 +106,6 @@ core::TriangleMesh FloorMesh(double half_m) {
   return mesh;
 }
 
-// pose.frame_range, recorded in the resolved config only when it differs from [0, 1]: the
-// resolved config.yaml is hashed into each dataset's manifest and the suites' cache keys, so
-// datasets made before the key existed stay byte-identical.
-void ReadFrameRange(GeneratorConfig& config, HumanSceneOptions* o) {
-  constexpr std::string_view kKey = "pose.frame_range";
-  const std::vector<double> fallback = {o->frame_begin, o->frame_end};
-  const auto range = config.node().Get<std::vector<double>>(kKey, fallback);
-  if (range.size() != 2 || !(range[0] >= 0.0) || !(range[0] < range[1]) || !(range[1] <= 1.0)) {
-    throw core::Error::BadInput(config.Where(kKey),
-                                "must be [begin, end] with 0 <= begin < end <= 1");
-  }
-  o->frame_begin = range[0];
-  o->frame_end = range[1];
-  if (range[0] != 0.0 || range[1] != 1.0) config.Record(kKey, core::Json(range));
-}
-
-// pose.procedural_fraction and pose.procedural_poses, recorded only when the fraction is not 0
-// (as pose.frame_range, for byte-identical datasets without them).
-void ReadProceduralKeys(GeneratorConfig& config, HumanSceneOptions* o) {
-  constexpr std::string_view kFraction = "pose.procedural_fraction";
-  constexpr std::string_view kCount = "pose.procedural_poses";
-  o->procedural_fraction =
-      config.node().GetInRange<double>(kFraction, o->procedural_fraction, 0.0, 1.0);
-  if (o->procedural_fraction == 1.0) {
-    o->procedural_poses = config.node().GetInRange<int>(kCount, o->procedural_poses, 1, 1000000);
-  } else if (config.node().Has(kCount)) {
-    throw core::Error::BadInput(config.Where(kCount),
-                                "is only used with pose.procedural_fraction 1 (below 1 the count "
-                                "follows from the fraction and the mocap poses)");
-  }
-  if (o->procedural_fraction != 0.0) {
-    config.Record(kFraction, core::Json(o->procedural_fraction));
-    if (o->procedural_fraction == 1.0) config.Record(kCount, core::Json(o->procedural_poses));
-  }
-}
-
 }  // namespace
 
 std::string HumanFramePath(int64_t frame, std::string_view file) {
@@ -192,8 +156,7 @@ HumanSceneOptions ReadHumanSceneOptions(GeneratorConfig& config,
   o.perturbations_per_pose =
       config.GetInRange("pose.perturbations_per_pose", o.perturbations_per_pose, 0, 100);
   o.mirror = config.Get("pose.mirror", o.mirror);
-  ReadFrameRange(config, &o);
-  ReadProceduralKeys(config, &o);
+  internal::ReadPoseSourceKeys(config, &o);
 
   o.width = config.GetInRange("camera.width", o.width, 16, 8192);
   o.height = config.GetInRange("camera.height", o.height, 16, 8192);
@@ -276,65 +239,7 @@ HumanScene::HumanScene(const HumanSceneOptions& options, uint64_t seed)
     vertex_regions_ = kernel.alpha;
   }
 
-  if (options_.procedural_fraction < 1.0) AddMocapPoses();
-  AddProceduralPoses();
-  if (poses_.empty()) {
-    throw core::Error::BadInput("pose.frame_range",
-                                core::StrCat("[", options_.frame_begin, ", ", options_.frame_end,
-                                             "] selects no frame of the clips"));
-  }
-}
-
-void HumanScene::AddMocapPoses() {
-  std::vector<bodymodels::MotionClip> clips;
-  for (const auto& id : options_.clips) clips.push_back(bodymodels::LoadMocapClip(id, base_.rig));
-  // The perturbation limits from the frames in pose.frame_range only, so that a train range's
-  // poses do not depend on a test range's frames.
-  const bool whole_clips = options_.frame_begin == 0.0 && options_.frame_end == 1.0;
-  std::vector<bodymodels::MotionClip> in_range;
-  if (!whole_clips) {
-    for (const auto& clip : clips) {
-      bodymodels::MotionClip part;
-      part.name = clip.name;
-      for (size_t f = 0; f < clip.poses.size(); ++f) {
-        if (bodymodels::InFrameRange(static_cast<int>(f), clip.poses.size(), options_.frame_begin,
-                                     options_.frame_end))
-          part.poses.push_back(clip.poses[f]);
-      }
-      in_range.push_back(std::move(part));
-    }
-  }
-  std::vector<const bodymodels::MotionClip*> clip_pointers;
-  for (const auto& clip : whole_clips ? clips : in_range) clip_pointers.push_back(&clip);
-  const bodymodels::JointLimits limits = bodymodels::JointLimitsFromClips(clip_pointers);
-  bodymodels::PoseSamplerOptions sampler;
-  sampler.seed = seed_;
-  sampler.min_mean_joint_distance_m = options_.min_mean_joint_distance_m;
-  sampler.perturbation_deg = options_.perturbation_deg;
-  sampler.perturbations_per_pose = options_.perturbations_per_pose;
-  sampler.mirror = options_.mirror;
-  sampler.frame_begin = options_.frame_begin;
-  sampler.frame_end = options_.frame_end;
-  for (const auto& clip : clips) {
-    auto samples = bodymodels::SamplePoses(base_.rig, clip, limits, sampler);
-    poses_.insert(poses_.end(), std::make_move_iterator(samples.begin()),
-                  std::make_move_iterator(samples.end()));
-  }
-}
-
-void HumanScene::AddProceduralPoses() {
-  const double f = options_.procedural_fraction;
-  if (f <= 0.0) return;
-  bodymodels::ProceduralPoseOptions procedural;
-  procedural.seed = seed_;
-  procedural.num_poses =
-      f >= 1.0 ? options_.procedural_poses
-               : static_cast<int>(std::llround(f * static_cast<double>(poses_.size()) / (1.0 - f)));
-  procedural.leg_spheres = bodymodels::LegIntersectionSpheres(base_.rest_mesh, base_.rig);
-  auto samples =
-      bodymodels::SampleProceduralPoses(base_.rig, bodymodels::AnatomicalJointLimits(), procedural);
-  poses_.insert(poses_.end(), std::make_move_iterator(samples.begin()),
-                std::make_move_iterator(samples.end()));
+  poses_ = internal::BuildPoseLibrary(options_, base_, seed_);
 }
 
 core::PinholeIntrinsics HumanScene::intrinsics() const {

@@ -194,8 +194,6 @@ class HumanScene {
   std::vector<uint8_t> vertex_parts_;
   std::vector<uint32_t> vertex_regions_;
   std::vector<bodymodels::PoseSample> poses_;
-  void AddMocapPoses();       // The clips' samples (pose.clips, pose.frame_range, ...).
-  void AddProceduralPoses();  // pose.procedural_fraction's share.
   mutable std::mutex renderers_mutex_;
   mutable std::vector<std::unique_ptr<ThreadRenderer>> renderers_;
 };
