@@ -1,9 +1,9 @@
 // What the two human dataset kinds (human_depth, human_stereo) share: the body (MakeHuman or the
 // capsule body) in its 15 shapes with per-vertex part labels and MSIG discretisation, a pose
-// library from bodymodels' sampler over the BVH clips, and the per-frame scene draw (shape, pose,
-// camera distance, height, 360-degree yaw, small roll and pitch, cropping, floor, clutter boxes)
-// as a pure function of (seed, frame). Rendering uses one renderer per pool thread whose body
-// vertices are updated in place (BVH refit) each frame.
+// library from bodymodels' sampler over the BVH clips (and procedural poses), and the per-frame
+// scene draw (shape, pose, camera distance, height, 360-degree yaw, small roll and pitch,
+// cropping, floor, clutter boxes) as a pure function of (seed, frame). Rendering uses one renderer
+// per pool thread whose body vertices are updated in place (BVH refit) each frame.
 #pragma once
 
 #include <array>
