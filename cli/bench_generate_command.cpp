@@ -149,7 +149,7 @@ void AddBenchGenerateCommand(CLI::App& app, CommandRegistry& registry,
          "(meshes, body, rig) is apart"}};
     results["blender_reference"] =
         "Blender-based generators: seconds to a minute per image in their users' reports "
-        "(reference.md section 8; not measured here)";
+        "(not measured here)";
     WriteBenchJson(args->json, results);
     std::cout << results.dump(2) << '\n';
     return 0;

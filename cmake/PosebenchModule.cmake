@@ -20,7 +20,8 @@ function(posebench_add_module)
   endif()
 
   # POSEBENCH_TEST_FILTER (a regular expression on test file names, e.g. "skeleton|generators")
-  # builds only the matching tests: lets one session test its files while others' are half-written.
+  # builds only the matching tests: lets one developer test their files while others' are
+  # half-written.
   if(POSEBENCH_TEST_FILTER AND tests)
     list(FILTER tests INCLUDE REGEX "${POSEBENCH_TEST_FILTER}")
   endif()

@@ -3,7 +3,7 @@
 // Writes are atomic (core/file.h). OpenEXR keeps channels sorted by name within a file.
 //
 // For depth maps read by other tools, name a single channel "Y": OpenCV's imread returns a lone
-// "Y" channel as a float image but silently returns zeros for a lone "Z" (shared/reference.md §7).
+// "Y" channel as a float image but silently returns zeros for a lone "Z".
 #pragma once
 
 #include <filesystem>

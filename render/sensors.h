@@ -1,5 +1,5 @@
 // Depth-sensor models applied to ideal renders: each is named, parameterised, documented with the
-// equation it implements (docs/render.md, shared/reference.md section 6), and deterministic given
+// equation it implements (docs/sensors.md), and deterministic given
 // (seed, frame): noise comes from core::Rng streams keyed by frame and image row, so results do
 // not depend on the thread count. A sensor renders what it needs itself (a projector view for
 // structured light, a second camera for stereo) through the Renderer it is given. Each model is

@@ -1,4 +1,4 @@
-// Reading datasets in the BOP layout (shared/reference.md section 4): ours (object_rgbd) and those
+// Reading datasets in the BOP layout (the BOP toolkit's format): ours (object_rgbd) and those
 // written by others (bop_toolkit, BlenderProc). What pose metrics (metrics/object_metrics.h) and
 // the Hough-forest method need: intrinsics, depth in metres, RGB, ground-truth poses with typed
 // units, masks, models_info (diameter, symmetries) and the model meshes. Scene JSON files are read

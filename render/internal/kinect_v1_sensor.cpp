@@ -301,7 +301,7 @@ class KinectV1Sensor final : public Sensor {
     return farthest < z - o_.shadow_tolerance_m;
   }
 
-  // The structured-light matcher's window (ICL-NUIM / simkinect model, reference.md section 6):
+  // The structured-light matcher's window (the ICL-NUIM / simkinect model):
   // a pixel keeps its depth only if, among the dots of the projected pattern inside the
   // dot_window_px x dot_window_px window around it (clipped at the image border), at least
   // dot_min_valid_fraction have a measurement and their disparities spread by at most
