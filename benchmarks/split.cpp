@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include <yaml-cpp/yaml.h>
 
+#include "bodymodels/procedural_poses.h"
 #include "bodymodels/retarget.h"
 #include "bodymodels/shapes.h"
 #include "bodymodels/skeleton.h"
@@ -84,11 +86,20 @@ core::Json FiniteOrNull(double v) {
   return std::isfinite(v) ? core::Json(v) : core::Json(nullptr);
 }
 
-// Every frame's 20 joints in the world frame, flattened (metrics/leakage.h's layout).
-std::vector<double> WorldJoints(const fs::path& dir) {
+struct FramePoses {
+  std::vector<double> joints;  // 20 joints in the world frame, flattened (metrics/leakage.h).
+  std::vector<std::pair<std::string, int64_t>> mocap;  // (mocap_source, mocap_frame) per frame.
+  std::vector<int> shapes;
+};
+
+FramePoses ReadFramePoses(const fs::path& dir) {
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dir);
   constexpr int kJoints = bodymodels::kNumJoints;
-  std::vector<double> poses(static_cast<size_t>(data.frames() * kJoints * 3));
+  FramePoses out;
+  out.joints.resize(static_cast<size_t>(data.frames() * kJoints * 3));
+  out.mocap.resize(static_cast<size_t>(data.frames()));
+  out.shapes.resize(static_cast<size_t>(data.frames()));
+  std::vector<double>& poses = out.joints;
   core::ParallelFor(0, data.frames(), 16, [&](int64_t b, int64_t e) {
     for (int64_t f = b; f < e; ++f) {
       const scenes::HumanFrame frame =
@@ -105,9 +116,11 @@ std::vector<double> WorldJoints(const fs::path& dir) {
         poses[at + 1] = p.y();
         poses[at + 2] = p.z();
       }
+      out.mocap[static_cast<size_t>(f)] = {frame.mocap_source, frame.mocap_frame};
+      out.shapes[static_cast<size_t>(f)] = frame.shape_id;
     }
   });
-  return poses;
+  return out;
 }
 
 }  // namespace
@@ -243,15 +256,26 @@ fs::path SplitTrainDir(const fs::path& dataset_dir, const core::Json& split) {
   return dir.is_absolute() ? dir : SplitRecordPath(dataset_dir).parent_path() / dir;
 }
 
-metrics::LeakageSummary DatasetLeakage(const fs::path& train_dir, const fs::path& test_dir) {
-  const std::vector<double> train = WorldJoints(train_dir);
-  const std::vector<double> test = WorldJoints(test_dir);
+DatasetLeakageReport DatasetLeakage(const fs::path& train_dir, const fs::path& test_dir) {
+  const FramePoses train = ReadFramePoses(train_dir);
+  const FramePoses test = ReadFramePoses(test_dir);
   metrics::PoseDistanceOptions options;
   options.num_joints = bodymodels::kNumJoints;
   options.root_joint = bodymodels::Index(bodymodels::Joint::kHipCenter);
-  const std::vector<double> nearest = metrics::NearestPoseDistances(train, test, options);
-  return metrics::SummariseLeakage(
-      nearest, static_cast<int64_t>(train.size() / (3 * bodymodels::kNumJoints)), 0.01);
+  const std::vector<double> nearest =
+      metrics::NearestPoseDistances(train.joints, test.joints, options);
+  DatasetLeakageReport report;
+  report.poses =
+      metrics::SummariseLeakage(nearest, static_cast<int64_t>(train.shapes.size()), 0.01);
+  const std::set<std::pair<std::string, int64_t>> train_mocap(train.mocap.begin(),
+                                                              train.mocap.end());
+  const std::set<int> train_shapes(train.shapes.begin(), train.shapes.end());
+  for (size_t f = 0; f < test.shapes.size(); ++f) {
+    if (test.mocap[f].first != bodymodels::kProceduralClip && train_mocap.contains(test.mocap[f]))
+      ++report.frames_sharing_mocap_frame;
+    if (train_shapes.contains(test.shapes[f])) ++report.frames_sharing_shape;
+  }
+  return report;
 }
 
 core::Json LeakageJson(const metrics::LeakageSummary& s, std::string_view train_dataset) {
@@ -272,6 +296,14 @@ core::Json LeakageJson(const metrics::LeakageSummary& s, std::string_view train_
            "only, no rotation)"}};
 }
 
+core::Json LeakageJson(const DatasetLeakageReport& report, std::string_view train_dataset) {
+  core::Json json = LeakageJson(report.poses, train_dataset);
+  json["test_frames_sharing_mocap_frame"] = report.frames_sharing_mocap_frame;
+  json["test_frames_sharing_shape"] = report.frames_sharing_shape;
+  if (report.frames_sharing_mocap_frame > 0) json["flagged"] = true;
+  return json;
+}
+
 std::string LeakageLine(const core::Json& leakage) {
   if (!leakage.is_object()) return "no training set recorded";
   const core::Json& d = leakage["nearest_train_pose_m"];
@@ -284,9 +316,13 @@ std::string LeakageLine(const core::Json& leakage) {
   char percent[32];
   std::snprintf(percent, sizeof(percent), "%.1f%%",
                 100.0 * leakage.value("fraction_within_1cm", 0.0));
-  return core::StrCat("nearest training pose p5/p50/p95 ", cell("p5"), "/", cell("p50"), "/",
-                      cell("p95"), " m; ", percent, " within 1 cm",
-                      leakage.value("flagged", false) ? " FLAGGED" : "");
+  const int64_t shared = leakage.value("test_frames_sharing_mocap_frame", int64_t{0});
+  return core::StrCat(
+      "nearest training pose p5/p50/p95 ", cell("p5"), "/", cell("p50"), "/", cell("p95"), " m; ",
+      percent, " within 1 cm",
+      shared > 0 ? core::StrCat("; ", shared, " test frame(s) share a mocap frame with training")
+                 : "",
+      leakage.value("flagged", false) ? " FLAGGED" : "");
 }
 
 }  // namespace posebench::benchmarks

@@ -77,13 +77,26 @@ std::filesystem::path SplitTrainDir(const std::filesystem::path& dataset_dir,
 // frame (T_world_from_camera of the frame; the scene draws the body in its mocap orientation and
 // the camera around it, so a repeated mocap pose stays near whatever the view), compared by
 // metrics::NearestPoseDistances with the hip centre as root.
-metrics::LeakageSummary DatasetLeakage(const std::filesystem::path& train_dir,
-                                       const std::filesystem::path& test_dir);
+// The frames' metadata is audited too: test frames drawn from a mocap frame (mocap_source,
+// mocap_frame: perturbed and mirrored copies included) or on a body shape (shape_id) that some
+// training frame also uses.
+struct DatasetLeakageReport {
+  metrics::LeakageSummary poses;
+  int64_t frames_sharing_mocap_frame = 0;  // Procedural poses (no mocap frame) never count.
+  int64_t frames_sharing_shape = 0;
+};
+DatasetLeakageReport DatasetLeakage(const std::filesystem::path& train_dir,
+                                    const std::filesystem::path& test_dir);
 // {"train_dataset", "train_frames", "test_frames", "nearest_train_pose_m": {p5, p50, p95, min,
-//  mean}, "within_m", "fraction_within_1cm", "flagged", "alignment"}
+//  mean}, "within_m", "fraction_within_1cm", "flagged", "alignment"}; flagged: a test pose within
+// within_m of a training pose.
 core::Json LeakageJson(const metrics::LeakageSummary& summary, std::string_view train_dataset);
-// One line for logs and leaderboards: "nearest training pose p5/p50/p95 0.031/0.070/0.140 m; 0%
-// within 1 cm" with " FLAGGED" appended when flagged; "no training set recorded" for null.
+// The same plus "test_frames_sharing_mocap_frame" and "test_frames_sharing_shape"; flagged also
+// when a test frame shares a mocap frame with training.
+core::Json LeakageJson(const DatasetLeakageReport& report, std::string_view train_dataset);
+// One line for logs and leaderboards: "nearest training pose p5/p50/p95 0.031/0.070/0.140 m; 0.0%
+// within 1 cm", then "; N test frame(s) share a mocap frame with training" when some do, and
+// " FLAGGED" when flagged; "no training set recorded" for null.
 std::string LeakageLine(const core::Json& leakage);
 
 }  // namespace posebench::benchmarks

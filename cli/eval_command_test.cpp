@@ -160,6 +160,8 @@ TEST(EvalCommand, JsonHasLeakageNullWithoutATrainingSetAndPercentilesWithOne) {
   EXPECT_EQ(with["leakage"]["flagged"], true);
   EXPECT_EQ(with["leakage"]["fraction_within_1cm"], 1.0);
   EXPECT_EQ(with["leakage"]["test_frames"], 6);
+  EXPECT_EQ(with["leakage"]["test_frames_sharing_mocap_frame"], 6);
+  EXPECT_EQ(with["leakage"]["test_frames_sharing_shape"], 6);
 
   // Another seed of the same config is not flagged unless its poses repeat (the tiny config's
   // single clip holds few poses, so they do): the report, not the flag, is what is checked here.

@@ -158,6 +158,9 @@ TEST(SuiteCommand, ResultsOfADisjointSplitCarryTheSplitLeakageAndParams) {
     EXPECT_TRUE(entry["leakage"]["nearest_train_pose_m"][key].is_number()) << key;
   EXPECT_EQ(entry["leakage"]["train_frames"], 6);
   EXPECT_EQ(entry["leakage"]["test_frames"], 4);
+  EXPECT_EQ(entry["leakage"]["test_frames_sharing_mocap_frame"], 0);
+  EXPECT_EQ(entry["leakage"]["test_frames_sharing_shape"], 0);
+  EXPECT_EQ(entry["leakage"]["flagged"], false);
   EXPECT_TRUE(entry["params"].is_object());
   EXPECT_THAT(core::ReadFileToString(out / "leaderboard.md"), HasSubstr("## Protocol"));
 
