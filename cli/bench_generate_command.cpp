@@ -1,7 +1,7 @@
 // `posebench bench generate --json FILE`: dataset generation speed per kind, writing to disk, on
 // the current thread count. Each kind runs its benchmark config (scenes/configs/bench/<kind>.yaml,
-// at the resolutions of the targets) for --frames frames into a temporary folder; the time
-// to load the generator (body, rig, meshes) is reported apart from the frames.
+// at the resolutions of the throughput targets) for --frames frames into a temporary folder; the
+// time to load the generator (body, rig, meshes) is reported apart from the frames.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -143,7 +143,7 @@ void AddBenchGenerateCommand(CLI::App& app, CommandRegistry& registry,
          "frame is one BOP scene of camera.views_per_scene images"},
         {"images_per_s",
          "camera images per second of generate_s: one view with all its files (object_rgbd: "
-         "RGB, depth and masks); the issue's frames/s targets count these"},
+         "RGB, depth and masks); the frames/s targets count these"},
         {"generate_s",
          "wall time of writing the dataset (render, encode, hash, write, final flush); load_s "
          "(meshes, body, rig) is apart"}};

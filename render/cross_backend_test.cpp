@@ -1,5 +1,5 @@
 // The three backends render the same MakeHuman views: depth, coverage and triangle ids agree
-// within the tolerances of the issue (shared edges may go either way, so ids are compared as a
+// within fixed tolerances (shared edges may go either way, so ids are compared as a
 // fraction).
 #include <cmath>
 

@@ -1,4 +1,4 @@
-# posebench bench generate: human_depth at the issue's benchmark resolution (320x240); otherwise as human_depth_quick.yaml.
+# posebench bench generate: human_depth at the benchmark resolution (320x240); otherwise as human_depth_quick.yaml.
 kind: human_depth
 seed: 1
 frames: 32

@@ -1,4 +1,4 @@
-# posebench bench generate: human_stereo at the issue's benchmark resolution (320x240); otherwise as human_stereo_quick.yaml.
+# posebench bench generate: human_stereo at the benchmark resolution (320x240); otherwise as human_stereo_quick.yaml.
 kind: human_stereo
 seed: 1
 frames: 16

@@ -1,4 +1,4 @@
-# posebench bench generate: object_rgbd at 640x480 (the issue's target resolution); otherwise as object_rgbd_quick.yaml.
+# posebench bench generate: object_rgbd at 640x480 (the target resolution); otherwise as object_rgbd_quick.yaml.
 kind: object_rgbd
 seed: 1
 frames: 8

@@ -1,4 +1,4 @@
-# posebench bench generate: skeleton_pairs at the issue's benchmark resolution (320x240); otherwise as skeleton_pairs_quick.yaml.
+# posebench bench generate: skeleton_pairs at the benchmark resolution (320x240); otherwise as skeleton_pairs_quick.yaml.
 kind: skeleton_pairs
 seed: 1
 frames: 48
