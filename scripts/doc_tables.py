@@ -295,12 +295,6 @@ def table_render_bench(overrides):
                         overrides)
 
 
-def table_render_bench_idle(overrides):
-    return render_table("render/bench_render_result_idle.json",
-                        "posebench bench render --backends B --min-time 2 --json F",
-                        " once per backend B, merged", overrides)
-
-
 # ---- scenes/bench_generate_result.json ----------------------------------------------------------
 
 
@@ -332,7 +326,6 @@ TABLES = {
     "results_suites": table_results_suites,
     "forest_bench": table_forest_bench,
     "render_bench": table_render_bench,
-    "render_bench_idle": table_render_bench_idle,
     "generate_bench": table_generate_bench,
 }
 
