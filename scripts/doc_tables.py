@@ -180,6 +180,59 @@ def table_results_suites(overrides):
     return "\n".join(lines)
 
 
+def leakage_cell(source, index):
+    """Nearest-training-pose percentiles of an entry (m), and whether the run was flagged."""
+    if not source.has("entries", index, "leakage", "nearest_train_pose_m"):
+        return "—"
+    p = [fixed(source.get("entries", index, "leakage", "nearest_train_pose_m", k), 3)
+         for k in ("p5", "p50", "p95")]
+    flagged = source.get("entries", index, "leakage", "flagged")
+    return " / ".join(p) + (" **flagged**" if flagged else "")
+
+
+def table_results_protocol(overrides):
+    """Per suite run: the declared split and its leakage report (docs/benchmarks.md)."""
+    suites = SUITES + ("pose_sources",)
+    lines = ["| suite | task | method | train → test | disjoint | nearest training pose p5 / p50 / "
+             "p95 (m) |", "|---|---|---|---|---|---|"]
+    sources = {s: suite_source(s, overrides) for s in suites}
+    for suite in suites:
+        source = sources[suite]
+        for i, _ in enumerate(source.get("entries")):
+            task = source.get("entries", i, "task")
+            method = source.get("entries", i, "method")
+            train = source.get("entries", i, "split", "train")
+            test = source.get("entries", i, "split", "test")
+            disjoint = "yes" if source.get("entries", i, "split", "disjoint") else "**no**"
+            lines.append(f"| {suite} | {task} | `{method}` | {train} → {test} | {disjoint} | "
+                         f"{leakage_cell(source, i)} |")
+    lines.append("")
+    for suite in suites:
+        lines.append(sources[suite].machine_line(f"posebench bench --suite {suite}"))
+    return "\n".join(lines)
+
+
+def table_results_pose_sources(overrides):
+    """The pose_sources suite: mocap-only against mocap + procedural training poses."""
+    source = suite_source("pose_sources", overrides)
+    metrics = (("mAP@0.10", "mAP@0.10"), ("joint_acc@0.10", "joints within 0.10 m"),
+               ("worst_joint_acc@0.10", "worst joint within 0.10 m"), ("msJE", "msJE (m)"))
+    lines = ["| method | training poses | " + " | ".join(m[1] for m in metrics) + " |",
+             "|---|---|" + "---|" * len(metrics)]
+    for i, _ in enumerate(source.get("entries")):
+        method = source.get("entries", i, "method")
+        train = source.get("entries", i, "split", "train")
+        poses = ("2 mocap clips + 50 % procedural" if "procedural" in train
+                 else "2 mocap clips")
+        cells = [metric_cell(source, i, m[0]) for m in metrics]
+        lines.append(f"| `{method}` | {poses} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append("Test: the third clip (`bvh_boxing_toes`) on body shapes 12–14, which training "
+                 "never saw; value [95% bootstrap interval over test frames].")
+    lines.append(source.machine_line("posebench bench --suite pose_sources"))
+    return "\n".join(lines)
+
+
 # ---- forest/bench_forest_result_idle.json -------------------------------------------------------
 
 
@@ -324,6 +377,8 @@ def table_generate_bench(overrides):
 TABLES = {
     "results_methods": table_results_methods,
     "results_suites": table_results_suites,
+    "results_protocol": table_results_protocol,
+    "results_pose_sources": table_results_pose_sources,
     "forest_bench": table_forest_bench,
     "render_bench": table_render_bench,
     "generate_bench": table_generate_bench,

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Refreshes the committed reference results of one suite, results/SUITE/ (results.json and the
 # leaderboards), from a release build of the checkout: the one deliberate way to change them.
-# Usage: scripts/refresh-results.sh SUITE [extra posebench bench arguments]
+# Usage: [POSEBENCH=BINARY] scripts/refresh-results.sh SUITE [extra posebench bench arguments]
 # The suite runs into a temporary folder first, so a failed run leaves results/SUITE/ as it was.
 # Review the change with `git diff results/SUITE` (and `posebench compare`) before committing it.
 set -euo pipefail
@@ -16,14 +16,19 @@ shift
   echo "refresh-results.sh: error: no suite benchmarks/suites/$suite.yaml" >&2
   exit 2
 }
-scripts/install-deps.sh
-cmake --preset release >&2
-cmake --build --preset release >&2
+# POSEBENCH=BINARY uses that release binary (e.g. one built in a clean worktree of this commit)
+# instead of building build/release here.
+posebench=${POSEBENCH:-build/release/bin/posebench}
+if [ -z "${POSEBENCH:-}" ]; then
+  scripts/install-deps.sh
+  cmake --preset release >&2
+  cmake --build --preset release >&2
+fi
 staging=$(mktemp -d "results/.$suite.XXXXXX")
 trap 'rm -rf "$staging"' EXIT
-build/release/bin/posebench bench --suite "$suite" --out "$staging" "$@"
+"$posebench" bench --suite "$suite" --out "$staging" "$@"
 if [ -f "results/$suite/results.json" ]; then
-  build/release/bin/posebench compare "results/$suite/results.json" "$staging/results.json" || true
+  "$posebench" compare "results/$suite/results.json" "$staging/results.json" || true
 fi
 rm -rf "results/$suite"
 mv "$staging" "results/$suite"
