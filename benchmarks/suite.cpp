@@ -1,6 +1,5 @@
 #include "benchmarks/suite.h"
 
-#include <chrono>
 #include <cstdlib>
 #include <set>
 
@@ -16,6 +15,7 @@
 #include "core/log.h"
 #include "core/sha256.h"
 #include "core/strings.h"
+#include "core/timing.h"
 #include "core/version.h"
 #include "methods/method.h"
 #include "scenes/dataset.h"
@@ -30,10 +30,6 @@ namespace posebench::benchmarks {
 namespace {
 
 namespace fs = std::filesystem;
-
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::string CacheKeyPrefix() {
   const core::BuildInfo& build = core::GetBuildInfo();
@@ -86,7 +82,7 @@ PreparedDataset PrepareDataset(const Suite& suite, const SuiteDataset& d, const 
                   prepared.dir.string());
     return prepared;
   }
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = core::SteadyClock::now();
   const fs::path partial = prepared.dir.string() + ".partial";
   fs::create_directories(partial.parent_path());
   scenes::GenerateOptions options;
@@ -97,7 +93,7 @@ PreparedDataset PrepareDataset(const Suite& suite, const SuiteDataset& d, const 
   scenes::GenerateDataset(*loaded.generator, partial, options);
   fs::remove_all(prepared.dir, ec);
   fs::rename(partial, prepared.dir);
-  prepared.generate_s = Seconds(start);
+  prepared.generate_s = core::SecondsSince(start);
   ++summary.datasets_generated;
   core::LogInfo("bench ", suite.name, ": dataset ", d.name, " (", loaded.frames, " frames) in ",
                 prepared.generate_s, " s");
@@ -269,7 +265,7 @@ Suite LoadSuite(const fs::path& path) {
 }
 
 RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = core::SteadyClock::now();
   RunSuiteSummary summary;
   const fs::path cache =
       options.cache_dir.empty() ? bodymodels::CacheDirectory() : options.cache_dir;
@@ -333,12 +329,12 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
     entry.timings_s["predict_frames_per_s"] =
         predicted.elapsed_s > 0.0 ? static_cast<double>(predicted.frames) / predicted.elapsed_s
                                   : 0.0;
-    const auto eval_start = std::chrono::steady_clock::now();
+    const auto eval_start = core::SteadyClock::now();
     EvalOptions eval;
     eval.bootstrap.num_resamples = suite.bootstrap_resamples;
     eval.bootstrap.seed = suite.bootstrap_seed;
     TaskEvaluation evaluation = EvaluateTask(run.task, test.dir, predictions, eval);
-    entry.timings_s["eval_s"] = Seconds(eval_start);
+    entry.timings_s["eval_s"] = core::SecondsSince(eval_start);
     if (train.generate_s > 0.0) entry.timings_s["generate_train_s"] = train.generate_s;
     if (test.generate_s > 0.0) entry.timings_s["generate_test_s"] = test.generate_s;
     for (const auto& [name, estimate] : evaluation.metrics) {
@@ -367,7 +363,7 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
                   scores);
     results.entries.push_back(std::move(entry));
   }
-  summary.elapsed_s = Seconds(start);
+  summary.elapsed_s = core::SecondsSince(start);
   WriteSuiteResults(options.out_dir / "results.json", results);
   WriteLeaderboardMarkdown(options.out_dir / "leaderboard.md", results);
   WriteLeaderboardHtml(options.out_dir / "leaderboard.html", results);
