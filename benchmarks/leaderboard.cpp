@@ -284,6 +284,7 @@ std::string LeaderboardHtml(const SuiteResults& results) {
           "padding:4px 8px;font-size:13px;text-align:right;white-space:nowrap}th{background:#eee}"
           "td:first-child,td:nth-child(2){text-align:left}\n"
        << ".plots{display:flex;flex-wrap:wrap;gap:16px}\n.note{color:#555;font-size:13px}\n"
+       << "li{overflow-wrap:anywhere}\n"  // The protocol lines' parameter JSON has no spaces.
        << "</style>\n</head>\n<body>\n";
   html << "<h1>posebench leaderboard: suite <code>" << EscapeHtml(results.suite)
        << "</code></h1>\n";
