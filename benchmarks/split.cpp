@@ -15,6 +15,7 @@
 #include "core/file.h"
 #include "core/strings.h"
 #include "core/thread_pool.h"
+#include "scenes/dataset_writer.h"
 #include "scenes/human_dataset.h"
 #include "scenes/human_scene.h"
 
@@ -323,6 +324,27 @@ std::string LeakageLine(const core::Json& leakage) {
       shared > 0 ? core::StrCat("; ", shared, " test frame(s) share a mocap frame with training")
                  : "",
       leakage.value("flagged", false) ? " FLAGGED" : "");
+}
+
+EvalProtocol EvaluateProtocol(const std::filesystem::path& dataset_dir,
+                              const std::filesystem::path& train_dataset) {
+  EvalProtocol protocol;
+  std::filesystem::path train_dir = train_dataset;
+  if (train_dir.empty()) {
+    if (const auto record = ReadSplitRecord(dataset_dir)) {
+      protocol.split = *record;
+      train_dir = SplitTrainDir(dataset_dir, *record);
+      if (!std::filesystem::exists(train_dir / scenes::kManifestFile)) {
+        // A record whose training set was removed from the cache: score anyway, say why.
+        protocol.warning = core::StrCat("the split record names training set ", train_dir.string(),
+                                        ", which is not there; no leakage report");
+        return protocol;
+      }
+    }
+  }
+  if (!train_dir.empty())
+    protocol.leakage = LeakageJson(DatasetLeakage(train_dir, dataset_dir), train_dir.string());
+  return protocol;
 }
 
 }  // namespace posebench::benchmarks

@@ -99,4 +99,16 @@ core::Json LeakageJson(const DatasetLeakageReport& report, std::string_view trai
 // " FLAGGED" when flagged; "no training set recorded" for null.
 std::string LeakageLine(const core::Json& leakage);
 
+// What `posebench eval` and posebench.evaluate report about a dataset's protocol: its split record
+// (null when it has none) and the leakage against `train_dataset` (empty: the training set the
+// record names; null when neither is known, or when the record's training set is gone, which
+// `warning` then says).
+struct EvalProtocol {
+  core::Json split = nullptr;
+  core::Json leakage = nullptr;
+  std::string warning;
+};
+EvalProtocol EvaluateProtocol(const std::filesystem::path& dataset_dir,
+                              const std::filesystem::path& train_dataset = {});
+
 }  // namespace posebench::benchmarks

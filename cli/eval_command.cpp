@@ -15,7 +15,6 @@
 #include "core/json.h"
 #include "core/log.h"
 #include "core/strings.h"
-#include "scenes/dataset_writer.h"
 
 namespace posebench::cli {
 namespace {
@@ -56,34 +55,17 @@ void AddEvalCommand(CLI::App& app, CommandRegistry& registry, const GlobalOption
       std::cout << "| " << name << " | " << e.value << " | [" << e.ci_low << ", " << e.ci_high
                 << "] |\n";
     // The training set: named on the command line, or by the split record the suites write.
-    core::Json split = nullptr;
-    std::filesystem::path train_dir = args->train_dataset;
-    if (train_dir.empty()) {
-      if (const auto record = benchmarks::ReadSplitRecord(args->dataset)) {
-        split = *record;
-        train_dir = benchmarks::SplitTrainDir(args->dataset, *record);
-      }
-    }
-    core::Json leakage = nullptr;
-    if (!train_dir.empty() && args->train_dataset.empty() &&
-        !std::filesystem::exists(train_dir / scenes::kManifestFile)) {
-      // A record whose training set was removed from the cache: score anyway, say why no report.
-      core::LogWarning("eval: the split record names training set ", train_dir.string(),
-                       ", which is not there; no leakage report");
-      train_dir.clear();
-    }
-    if (!train_dir.empty()) {
-      leakage = benchmarks::LeakageJson(benchmarks::DatasetLeakage(train_dir, args->dataset),
-                                        train_dir.string());
-      if (leakage.value("flagged", false))
-        core::LogWarning("eval: test poses lie within 1 cm of training poses of ",
-                         train_dir.string());
-    }
-    std::cout << "\nleakage: " << benchmarks::LeakageLine(leakage) << '\n';
+    const benchmarks::EvalProtocol protocol =
+        benchmarks::EvaluateProtocol(args->dataset, args->train_dataset);
+    if (!protocol.warning.empty()) core::LogWarning("eval: ", protocol.warning);
+    if (protocol.leakage.is_object() && protocol.leakage.value("flagged", false))
+      core::LogWarning("eval: test poses lie within 1 cm of training poses of ",
+                       protocol.leakage.value("train_dataset", std::string()));
+    std::cout << "\nleakage: " << benchmarks::LeakageLine(protocol.leakage) << '\n';
     if (!args->json.empty()) {
       core::Json json = benchmarks::TaskEvaluationToJson(evaluation);
-      json["leakage"] = leakage;
-      json["split"] = split;
+      json["leakage"] = protocol.leakage;
+      json["split"] = protocol.split;
       json["dataset"] = args->dataset;
       json["predictions"] = args->predictions;
       core::WriteJsonFile(args->json, json);

@@ -19,6 +19,21 @@ def test_evaluate_equals_posebench_eval_json(data):
         assert set(m) >= {"value", "ci_low", "ci_high"}
 
 
+def test_evaluate_reports_leakage_as_posebench_eval_does(data, tmp_path):
+    # The dataset as its own training set: every test pose has a training pose at distance 0.
+    code, _, err = run_cli("eval", "--task", "human_joints", "--dataset", data / "hd",
+                           "--predictions", data / "pred.jsonl", "--train-dataset", data / "hd",
+                           "--bootstrap-resamples", 200, "--json", tmp_path / "eval.json")
+    assert code == 0, err
+    expected = json.loads((tmp_path / "eval.json").read_text())
+    got = posebench.evaluate("human_joints", str(data / "hd"), str(data / "pred.jsonl"),
+                             bootstrap_resamples=200, train_dataset=str(data / "hd"))
+    assert got == expected
+    assert got["leakage"]["nearest_train_pose_m"]["p50"] == 0.0
+    assert got["leakage"]["flagged"] is True
+    assert got["split"] is None
+
+
 def test_evaluate_is_independent_of_threads(data):
     a = posebench.evaluate("human_joints", data / "hd", data / "pred.jsonl", threads=1)
     b = posebench.evaluate("human_joints", data / "hd", data / "pred.jsonl", threads=2)

@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "benchmarks/split.h"
 #include "benchmarks/tasks.h"
 #include "core/error.h"
 #include "core/json.h"
@@ -120,10 +121,11 @@ py::dict Generate(const fs::path& config, const fs::path& out, std::optional<int
   return d;
 }
 
-// The dict `posebench eval --json` writes (benchmarks::TaskEvaluationToJson plus the dataset and
-// predictions as given).
+// The dict `posebench eval --json` writes (benchmarks::TaskEvaluationToJson, the protocol report of
+// benchmarks::EvaluateProtocol, and the dataset and predictions as given).
 py::object Evaluate(const std::string& task, const fs::path& dataset, const fs::path& predictions,
-                    int bootstrap_resamples, uint64_t seed, std::optional<int> threads) {
+                    int bootstrap_resamples, uint64_t seed, std::optional<int> threads,
+                    const std::optional<fs::path>& train_dataset) {
   if (bootstrap_resamples <= 0)
     throw core::Error::BadInput("bootstrap_resamples", "must be positive");
   benchmarks::EvalOptions options;
@@ -136,6 +138,10 @@ py::object Evaluate(const std::string& task, const fs::path& dataset, const fs::
     const benchmarks::TaskEvaluation evaluation =
         benchmarks::EvaluateTask(task, dataset, predictions, options);
     json = benchmarks::TaskEvaluationToJson(evaluation);
+    const benchmarks::EvalProtocol protocol =
+        benchmarks::EvaluateProtocol(dataset, train_dataset.value_or(fs::path()));
+    json["leakage"] = protocol.leakage;
+    json["split"] = protocol.split;
   }
   json["dataset"] = dataset.string();
   json["predictions"] = predictions.string();
@@ -211,11 +217,12 @@ thread pool for this call (default: $POSEBENCH_THREADS or all cores); resume con
 interrupted run. Progress goes to sys.stderr unless quiet. Returns the run's summary as a dict.)doc");
   m.def("evaluate", &Evaluate, py::arg("task"), py::arg("dataset"), py::arg("predictions"),
         py::kw_only(), py::arg("bootstrap_resamples") = 1000, py::arg("seed") = 1,
-        py::arg("threads") = py::none(),
+        py::arg("threads") = py::none(), py::arg("train_dataset") = py::none(),
         R"doc(
 Scores a prediction file against a dataset, as `posebench eval --task TASK --dataset D
---predictions P --json OUT` does; returns the dict that command writes: "metrics" (name ->
-{"value", "ci_low", "ci_high", ...}), "curves", "frames", "missing_frames", ...)doc");
+--predictions P [--train-dataset T] --json OUT` does; returns the dict that command writes:
+"metrics" (name -> {"value", "ci_low", "ci_high", ...}), "curves", "frames", "missing_frames",
+"leakage" (None when no training set is known), "split", ...)doc");
   m.def("tasks", &benchmarks::Tasks, "The tasks evaluate() knows");
   m.def(
       "kinds",
