@@ -40,6 +40,11 @@ SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where
   SuiteResults results;
   results.suite = StringMember(json, "suite", where);
   results.commit = StringMember(json, "commit", where);
+  if (const auto date = json.find("date"); date != json.end()) {
+    if (!date->is_string())
+      throw core::Error::BadInput(core::StrCat(where, ": date"), "must be a string");
+    results.date = date->get<std::string>();
+  }
   results.machine = Member(json, "machine", where);
   const core::Json& entries = Member(json, "entries", where);
   if (!entries.is_array())
@@ -120,10 +125,12 @@ core::Json SuiteResultsToJson(const SuiteResults& results) {
     if (!entry.params.is_null()) json["params"] = entry.params;
     entries.push_back(std::move(json));
   }
-  return {{"suite", results.suite},
-          {"commit", results.commit},
-          {"machine", results.machine},
-          {"entries", entries}};
+  core::Json json = {{"suite", results.suite},
+                     {"commit", results.commit},
+                     {"machine", results.machine},
+                     {"entries", entries}};
+  if (!results.date.empty()) json["date"] = results.date;
+  return json;
 }
 
 core::Json CurveToJson(const Curve& curve) {

@@ -1,7 +1,7 @@
 // The results file of a benchmark suite, results/<suite>/results.json: which suite, commit and
 // machine, and one entry per (task, method, dataset) with every metric's value and bootstrap CI.
 //
-//   {"suite": "smoke", "commit": "...", "machine": {...},
+//   {"suite": "smoke", "commit": "...", "date": "2026-12-22T07:05:00Z", "machine": {...},
 //    "entries": [{"task": "human_joints", "method": "shotton_parts", "dataset":
 //    "human_depth_quick",
 //                 "metrics": {"mAP@0.10": {"value": 0.61, "ci_low": 0.58, "ci_high": 0.64}, ...},
@@ -49,6 +49,7 @@ struct ResultEntry {
 struct SuiteResults {
   std::string suite;
   std::string commit;
+  std::string date;  // UTC ISO 8601 of the run; empty in files written before it was recorded.
   core::Json machine = core::Json::object();
   std::vector<ResultEntry> entries;
 };

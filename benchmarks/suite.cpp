@@ -292,6 +292,7 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
   SuiteResults& results = summary.results;
   results.suite = suite.name;
   results.commit = options.commit;
+  results.date = options.date;
   results.machine = options.machine;
   for (const SuiteRun& run : suite.runs) {
     const methods::Method& method = methods::FindMethod(run.method);

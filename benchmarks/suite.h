@@ -73,6 +73,7 @@ struct RunSuiteOptions {
   std::filesystem::path cache_dir;  // Empty: $POSEBENCH_CACHE_DIR or ~/.cache/posebench.
   core::Json machine = core::Json::object();
   std::string commit;
+  std::string date;  // UTC ISO 8601 (core::UtcNowIso8601).
 };
 
 struct RunSuiteSummary {

@@ -11,6 +11,7 @@
 #include "cli/bench.h"
 #include "cli/cli.h"
 #include "core/error.h"
+#include "core/timing.h"
 #include "core/version.h"
 
 namespace posebench::cli {
@@ -41,6 +42,7 @@ void AddBenchSuiteCommand(CLI::App& app, CommandRegistry& registry,
     options.cache_dir = args->cache;
     options.machine = BenchMachineJson();
     options.commit = core::GetBuildInfo().commit;
+    options.date = core::UtcNowIso8601();
     const benchmarks::RunSuiteSummary summary = benchmarks::RunSuite(suite, options);
     std::cout << "bench " << suite.name << ": " << summary.results.entries.size() << " entries in "
               << summary.elapsed_s << " s (datasets generated " << summary.datasets_generated
