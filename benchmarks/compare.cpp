@@ -12,7 +12,12 @@ namespace posebench::benchmarks {
 namespace {
 
 std::string Key(const ResultEntry& e) {
-  return e.task + "\x1f" + e.method + "\x1f" + e.dataset;
+  return core::StrCat(e.task, "\x1f", e.method, "\x1f", e.dataset, "\x1f", e.run);
+}
+
+// The method column: a run id tells two runs of one method apart.
+std::string MethodColumn(const ResultEntry& e) {
+  return e.run.empty() ? e.method : core::StrCat(e.method, " [", e.run, "]");
 }
 
 std::string Format(double value) {
@@ -53,7 +58,8 @@ Interval IntervalOf(const metrics::Estimate& e) {
 MetricComparison Compare(const ResultEntry& entry, const std::string& name,
                          const metrics::Estimate& base, const metrics::Estimate& current,
                          const CompareOptions& options) {
-  MetricComparison row{entry.task, entry.method, entry.dataset, name, base.value, current.value};
+  MetricComparison row{entry.task, MethodColumn(entry), entry.dataset,
+                       name,       base.value,          current.value};
   const bool base_nan = std::isnan(base.value);
   const bool current_nan = std::isnan(current.value);
   if (base_nan || current_nan) {
@@ -108,8 +114,8 @@ CompareSummary CompareResults(const SuiteResults& base, const SuiteResults& curr
       const ResultEntry* now = found == current_by_key.end() ? nullptr : found->second;
       const auto metric = now ? now->metrics.find(name) : decltype(entry.metrics.end()){};
       if (now == nullptr || metric == now->metrics.end()) {
-        summary.rows.push_back({entry.task, entry.method, entry.dataset, name, estimate.value,
-                                std::nan(""), Verdict::kMissing, true});
+        summary.rows.push_back({entry.task, MethodColumn(entry), entry.dataset, name,
+                                estimate.value, std::nan(""), Verdict::kMissing, true});
         continue;
       }
       summary.rows.push_back(Compare(entry, name, estimate, metric->second, options));
@@ -117,8 +123,8 @@ CompareSummary CompareResults(const SuiteResults& base, const SuiteResults& curr
     if (found != current_by_key.end()) {
       for (const auto& [name, estimate] : found->second->metrics) {
         if (entry.metrics.count(name) == 0) {
-          summary.rows.push_back({entry.task, entry.method, entry.dataset, name, std::nan(""),
-                                  estimate.value, Verdict::kNew, false});
+          summary.rows.push_back({entry.task, MethodColumn(entry), entry.dataset, name,
+                                  std::nan(""), estimate.value, Verdict::kNew, false});
         }
       }
     }
@@ -126,7 +132,7 @@ CompareSummary CompareResults(const SuiteResults& base, const SuiteResults& curr
   for (const auto& entry : current.entries) {
     if (base_keys.count(Key(entry)) != 0) continue;
     for (const auto& [name, estimate] : entry.metrics) {
-      summary.rows.push_back({entry.task, entry.method, entry.dataset, name, std::nan(""),
+      summary.rows.push_back({entry.task, MethodColumn(entry), entry.dataset, name, std::nan(""),
                               estimate.value, Verdict::kNew, false});
     }
   }

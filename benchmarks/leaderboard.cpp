@@ -106,7 +106,7 @@ bool Flagged(const ResultEntry& e) {
 
 // The method cell: flagged runs (test poses within 1 cm of training poses) are marked.
 std::string MethodCell(const ResultEntry& e) {
-  return Flagged(e) ? core::StrCat(e.method, " (LEAKAGE)") : e.method;
+  return Flagged(e) ? core::StrCat(EntryLabel(e), " (LEAKAGE)") : EntryLabel(e);
 }
 
 // One line per entry of the protocol section: split, leakage, resolved parameters.
@@ -119,7 +119,13 @@ std::string ProtocolLine(const ResultEntry& e) {
                          disjoint ? "disjoint split" : "NOT a disjoint split",
                          e.split.value("declared", false) ? " (declared test_of)" : "");
   }
-  return core::StrCat(e.method, " ", e.task, ": ", split, "; ", LeakageLine(e.leakage),
+  std::string inputs;
+  if (e.inputs.is_object())
+    for (const auto& [name, input] : e.inputs.items())
+      inputs += core::StrCat("; input ", name, ": ", input.value("predictions", "?"), " (",
+                             input.value("method", "?"), " trained on ",
+                             input.value("upstream_train", "?"), ")");
+  return core::StrCat(EntryLabel(e), " ", e.task, ": ", split, "; ", LeakageLine(e.leakage), inputs,
                       e.params.is_null() ? "" : core::StrCat("; params ", e.params.dump()));
 }
 
@@ -312,7 +318,8 @@ std::string LeaderboardHtml(const SuiteResults& results) {
     html << "</tr>\n";
     for (const auto& e : results.entries) {
       if (e.task != task) continue;
-      html << "<tr><td>" << EscapeHtml(e.method) << "</td><td>" << EscapeHtml(e.dataset) << "</td>";
+      html << "<tr><td>" << EscapeHtml(EntryLabel(e)) << "</td><td>" << EscapeHtml(e.dataset)
+           << "</td>";
       for (const auto& t : timings) html << "<td>" << Timing(e, t) << "</td>";
       html << "</tr>\n";
     }

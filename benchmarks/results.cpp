@@ -57,6 +57,11 @@ SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where
     entry.task = StringMember(e, "task", entry_where);
     entry.method = StringMember(e, "method", entry_where);
     entry.dataset = StringMember(e, "dataset", entry_where);
+    if (const auto run = e.find("run"); run != e.end()) {
+      if (!run->is_string())
+        throw core::Error::BadInput(core::StrCat(entry_where, ".run"), "must be a string");
+      entry.run = run->get<std::string>();
+    }
     const core::Json& metrics = Member(e, "metrics", entry_where);
     if (!metrics.is_object())
       throw core::Error::BadInput(core::StrCat(entry_where, ".metrics"), "must be an object");
@@ -81,7 +86,7 @@ SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where
     }
     for (auto [key, member] :
          {std::pair{"split", &entry.split}, std::pair{"leakage", &entry.leakage},
-          std::pair{"params", &entry.params}}) {
+          std::pair{"params", &entry.params}, std::pair{"inputs", &entry.inputs}}) {
       const auto it = e.find(key);
       if (it == e.end() || it->is_null()) continue;
       if (!it->is_object())
@@ -91,6 +96,14 @@ SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where
     results.entries.push_back(std::move(entry));
   }
   return results;
+}
+
+std::string EntryLabel(const ResultEntry& entry) {
+  if (!entry.inputs.is_object() || entry.inputs.empty()) return entry.method;
+  std::vector<std::string> upstream;
+  for (const auto& [name, input] : entry.inputs.items())
+    upstream.push_back(input.is_object() ? input.value("run", name) : name);
+  return core::StrCat(entry.method, " \u2190 ", core::StrJoin(upstream, ", "));
 }
 
 SuiteResults ReadSuiteResults(const std::filesystem::path& path) {
@@ -123,6 +136,8 @@ core::Json SuiteResultsToJson(const SuiteResults& results) {
       json["leakage"] = entry.leakage;  // null: no training set known.
     }
     if (!entry.params.is_null()) json["params"] = entry.params;
+    if (!entry.run.empty()) json["run"] = entry.run;
+    if (!entry.inputs.is_null()) json["inputs"] = entry.inputs;
     entries.push_back(std::move(json));
   }
   core::Json json = {{"suite", results.suite},

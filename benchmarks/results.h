@@ -8,7 +8,9 @@
 //                 "timings": {"train_s": 12.5, ...},
 //                 "split": {"train": ..., "test": ..., "disjoint": true, ...},
 //                 "leakage": {"nearest_train_pose_m": {"p5": ..., "p50": ..., "p95": ...}, ...},
-//                 "params": {...}}]}
+//                 "params": {...},
+//                 "run": "parts", "inputs": {"estimates": {"run": "parts", ...}}}]}
+// (run and inputs only for a named or chained run, benchmarks/suite.h).
 #pragma once
 
 #include <filesystem>
@@ -44,7 +46,16 @@ struct ResultEntry {
   core::Json split = nullptr;
   core::Json leakage = nullptr;
   core::Json params = nullptr;
+  // The suite run's id, empty when it has none; part of the entry's identity (two chained runs of
+  // one method differ by it). inputs: a chained run's upstream predictions
+  // (benchmarks/internal/run_chain.h InputsJson), null otherwise.
+  std::string run{};
+  core::Json inputs = nullptr;
 };
+
+// What a reader calls an entry: its method, and for a chained run the runs it reads
+// ("identity ← parts").
+std::string EntryLabel(const ResultEntry& entry);
 
 struct SuiteResults {
   std::string suite;

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "benchmarks/internal/run_chain.h"
 #include "benchmarks/leaderboard.h"
 #include "benchmarks/split.h"
 #include "benchmarks/tasks.h"
@@ -117,6 +118,74 @@ core::Json RunSplitJson(const Suite& suite, const SuiteRun& run) {
       {"camera_overlap", check.camera_overlap}};
   if (!check.disjoint) json["problem"] = check.problem;
   return json;
+}
+
+// A run's `inputs` (a map of input name to RUN_ID or RUN_ID@DATASET), checked against the method's
+// inputs, the earlier runs and the protocol (docs/benchmarks.md, "Chained runs").
+std::vector<SuiteInput> ReadRunInputs(const Suite& suite, const SuiteRun& run,
+                                      const methods::Method& method, const core::ConfigNode& r) {
+  const core::ConfigNode node = r.Child("inputs");
+  std::vector<SuiteInput> inputs;
+  for (const std::string& name : r.Has("inputs") ? node.Keys() : std::vector<std::string>{}) {
+    const std::string where = node.Where(name);
+    const std::vector<methods::MethodInput> wanted = method.inputs();
+    const auto spec = std::find_if(wanted.begin(), wanted.end(),
+                                   [&](const methods::MethodInput& i) { return i.name == name; });
+    if (spec == wanted.end()) {
+      std::vector<std::string> names;
+      for (const methods::MethodInput& i : wanted) names.push_back(i.name);
+      throw core::Error::BadInput(
+          where,
+          core::StrCat(run.method, " reads no input '", name, "' (it reads ",
+                       names.empty() ? std::string("none") : core::StrJoin(names, ", "), ")"));
+    }
+    const std::string ref = node.Required<std::string>(name);
+    const size_t at = ref.find('@');
+    SuiteInput input;
+    input.name = name;
+    input.run = ref.substr(0, at);
+    const std::string dataset = at == std::string::npos ? run.test : ref.substr(at + 1);
+    const auto upstream = std::find_if(suite.runs.begin(), suite.runs.end(),
+                                       [&](const SuiteRun& u) { return u.id == input.run; });
+    if (input.run.empty() || upstream == suite.runs.end())
+      throw core::Error::BadInput(
+          where, core::StrCat("no earlier run with id '", input.run,
+                              "' (an input names a run above it: RUN_ID@DATASET)"));
+    input.run_index = static_cast<size_t>(upstream - suite.runs.begin());
+    if (dataset != run.test)
+      throw core::Error::BadInput(
+          where, core::StrCat("'", ref,
+                              "': the input must be predictions of the dataset this run "
+                              "predicts ('",
+                              run.test, "')"));
+    if (upstream->task != spec->task)
+      throw core::Error::BadInput(
+          where, core::StrCat("run '", input.run, "' predicts ", upstream->task, ", input '", name,
+                              "' is ", spec->task));
+    if (upstream->train == run.test)
+      throw core::Error::BadInput(where, core::StrCat("run '", input.run, "' trains on '", run.test,
+                                                      "', the test set of this run"));
+    if (const SuiteDataset& test = FindDataset(suite, run.test); !test.test_of.empty()) {
+      const SplitCheck check =
+          CheckSplit(DatasetMaterial(suite, FindDataset(suite, upstream->train)),
+                     DatasetMaterial(suite, test));
+      if (!check.disjoint)
+        throw core::Error::BadInput(
+            where,
+            core::StrCat("run '", input.run, "' trains on '", upstream->train,
+                         "', not disjoint from the test set '", run.test, "': ", check.problem));
+    }
+    inputs.push_back(std::move(input));
+  }
+  for (const methods::MethodInput& i : method.inputs())
+    if (std::none_of(inputs.begin(), inputs.end(),
+                     [&](const SuiteInput& in) { return in.name == i.name; }))
+      throw core::Error::BadInput(
+          r.Where("inputs"), core::StrCat(run.method, " needs input '", i.name, "' (", i.summary,
+                                          "): inputs: {", i.name, ": RUN_ID@", run.test, "}"));
+  std::sort(inputs.begin(), inputs.end(),
+            [](const SuiteInput& a, const SuiteInput& b) { return a.name < b.name; });
+  return inputs;
 }
 
 }  // namespace
@@ -258,6 +327,21 @@ Suite LoadSuite(const fs::path& path) {
                                     core::StrCat("unknown metric '", m, "' for ", run.task,
                                                  " (known: ", core::StrJoin(known, ", "), ")"));
     }
+    run.id = r.Get<std::string>("id", "");
+    if (r.Has("id")) {
+      if (run.id.empty() ||
+          run.id.find_first_not_of(
+              "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+              std::string::npos)
+        throw core::Error::BadInput(
+            r.Where("id"),
+            core::StrCat("'", run.id, "' is not a name of letters, digits, _ and -"));
+      for (const SuiteRun& earlier : suite.runs)
+        if (earlier.id == run.id)
+          throw core::Error::BadInput(r.Where("id"),
+                                      core::StrCat("a second run with id '", run.id, "'"));
+    }
+    run.inputs = ReadRunInputs(suite, run, *method, r);
     suite.runs.push_back(std::move(run));
   }
   root.RejectUnknownKeys();
@@ -288,48 +372,35 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
                   CheckSplit(DatasetMaterial(suite, train_d), DatasetMaterial(suite, d))));
   }
   std::map<std::pair<std::string, std::string>, core::Json> leakage;  // By (train, test).
+  std::map<std::string, internal::ChainDataset> chain_datasets;
+  for (const auto& [name, d] : datasets) chain_datasets[name] = {d.dir, d.hash};
+  internal::RunChain chain(suite, std::move(chain_datasets), cache, CacheKeyPrefix());
+  std::set<std::string> timed_models;  // A model's training time goes to the first run using it.
 
   SuiteResults& results = summary.results;
   results.suite = suite.name;
   results.commit = options.commit;
   results.date = options.date;
   results.machine = options.machine;
-  for (const SuiteRun& run : suite.runs) {
-    const methods::Method& method = methods::FindMethod(run.method);
+  for (size_t r = 0; r < suite.runs.size(); ++r) {
+    const SuiteRun& run = suite.runs[r];
     const PreparedDataset& train = datasets.at(run.train);
     const PreparedDataset& test = datasets.at(run.test);
-    const std::string model_hash = core::Sha256Hex(
-        core::StrCat(CacheKeyPrefix(), method.name(), "\n", run.params.dump(), "\n", train.hash));
-    const fs::path model =
-        cache / "models" / core::StrCat(method.name(), "-", model_hash.substr(0, 16), ".model");
     ResultEntry entry;
     entry.task = run.task;
     entry.method = run.method;
     entry.dataset = run.test;
-    std::error_code ec;
-    if (fs::exists(model, ec)) {
-      ++summary.models_reused;
-      core::LogInfo("bench ", suite.name, ": ", run.method, " model reused from ", model.string());
-    } else {
-      fs::create_directories(model.parent_path());
-      const methods::TrainSummary trained = method.Train(train.dir, run.params, model);
-      entry.timings_s["train_s"] = trained.elapsed_s;
-      ++summary.models_trained;
-      core::LogInfo("bench ", suite.name, ": ", run.method, " trained on ", run.train, " in ",
-                    trained.elapsed_s, " s");
-    }
-    // Joints are a JSON-lines file; the per-pixel tasks write a folder of images.
-    const fs::path predictions =
-        cache / "predictions" /
-        core::StrCat(method.name(), "-", run.task, "-", model_hash.substr(0, 16), "-",
-                     test.hash.substr(0, 16), run.task == "human_joints" ? ".jsonl" : "");
-    fs::create_directories(predictions.parent_path());
-    const methods::PredictSummary predicted =
-        method.Predict(model, test.dir, predictions, run.task);
-    entry.timings_s["predict_s"] = predicted.elapsed_s;
+    entry.run = run.id;
+    const internal::ChainModel& model = chain.Model(r);
+    if (model.train_s > 0.0 && timed_models.insert(model.key).second)
+      entry.timings_s["train_s"] = model.train_s;
+    const internal::ChainPredictions& predicted = chain.Predict(r, run.test);
+    const fs::path& predictions = predicted.path;
+    entry.timings_s["predict_s"] = predicted.predict_s;
     entry.timings_s["predict_frames_per_s"] =
-        predicted.elapsed_s > 0.0 ? static_cast<double>(predicted.frames) / predicted.elapsed_s
+        predicted.predict_s > 0.0 ? static_cast<double>(predicted.frames) / predicted.predict_s
                                   : 0.0;
+    entry.inputs = chain.InputsJson(r);
     const auto eval_start = core::SteadyClock::now();
     EvalOptions eval;
     eval.bootstrap.num_resamples = suite.bootstrap_resamples;
@@ -364,6 +435,8 @@ RunSuiteSummary RunSuite(const Suite& suite, const RunSuiteOptions& options) {
                   scores);
     results.entries.push_back(std::move(entry));
   }
+  summary.models_trained = chain.models_trained();
+  summary.models_reused = chain.models_reused();
   summary.elapsed_s = core::SecondsSince(start);
   WriteSuiteResults(options.out_dir / "results.json", results);
   WriteLeaderboardMarkdown(options.out_dir / "leaderboard.md", results);

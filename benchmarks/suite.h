@@ -16,9 +16,22 @@
 //     1}}
 //                                             # task: optional, default the method's first task;
 //                                             # the same method, params and train set share a model
+//     - {id: parts, method: shotton_parts, train: train, test: test}
+//     - {method: identity, train: train, test: test, inputs: {estimates: parts@test}}
+//                                             # a chained run: input `estimates` is the predictions
+//                                             # of the earlier run `parts` (its model) on `test`
 //
 // Paths in a suite are relative to the suite file. `set` entries are "dotted.key=value" overrides
 // of the dataset config (the value is parsed as YAML), e.g. "camera.width=160".
+//
+// Chained runs. A run may name itself (`id`) and feed its model's predictions to a later run whose
+// method reads inputs (methods/method.h MethodInput): `inputs: {NAME: RUN_ID@DATASET}` (or just
+// RUN_ID), where DATASET is the dataset the later run predicts. An input the method also trains on
+// is the upstream model's predictions of the later run's training set. Models and predictions are
+// cached by the hash of the whole chain above them, so a change upstream (params, data, code)
+// retrains and repredicts everything downstream. The upstream model must not have been trained on
+// the later run's test set, and where that test set is a declared split (test_of), the upstream
+// training set must be disjoint from it too.
 #pragma once
 
 #include <cstdint>
@@ -41,13 +54,23 @@ struct SuiteDataset {
   std::string test_of;
 };
 
+// An input of a chained run: the predictions of run `run` (runs[run_index]) on each dataset the
+// consuming run uses.
+struct SuiteInput {
+  std::string name;  // The method's input name, e.g. "estimates".
+  std::string run;   // The upstream run's id.
+  size_t run_index = 0;
+};
+
 struct SuiteRun {
+  std::string id;  // Optional; unique in the suite; needed to be named by another run's inputs.
   std::string method;
   std::string task;  // One of the method's tasks; default its first (human_joints).
   core::Json params = core::Json::object();  // Resolved by the method.
   std::string train;                         // Dataset names.
   std::string test;
   std::vector<std::string> metrics;  // Empty: all.
+  std::vector<SuiteInput> inputs;    // Sorted by name; every input the method reads.
 };
 
 struct Suite {
@@ -64,8 +87,9 @@ struct Suite {
 std::filesystem::path FindSuiteFile(const std::string& name_or_path);
 // Reads and validates a suite (unknown keys, unknown methods, undefined dataset names, unknown
 // metrics, a `test_of` split that shares a body shape or mocap frames with its training set, a run
-// that trains a declared test set on another dataset are bad-input Errors naming the file and
-// key).
+// that trains a declared test set on another dataset, inputs that name no earlier run, a missing
+// or unknown input, or an upstream model trained on (or not disjoint from) the test set are
+// bad-input Errors naming the file and key).
 Suite LoadSuite(const std::filesystem::path& path);
 
 struct RunSuiteOptions {

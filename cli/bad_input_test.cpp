@@ -266,6 +266,50 @@ TEST_F(BadInput, ForestModelFilesExitTwoNamingTheFile) {
   });
 }
 
+// Methods that read another method's predictions (--input NAME=FILE): the identity method.
+TEST_F(BadInput, MethodInputsExitTwoNamingTheInputOrFile) {
+  ASSERT_EQ(RunPosebenchCommand(core::StrCat("--quiet train --method identity --dataset ",
+                                             Quote(Dir() / "human"), " --out ",
+                                             Quote(Dir() / "identity.model")))
+                .exit_code,
+            0);
+  // A good input: the identity method writes the estimates back unchanged.
+  const fs::path copied = Dir() / "identity.jsonl";
+  ASSERT_EQ(RunPosebenchCommand(core::StrCat("--quiet predict --method identity --model ",
+                                             Quote(Dir() / "identity.model"), " --dataset ",
+                                             Quote(Dir() / "human"), " --out ", Quote(copied),
+                                             " --input estimates=", Quote(Dir() / "gt.jsonl")))
+                .exit_code,
+            0);
+  EXPECT_EQ(core::ReadFileToString(copied), core::ReadFileToString(Dir() / "gt.jsonl"));
+  const std::string gt = core::ReadFileToString(Dir() / "gt.jsonl");
+  const std::string short_gt = gt.substr(0, gt.rfind('\n', gt.size() - 2) + 1);
+  const std::string predict = "predict --method identity --model " +
+                              Quote(Dir() / "identity.model") + " --dataset " +
+                              Quote(Dir() / "human") + " --out " + Quote(Dir() / "out" / "p.jsonl");
+  Expect({
+      {"method input", "missing", predict, "identity needs input 'estimates' (to predict)"},
+      {"method input", "not NAME=FILE", predict + " --input estimates",
+       "--input: 'estimates' is not NAME=FILE"},
+      {"method input", "missing file", predict + " --input estimates=" + Quote(Dir() / "absent"),
+       "input estimates: no such file"},
+      {"method input", "unknown name", predict + " --input other=" + Quote(Dir() / "gt.jsonl"),
+       "identity reads inputs estimates to predict, not 'other'"},
+      {"method input", "a frame short",
+       predict + " --input estimates=" + Write("short.jsonl", short_gt), "short.jsonl: no frame"},
+      {"method input", "to a method without inputs",
+       "predict --method mean_pose --model " + Quote(Dir() / "mean.model") + " --dataset " +
+           Quote(Dir() / "human") + " --out " + Quote(Dir() / "out" / "p.jsonl") +
+           " --input estimates=" + Quote(Dir() / "gt.jsonl"),
+       "mean_pose reads no input to predict, not 'estimates'"},
+      {"method input", "another method's model",
+       "predict --method identity --model " + Quote(Dir() / "mean.model") + " --dataset " +
+           Quote(Dir() / "human") + " --out " + Quote(Dir() / "out" / "p.jsonl") +
+           " --input estimates=" + Quote(Dir() / "gt.jsonl"),
+       "mean.model: not an identity model (format)"},
+  });
+}
+
 TEST_F(BadInput, JointPredictionFilesExitTwoNamingTheFileAndLine) {
   const std::string gt = core::ReadFileToString(Dir() / "gt.jsonl");
   std::vector<core::Json> lines;

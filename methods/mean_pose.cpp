@@ -35,7 +35,9 @@ class MeanPoseMethod final : public Method {
   }
 
   TrainSummary Train(const std::filesystem::path& dataset_dir, const core::Json& /*params*/,
-                     const std::filesystem::path& model_path) const override {
+                     const std::filesystem::path& model_path,
+                     const InputFiles& inputs) const override {
+    RequireInputs(*this, inputs, true, model_path.string());
     const auto start = core::SteadyClock::now();
     const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
     const int64_t frames = data.frames();
@@ -82,9 +84,10 @@ class MeanPoseMethod final : public Method {
 
   PredictSummary Predict(const std::filesystem::path& model_path,
                          const std::filesystem::path& dataset_dir,
-                         const std::filesystem::path& predictions_path,
-                         std::string_view task) const override {
+                         const std::filesystem::path& predictions_path, std::string_view task,
+                         const InputFiles& inputs) const override {
     RequireTask(*this, task);
+    RequireInputs(*this, inputs, false, predictions_path.string());
     const auto start = core::SteadyClock::now();
     const std::array<Eigen::Vector3d, kJoints> offsets = LoadMeanPoseModel(model_path);
     const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);

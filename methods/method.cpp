@@ -1,7 +1,10 @@
 #include "methods/method.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "core/strings.h"
+#include "methods/identity.h"
 #include "methods/mean_pose.h"
 #include "methods/shotton_parts.h"
 
@@ -12,6 +15,7 @@ const std::vector<std::unique_ptr<Method>>& Methods() {
     std::vector<std::unique_ptr<Method>> list;
     list.push_back(MakeShottonPartsMethod());
     list.push_back(MakeMeanPoseMethod());
+    list.push_back(MakeIdentityMethod());
     return list;
   }();
   return methods;
@@ -28,6 +32,30 @@ void RequireTask(const Method& method, std::string_view task) {
     throw core::Error::BadInput(
         "--task", core::StrCat(method.name(), " does not predict task '", task, "' (it predicts ",
                                core::StrJoin(method.tasks(), ", "), ")"));
+}
+
+void RequireInputs(const Method& method, const InputFiles& files, bool training,
+                   std::string_view where) {
+  std::vector<std::string> wanted;
+  for (const MethodInput& input : method.inputs())
+    if (input.training || !training) wanted.push_back(input.name);
+  for (const auto& [name, path] : files) {
+    if (std::find(wanted.begin(), wanted.end(), name) == wanted.end())
+      throw core::Error::BadInput(
+          where, core::StrCat(method.name(), " reads ",
+                              wanted.empty() ? std::string("no input")
+                                             : core::StrCat("inputs ", core::StrJoin(wanted, ", ")),
+                              training ? " for training" : " to predict", ", not '", name, "'"));
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+      throw core::Error::BadInput(where,
+                                  core::StrCat("input ", name, ": no such file ", path.string()));
+  }
+  for (const std::string& name : wanted)
+    if (!files.contains(name))
+      throw core::Error::BadInput(where,
+                                  core::StrCat(method.name(), " needs input '", name, "' (",
+                                               training ? "for training" : "to predict", ")"));
 }
 
 const Method& FindMethod(std::string_view name) {

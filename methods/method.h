@@ -3,10 +3,13 @@
 // into a prediction file (docs/formats.md). The registry is an explicit list (method.cpp), so
 // linking the static library never drops a method. Training and prediction are deterministic:
 // the same dataset, parameters and seed give byte-identical model and prediction files for any
-// thread count.
+// thread count. A method may take another method's predictions as inputs (pose correction takes a
+// skeleton estimator's joints): a suite chains runs to provide them (benchmarks/suite.h), the
+// command line takes them as `--input NAME=FILE`.
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -29,6 +32,18 @@ struct PredictSummary {
   int64_t frames = 0;
 };
 
+// An input a method reads from another method's predictions of the same dataset.
+struct MethodInput {
+  std::string name;       // The key in InputFiles and in a suite run's `inputs`, e.g. "estimates".
+  std::string task;       // The task whose prediction format it is (benchmarks/tasks.h).
+  bool training = false;  // Whether Train reads it too (the upstream predictions of the training
+                          // set); otherwise only Predict does.
+  std::string summary;
+};
+
+// Input name -> the prediction file (or folder) of the dataset being trained on or predicted.
+using InputFiles = std::map<std::string, std::filesystem::path>;
+
 class Method {
  public:
   virtual ~Method() = default;
@@ -42,23 +57,31 @@ class Method {
   // Reads the method's parameters from `params` (a map; unknown keys are refused, errors name the
   // key), fills in defaults and returns all of them, so that the result identifies the model.
   virtual core::Json ResolveParams(const core::ConfigNode& params) const = 0;
+  // The predictions it reads besides the dataset; none for a method that starts from images.
+  virtual std::vector<MethodInput> inputs() const { return {}; }
   // Trains on the dataset in `dataset_dir` with resolved `params` and writes `model_path`
-  // atomically.
+  // atomically. `inputs` holds exactly the inputs() marked `training`, predicted on this dataset
+  // (RequireInputs checks).
   virtual TrainSummary Train(const std::filesystem::path& dataset_dir, const core::Json& params,
-                             const std::filesystem::path& model_path) const = 0;
+                             const std::filesystem::path& model_path,
+                             const InputFiles& inputs) const = 0;
   // Predicts every frame of `dataset_dir` with the model for `task` (one of tasks(); a bad-input
   // Error otherwise) and writes `predictions_path` (a file or a folder, in the task's format,
-  // docs/formats.md) atomically.
+  // docs/formats.md) atomically. `inputs` holds every one of inputs(), predicted on this dataset.
   virtual PredictSummary Predict(const std::filesystem::path& model_path,
                                  const std::filesystem::path& dataset_dir,
                                  const std::filesystem::path& predictions_path,
-                                 std::string_view task) const = 0;
+                                 std::string_view task, const InputFiles& inputs) const = 0;
 };
 
 // Every method, in documentation order.
 const std::vector<std::unique_ptr<Method>>& Methods();
 // A bad-input Error unless `method` predicts `task`.
 void RequireTask(const Method& method, std::string_view task);
+// A bad-input Error naming `where` unless `files` gives exactly the inputs `method` reads for
+// training (`training`) or for prediction, each an existing file or folder.
+void RequireInputs(const Method& method, const InputFiles& files, bool training,
+                   std::string_view where);
 // The method called `name`; a bad-input Error listing the known ones otherwise.
 const Method& FindMethod(std::string_view name);
 // Parameters from a YAML file (empty path: all defaults), resolved by `method`.

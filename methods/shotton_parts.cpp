@@ -39,11 +39,12 @@ class ShottonPartsMethod final : public Method {
     return ShottonPartsOptionsToJson(ShottonPartsOptionsFromConfig(params));
   }
   TrainSummary Train(const std::filesystem::path& dataset_dir, const core::Json& params,
-                     const std::filesystem::path& model_path) const override;
+                     const std::filesystem::path& model_path,
+                     const InputFiles& inputs) const override;
   PredictSummary Predict(const std::filesystem::path& model_path,
                          const std::filesystem::path& dataset_dir,
-                         const std::filesystem::path& predictions_path,
-                         std::string_view task) const override;
+                         const std::filesystem::path& predictions_path, std::string_view task,
+                         const InputFiles& inputs) const override;
 };
 
 // The validation frames: the last options.validation_fraction of the frames, at least one, and
@@ -61,7 +62,9 @@ core::Json OffsetsToJson(const internal::JointOffsets& offsets_m) {
 
 TrainSummary ShottonPartsMethod::Train(const std::filesystem::path& dataset_dir,
                                        const core::Json& params,
-                                       const std::filesystem::path& model_path) const {
+                                       const std::filesystem::path& model_path,
+                                       const InputFiles& inputs) const {
+  RequireInputs(*this, inputs, true, model_path.string());
   const auto start = core::SteadyClock::now();
   const ShottonPartsOptions options = ShottonPartsOptionsFromJson(params, "shotton_parts params");
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
@@ -123,8 +126,9 @@ TrainSummary ShottonPartsMethod::Train(const std::filesystem::path& dataset_dir,
 PredictSummary ShottonPartsMethod::Predict(const std::filesystem::path& model_path,
                                            const std::filesystem::path& dataset_dir,
                                            const std::filesystem::path& predictions_path,
-                                           std::string_view task) const {
+                                           std::string_view task, const InputFiles& inputs) const {
   RequireTask(*this, task);
+  RequireInputs(*this, inputs, false, predictions_path.string());
   const auto start = core::SteadyClock::now();
   const ShottonPartsModel model = LoadShottonPartsModel(model_path);
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
