@@ -1,6 +1,7 @@
 // `posebench bench --suite FILE`: a tiny suite end to end through the real binary (results.json
 // keys of the contract, cache reuse with identical metrics, compare), and the HTML leaderboard
-// rendered by headless Chromium without console errors.
+// rendered by headless Chromium without console errors. `posebench bench --index DIR`: the
+// results index, its bad input, and its regeneration after a suite run beside it.
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -202,6 +203,55 @@ TEST(SuiteCommand, ResultsOfADisjointSplitCarryTheSplitLeakageAndParams) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("datasets.tiny_test.test_of"));
   EXPECT_THAT(r.output, HasSubstr("body.shapes share 7"));
+}
+
+TEST(SuiteCommand, IndexWritesBothPagesAndRefusesWhatIsNotAFolder) {
+  core::ScopedTempDir temp("posebench-index-test");
+  const fs::path dir = temp.path() / "results";
+  fs::create_directories(dir / "tiny");
+  core::WriteFileAtomically(dir / "tiny" / "results.json",
+                            R"({"suite": "tiny", "commit": "abc", "machine": {}, "entries": []})");
+  Result r = RunCli(core::StrCat("bench --index ", dir.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr((dir / "index.md").string()));
+  EXPECT_THAT(r.output, HasSubstr((dir / "index.html").string()));
+  EXPECT_THAT(core::ReadFileToString(dir / "index.md"), HasSubstr("[tiny](tiny/leaderboard.md)"));
+  EXPECT_THAT(core::ReadFileToString(dir / "index.html"), HasSubstr("tiny/leaderboard.html"));
+
+  const fs::path file = dir / "tiny" / "results.json";
+  r = RunCli(core::StrCat("bench --index ", file.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(core::StrCat("posebench: error: ", file.string())));
+  EXPECT_THAT(r.output, HasSubstr("not a folder"));
+  EXPECT_EQ(RunCli(core::StrCat("bench --index ", (dir / "missing").string())).exit_code, 2);
+  EXPECT_EQ(RunCli(core::StrCat("bench --index ", dir.string(), " --suite smoke")).exit_code, 2);
+
+  // A malformed results file: exit 2 naming it, and the index stays as it was.
+  const std::string before = core::ReadFileToString(dir / "index.md");
+  core::WriteFileAtomically(file, "{\"suite\": 1}");
+  r = RunCli(core::StrCat("bench --index ", dir.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(file.string()));
+  EXPECT_EQ(core::ReadFileToString(dir / "index.md"), before);
+}
+
+TEST(SuiteCommand, ASuiteRunBesideAnIndexRegeneratesIt) {
+  core::ScopedTempDir temp("posebench-index-test");
+  core::WriteFileAtomically(temp.path() / "tiny.yaml", kTinyConfig);
+  const fs::path suite = temp.path() / "split_suite.yaml";
+  core::WriteFileAtomically(suite, kSplitSuite);
+  const fs::path dir = temp.path() / "results";
+  fs::create_directories(dir);
+  ASSERT_EQ(RunCli(core::StrCat("bench --index ", dir.string())).exit_code, 0);
+  EXPECT_THAT(core::ReadFileToString(dir / "index.md"), Not(HasSubstr("tiny_split")));
+  const Result r = RunCli(core::StrCat("bench --suite ", suite.string(), " --cache ",
+                                       (temp.path() / "cache").string(), " --out ",
+                                       (dir / "tiny_split").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr((dir / "index.md").string()));
+  const std::string md = core::ReadFileToString(dir / "index.md");
+  EXPECT_THAT(md, HasSubstr("[tiny_split](tiny_split/leaderboard.md)"));
+  EXPECT_THAT(md, HasSubstr("| disjoint |"));
 }
 
 TEST(SuiteCommand, LeaderboardHtmlRendersInHeadlessChromiumWithoutConsoleErrors) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Refreshes the committed reference results of one suite, results/SUITE/ (results.json and the
-# leaderboards), from a release build of the checkout: the one deliberate way to change them.
+# leaderboards), from a release build of the checkout: the one deliberate way to change them. The
+# index of every suite, results/index.md and results/index.html, is regenerated after it.
 # Usage: [POSEBENCH=BINARY] scripts/refresh-results.sh SUITE [extra posebench bench arguments]
 # The suite runs into a temporary folder first, so a failed run leaves results/SUITE/ as it was.
 # Review the change with `git diff results/SUITE` (and `posebench compare`) before committing it.
@@ -33,4 +34,5 @@ fi
 rm -rf "results/$suite"
 mv "$staging" "results/$suite"
 trap - EXIT
-echo "refreshed results/$suite/ (review with: git diff --stat results/$suite)"
+"$posebench" bench --index results
+echo "refreshed results/$suite/ and the index (review with: git diff --stat results)"
