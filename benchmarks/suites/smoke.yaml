@@ -31,7 +31,8 @@ datasets:
     test_of: human_depth_smoke_train
 runs:
   # One shotton_parts model (same method, params and training set) scored under its three tasks.
-  - method: shotton_parts
+  - id: shotton
+    method: shotton_parts
     train: human_depth_smoke_train
     test: human_depth_smoke_test
     params: &shotton_params
@@ -55,3 +56,9 @@ runs:
   - method: mean_pose
     train: human_depth_smoke_train
     test: human_depth_smoke_test
+  # A chained run (docs/chained_runs.md): the shotton run's joints, unchanged — the uncorrected
+  # baseline of pose correction, and a check that the chain reproduces the upstream scores.
+  - method: identity
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test
+    inputs: {estimates: shotton@human_depth_smoke_test}
