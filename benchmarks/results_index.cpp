@@ -109,7 +109,8 @@ Headline HeadlineOf(const SuiteResults& results, const std::string& task) {
 }
 
 // A headline as plain text in three parts (escape them for the page they go on): the task, who
-// is best ("shotton_parts", "shotton_parts on test_set (LEAKAGE)"; empty when nobody is) and the
+// is best (its EntryLabel, "shotton_parts" or "identity ← parts", with " on test_set" when the
+// task has several test sets and " (LEAKAGE)" when flagged; empty when nobody is) and the
 // score ("joint_acc@0.10 ↑ 0.268 [0.239, 0.295]", or why there is none).
 struct HeadlineParts {
   std::string task, best, score;
@@ -120,11 +121,11 @@ HeadlineParts PartsOf(const Headline& h) {
   const char* arrow = h.direction == MetricDirection::kHigherIsBetter ? " ↑ " : " ↓ ";
   if (h.best == nullptr) return {h.task, "", core::StrCat(h.metric, arrow, "n/a")};
   const bool flagged = h.best->leakage.is_object() && h.best->leakage.value("flagged", false);
-  return {
-      h.task,
-      core::StrCat(h.best->method, h.several_datasets ? core::StrCat(" on ", h.best->dataset) : "",
-                   flagged ? " (LEAKAGE)" : ""),
-      core::StrCat(h.metric, arrow, FormatEstimate(h.best->metrics.at(h.metric)))};
+  return {h.task,
+          core::StrCat(EntryLabel(*h.best),
+                       h.several_datasets ? core::StrCat(" on ", h.best->dataset) : "",
+                       flagged ? " (LEAKAGE)" : ""),
+          core::StrCat(h.metric, arrow, FormatEstimate(h.best->metrics.at(h.metric)))};
 }
 
 std::vector<HeadlineParts> Headlines(const SuiteResults& results) {

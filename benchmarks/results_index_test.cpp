@@ -119,6 +119,18 @@ TEST(ResultsIndex, TheLowerIsBetterMetricPicksTheSmallestValue) {
   EXPECT_THAT(md, HasSubstr("| no split recorded |"));
 }
 
+TEST(ResultsIndex, TheBestOfAChainedRunNamesTheRunItReads) {
+  core::ScopedTempDir temp("posebench-index-test");
+  SuiteResults results = Suite("chained", "");
+  results.entries.push_back(
+      Entry("human_joints", "identity", "mAP@0.10", {0.300, 0.270, 0.340}, true));
+  results.entries.back().run = "corrected";
+  results.entries.back().inputs = {{"estimates", {{"run", "parts"}}}};
+  Write(temp.path(), results);
+  EXPECT_THAT(ResultsIndexMarkdown(temp.path()),
+              HasSubstr("human_joints: identity ← parts, mAP@0.10 ↑ 0.300 [0.270, 0.340]"));
+}
+
 TEST(ResultsIndex, AMalformedResultsFileIsABadInputErrorNamingIt) {
   core::ScopedTempDir temp("posebench-index-test");
   Write(temp.path(), Suite("good", ""));
