@@ -6,7 +6,9 @@
 #include "core/strings.h"
 #include "methods/identity.h"
 #include "methods/mean_pose.h"
+#include "methods/msig_corr.h"
 #include "methods/shotton_parts.h"
+#include "methods/vitruvian_parts.h"
 
 namespace posebench::methods {
 
@@ -16,6 +18,8 @@ const std::vector<std::unique_ptr<Method>>& Methods() {
     list.push_back(MakeShottonPartsMethod());
     list.push_back(MakeMeanPoseMethod());
     list.push_back(MakeIdentityMethod());
+    list.push_back(MakeVitruvianPartsMethod());
+    list.push_back(MakeMsigCorrMethod());
     return list;
   }();
   return methods;
