@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "benchmarks/internal/report_text.h"
 #include "benchmarks/split.h"
 #include "core/file.h"
 #include "core/strings.h"
@@ -34,35 +35,10 @@ constexpr PaperFigure kPaperFigures[] = {
      "(nearest neighbour) has msJE 2.07 m on its own data."},
 };
 
-std::string Format(double v, int digits = 3) {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
-  return buffer;
-}
+using internal::EscapeHtml;
 
-std::string EscapeHtml(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+std::string Format(double v, int digits = 3) {
+  return internal::FormatNumber(v, digits);
 }
 
 std::vector<std::string> Tasks(const SuiteResults& results) {
@@ -91,8 +67,7 @@ std::vector<std::string> TimingNames(const SuiteResults& results, const std::str
 std::string Cell(const ResultEntry& e, const std::string& metric) {
   const auto it = e.metrics.find(metric);
   if (it == e.metrics.end()) return "";
-  return core::StrCat(Format(it->second.value), " [", Format(it->second.ci_low), ", ",
-                      Format(it->second.ci_high), "]");
+  return internal::FormatEstimate(it->second);
 }
 
 std::string Timing(const ResultEntry& e, const std::string& name) {

@@ -117,10 +117,18 @@ def suite_source(suite, overrides):
     return Source(f"results/{suite}/results.json", overrides)
 
 
+def label(e):
+    """What the leaderboard calls an entry: its method, and for a chained run the runs it reads."""
+    inputs = e.get("inputs") or {}
+    if not inputs:
+        return e.get("method")
+    return e.get("method") + " ← " + ", ".join(i.get("run", n) for n, i in inputs.items())
+
+
 def entry(source, task, method):
     entries = source.get("entries")
     for i, e in enumerate(entries):
-        if e.get("task") == task and e.get("method") == method:
+        if e.get("task") == task and label(e) == method:
             return i
     return None
 
@@ -141,8 +149,8 @@ def table_results_methods(overrides):
     for suite in SUITES:
         methods = []
         for e in sources[suite].get("entries"):
-            if e.get("method") not in methods:
-                methods.append(e.get("method"))
+            if label(e) not in methods:
+                methods.append(label(e))
         columns += [(suite, m) for m in methods]
     lines = ["| metric | " + " | ".join(f"{s}: `{m}`" for s, m in columns) + " |",
              "|---|" + "---|" * len(columns)]
@@ -166,7 +174,7 @@ def table_results_suites(overrides):
         source = sources[suite]
         for i, _ in enumerate(source.get("entries")):
             task = source.get("entries", i, "task")
-            method = source.get("entries", i, "method")
+            method = label(source.get("entries", i))
             dataset = source.get("entries", i, "dataset")
             timings = source.get("entries", i, "timings")
             train = fixed(timings["train_s"], 1) if "train_s" in timings else "(shared model)"
@@ -200,7 +208,7 @@ def table_results_protocol(overrides):
         source = sources[suite]
         for i, _ in enumerate(source.get("entries")):
             task = source.get("entries", i, "task")
-            method = source.get("entries", i, "method")
+            method = label(source.get("entries", i))
             train = source.get("entries", i, "split", "train")
             test = source.get("entries", i, "split", "test")
             disjoint = "yes" if source.get("entries", i, "split", "disjoint") else "**no**"

@@ -1,7 +1,6 @@
-// Text pieces shared by the pages the benchmarks module writes (results index; the leaderboard has
-// its own copies for now): HTML escaping and the "value [ci_low, ci_high]" form of an estimate.
-// Numbers are printed with a fixed number of digits so that the pages are byte-identical across
-// runs and machines.
+// Text pieces shared by the pages the benchmarks module writes (leaderboards, results index):
+// HTML escaping and the "value [ci_low, ci_high]" form of an estimate. Numbers are printed with a
+// fixed number of digits so that the pages are byte-identical across runs and machines.
 #pragma once
 
 #include <string>
