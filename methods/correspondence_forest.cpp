@@ -66,11 +66,14 @@ CorrespondenceForestModel LoadCorrespondenceForestModel(const std::filesystem::p
     model.max_offset_px_m = meta.at("max_offset_px_m").get<float>();
     model.body = meta.at("body").get<std::string>();
     model.body_vertices = meta.at("body_vertices").get<uint32_t>();
+    model.discretisation_points = meta.at("discretisation_points").get<int>();
   } catch (const core::Json::exception& e) {
     throw core::Error::BadInput(where, core::StrCat("metadata: ", e.what()));
   }
   if (!(model.max_offset_px_m > 0.0f) || !std::isfinite(model.max_offset_px_m))
     throw core::Error::BadInput(where, "metadata: max_offset_px_m out of range");
+  if (model.discretisation_points < 1)
+    throw core::Error::BadInput(where, "metadata: discretisation_points out of range");
   CheckLeaves(model, where);
   return model;
 }

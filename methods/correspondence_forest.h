@@ -48,6 +48,7 @@ struct CorrespondenceForestModel {
   float max_offset_px_m = 0.0f;  // The feature's probe range (options.max_offset_m * fx).
   std::string body;              // The canonical body the vertices index ("makehuman", "capsule").
   uint32_t body_vertices = 0;
+  int discretisation_points = 0;  // V' of the training set's body (CanonicalBody::Load).
 };
 
 // Loads a model of the method training with `objective`; a bad-input Error naming the file for

@@ -175,6 +175,23 @@ TEST(CorrespondenceForest, BothMethodsPredictScorableCorrespondences) {
       errors.push_back(metrics::CorrespondenceErrors(truth, points, body->table()));
     }
     EXPECT_GT(predicted, 100) << name;
+
+    // human_parts: the part of each predicted vertex, 255 where nothing was predicted.
+    const fs::path parts = out.path() / "parts";
+    method.Predict(model_path, Data().test, parts, "human_parts", {});
+    int64_t labelled = 0, correct = 0;
+    for (int64_t f = 0; f < test.frames(); ++f) {
+      const scenes::HumanFrame frame = test.Read(f, {.parts = true, .correspondences = true});
+      const auto labels = metrics::ReadPartsPrediction(parts, f, test.width(), test.height());
+      ASSERT_TRUE(labels.has_value());
+      for (const PixelCorrespondence& c : PredictFrameCorrespondences(model, frame)) {
+        EXPECT_EQ((*labels)(c.x, c.y), body->vertex_parts()[c.vertex]);
+        ++labelled;
+        correct += (*labels)(c.x, c.y) == frame.parts(c.x, c.y) ? 1 : 0;
+      }
+    }
+    // Above chance (1 in 31 parts) even for these tiny trees.
+    EXPECT_GT(correct * 20, labelled) << name;
     const std::vector<double> thresholds = {0.1, 0.3, 1.0};
     const std::vector<double> curve = metrics::CorrespondenceCurve(errors, thresholds);
     // Far better than nothing: most pixels land within a metre of the truth.

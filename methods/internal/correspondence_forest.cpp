@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -84,7 +85,9 @@ class CorrespondenceForestMethod final : public Method {
   CorrespondenceForestMethod(CorrespondenceObjective objective, std::string_view summary)
       : objective_(objective), summary_(summary) {}
   std::string_view name() const override { return CorrespondenceMethodName(objective_); }
-  std::vector<std::string> tasks() const override { return {"human_correspondences"}; }
+  std::vector<std::string> tasks() const override {
+    return {"human_correspondences", "human_parts"};
+  }
   std::string_view summary() const override { return summary_; }
   core::Json ResolveParams(const core::ConfigNode& params) const override {
     return CorrespondenceForestOptionsToJson(CorrespondenceForestOptionsFromConfig(params));
@@ -150,16 +153,38 @@ PredictSummary CorrespondenceForestMethod::Predict(const std::filesystem::path& 
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
   const int64_t frames = data.frames();
   const int width = data.width(), height = data.height();
-  metrics::PredictionFolderWriter writer(predictions_path, metrics::kCorrespondencesFormat,
-                                         metrics::kCorrespondencesFormatVersion);
+  // human_parts: the part of each pixel's predicted vertex (the body the model was trained on).
+  const bool parts = task == "human_parts";
+  std::shared_ptr<const CanonicalBody> body;
+  if (parts) {
+    body = CanonicalBody::Load(model.body, model.discretisation_points);
+    if (body->num_vertices() != model.body_vertices)
+      throw core::Error::BadInput(
+          model_path.string(),
+          core::StrCat("trained on a ", model.body, " body of ", model.body_vertices,
+                       " vertices, this one has ", body->num_vertices()));
+  }
+  metrics::PredictionFolderWriter writer(
+      predictions_path, parts ? metrics::kPartsFormat : metrics::kCorrespondencesFormat,
+      parts ? metrics::kPartsFormatVersion : metrics::kCorrespondencesFormatVersion);
   core::ParallelFor(0, frames, 1, [&](int64_t b, int64_t e) {
     for (int64_t f = b; f < e; ++f) {
       const scenes::HumanFrame frame = data.Read(f, {.depth = true, .parts = false, .mask = true});
+      const std::vector<PixelCorrespondence> predicted = PredictFrameCorrespondences(model, frame);
+      if (parts) {
+        core::Image<uint8_t> labels(width, height, 1, metrics::kNoPartPredicted);
+        for (const PixelCorrespondence& c : predicted) {
+          const int32_t part = body->vertex_parts()[c.vertex];
+          if (part >= 0 && part < kNumParts) labels(c.x, c.y) = static_cast<uint8_t>(part);
+        }
+        writer.WriteParts(f, labels);
+        continue;
+      }
       metrics::CorrespondenceImage image;
       image.canonical_m =
           core::Image<float>(width, height, 3, std::numeric_limits<float>::quiet_NaN());
       image.vertex_index = core::Image<uint32_t>(width, height, 1, metrics::kNoVertexPredicted);
-      for (const PixelCorrespondence& c : PredictFrameCorrespondences(model, frame)) {
+      for (const PixelCorrespondence& c : predicted) {
         for (int k = 0; k < 3; ++k) image.canonical_m(c.x, c.y, k) = c.canonical_m[k];
         image.vertex_index(c.x, c.y) = c.vertex;
       }
@@ -215,6 +240,7 @@ CorrespondenceForestModel TrainCorrespondenceForest(const scenes::HumanDataset& 
   model.max_offset_px_m = static_cast<float>(options.max_offset_m * set.fx_px);
   model.body = body.name();
   model.body_vertices = static_cast<uint32_t>(body.num_vertices());
+  model.discretisation_points = static_cast<int>(body.kernel().num_points());
   const forest::DepthImageSamples structure_samples = Samples(set, set.structure);
   const forest::DepthComparisonFeature structure_feature(structure_samples,
                                                          PartFeatureOptions(model.max_offset_px_m));
@@ -248,6 +274,7 @@ CorrespondenceForestModel TrainCorrespondenceForest(const scenes::HumanDataset& 
                      {"max_offset_px_m", model.max_offset_px_m},
                      {"body", model.body},
                      {"body_vertices", model.body_vertices},
+                     {"discretisation_points", model.discretisation_points},
                      {"train_frames", frames},
                      {"structure_frames", r.structure_frames},
                      {"structure_pixels", r.structure_pixels},

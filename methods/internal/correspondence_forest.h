@@ -32,7 +32,8 @@ CorrespondenceForestModel TrainCorrespondenceForest(const scenes::HumanDataset& 
                                                     const CorrespondenceForestOptions& options,
                                                     CorrespondenceTrainReport* report);
 
-// The method named CorrespondenceMethodName(objective), predicting task human_correspondences.
+// The method named CorrespondenceMethodName(objective), predicting tasks human_correspondences
+// (default) and human_parts (the part of each pixel's predicted vertex).
 std::unique_ptr<Method> MakeCorrespondenceForestMethod(CorrespondenceObjective objective,
                                                        std::string_view summary);
 
