@@ -19,15 +19,20 @@ using internal::PoseEnergy;
 
 class EnergyFunction final : public ceres::FirstOrderFunction {
  public:
-  explicit EnergyFunction(const PoseEnergy& energy) : energy_(&energy) {}
+  // `scale` divides the energy: the solver sees E / E(θ_start), whose first steepest-descent
+  // step (Ceres tries a unit step) is of a sensible size; the minimiser is the same.
+  EnergyFunction(const PoseEnergy& energy, double scale) : energy_(&energy), scale_(scale) {}
   bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
-    *cost = energy_->Evaluate(parameters, gradient);
+    *cost = energy_->Evaluate(parameters, gradient) / scale_;
+    if (gradient != nullptr)
+      for (int i = 0; i < bodymodels::kNumPoseParameters; ++i) gradient[i] /= scale_;
     return std::isfinite(*cost);
   }
   int NumParameters() const override { return bodymodels::kNumPoseParameters; }
 
  private:
   const PoseEnergy* energy_;
+  double scale_;
 };
 
 struct Minimisation {
@@ -39,7 +44,9 @@ struct Minimisation {
 // L-BFGS on the pose manifold from θ (updated in place when the solver did not fail).
 Minimisation Minimise(const PoseEnergy& energy, const FitOptions& options,
                       bodymodels::PoseVector& theta) {
-  ceres::GradientProblem problem(new EnergyFunction(energy),
+  const double start = energy.Evaluate(theta.data(), nullptr);
+  const double scale = std::isfinite(start) && start > 0.0 ? start : 1.0;
+  ceres::GradientProblem problem(new EnergyFunction(energy, scale),
                                  new internal::PoseManifold(options.fit_scale));
   ceres::GradientProblemSolver::Options solver;
   solver.line_search_direction_type = ceres::LBFGS;
@@ -47,6 +54,7 @@ Minimisation Minimise(const PoseEnergy& energy, const FitOptions& options,
   solver.function_tolerance = options.function_tolerance;
   solver.gradient_tolerance = options.gradient_tolerance;
   solver.parameter_tolerance = options.parameter_tolerance;
+  solver.max_lbfgs_rank = options.lbfgs_rank;
   solver.logging_type = ceres::SILENT;
   ceres::GradientProblemSolver::Summary summary;
   bodymodels::PoseVector x = theta;

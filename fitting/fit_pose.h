@@ -35,6 +35,7 @@ struct FitOptions {
   double function_tolerance = 1e-6;  // Stop when |ΔE| / E falls below this.
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
+  int lbfgs_rank = 40;    // Gradient pairs L-BFGS remembers.
   bool fit_scale = true;  // false: θ's scale stays at its initial value.
 
   // Data term, Eq. 17: ρ(e) = e² / (e² + η²), Geman–McClure with scale η.
@@ -42,13 +43,13 @@ struct FitOptions {
   bool depth_weighting = true;  // w_i = z_i² (Eq. 17); false: w_i = 1. Times the weight.
   // Soft visibility, Eq. 19: V_i = σ_β(-n̂_iᵀ A_i) with A_i the viewing ray of the point; a
   // back-facing vertex pays τ instead of ρ.
-  double visibility_sharpness = 10.0;  // β
-  double backfacing_cost = 1.0;        // τ, in units of ρ (which lies in [0, 1)).
+  double visibility_sharpness = 20.0;  // β
+  double backfacing_cost = 0.5;        // τ, in units of ρ (which lies in [0, 1)).
   // Intersection term, Eq. 21: σ_γ(K_st - d_st) / d_st over all left-right leg sphere pairs.
   double intersection_sharpness_per_m = 100.0;  // γ
   // λ of Eq. 22.
   double data_weight = 1.0;          // λ_vis
-  double prior_weight = 1.0;         // λ_prior
+  double prior_weight = 0.1;         // λ_prior
   double intersection_weight = 1.0;  // λ_int
 
   // Fewer usable correspondences than this (finite point in front of the camera, weight > 0)

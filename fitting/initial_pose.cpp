@@ -54,6 +54,88 @@ void Kabsch(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vect
   *translation = cb - *rotation * ca;
 }
 
+// The rotation R (about `pivot`) minimising Σ w_i ‖R (a_i - pivot) - (b_i - pivot)‖².
+Eigen::Matrix3d PivotKabsch(const std::vector<Eigen::Vector3d>& a,
+                            const std::vector<Eigen::Vector3d>& b, const std::vector<double>& w,
+                            const Eigen::Vector3d& pivot) {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < a.size(); ++i) h += w[i] * (a[i] - pivot) * (b[i] - pivot).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+  return svd.matrixV() * d * svd.matrixU().transpose();
+}
+
+// The limb with the largest skinning weight of a vertex.
+int DominantLimb(const bodymodels::VertexWeights& w) {
+  int best = 0;
+  for (int k = 1; k < bodymodels::kMaxInfluences; ++k)
+    if (w.joints[static_cast<size_t>(k)] >= 0 &&
+        w.weights[static_cast<size_t>(k)] > w.weights[static_cast<size_t>(best)])
+      best = k;
+  return w.joints[static_cast<size_t>(best)];
+}
+
+// Geman–McClure IRLS weights w η² / (e² + η²)² of the residuals of `rotation` about `pivot`.
+void RobustWeights(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                   const std::vector<double>& w, const Eigen::Matrix3d& rotation,
+                   const Eigen::Vector3d& pivot, double eta_sq, std::vector<double>& out) {
+  out.resize(a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    const double e_sq = (rotation * (a[i] - pivot) + pivot - b[i]).squaredNorm();
+    out[i] = w[i] * eta_sq / ((e_sq + eta_sq) * (e_sq + eta_sq));
+  }
+}
+
+// Beyond §4.4.1: with θ globally aligned, turns each limb in kinematic order (parents first)
+// about its joint by the pivot Kabsch rotation of its own correspondences (robustly reweighted),
+// so that the optimiser starts from bones that point the right way.
+void AlignLimbs(const bodymodels::BodyModel& body, std::span<const Correspondence> correspondences,
+                const InitialPoseOptions& options, bodymodels::PoseVector& theta) {
+  std::vector<std::vector<size_t>> by_limb(bodymodels::kNumJoints);
+  for (size_t i = 0; i < correspondences.size(); ++i) {
+    const Correspondence& c = correspondences[i];
+    if (!c.point_m.allFinite() || !(c.weight > 0.0) || !std::isfinite(c.weight)) continue;
+    by_limb[static_cast<size_t>(DominantLimb(body.rig.weights[c.vertex]))].push_back(i);
+  }
+  const double eta_sq = options.robust_scale_m * options.robust_scale_m;
+  const double scale = theta[bodymodels::kScaleParameter];
+  std::vector<Eigen::Vector3d> model, observed;
+  std::vector<double> weights, robust;
+  for (int j = 1; j < bodymodels::kNumJoints; ++j) {
+    const auto& members = by_limb[static_cast<size_t>(j)];
+    if (members.size() < static_cast<size_t>(options.min_limb_correspondences)) continue;
+    bodymodels::LimbTransforms<double> limbs;
+    std::array<Eigen::Vector3d, bodymodels::kNumJoints> joints;
+    bodymodels::ForwardKinematics<double>(body.rig.joints_m, theta.data(), &limbs, &joints);
+    model.clear();
+    observed.clear();
+    weights.clear();
+    for (size_t i : members) {
+      const Correspondence& c = correspondences[i];
+      model.push_back(bodymodels::SkinVertex(limbs, body.rest_mesh.positions[c.vertex],
+                                             body.rig.weights[c.vertex]));
+      observed.push_back(c.point_m);
+      weights.push_back(c.weight);
+    }
+    const Eigen::Vector3d pivot = joints[static_cast<size_t>(j)];
+    Eigen::Matrix3d turn = PivotKabsch(model, observed, weights, pivot);
+    for (int round = 0; round < options.reweighting_rounds; ++round) {
+      RobustWeights(model, observed, weights, turn, pivot, eta_sq, robust);
+      turn = PivotKabsch(model, observed, robust, pivot);
+    }
+    // World rotations (without the scale) of the limb and of the frame its rotation is relative
+    // to: the parent's, times the clavicle's for a shoulder.
+    const int parent = bodymodels::JointParent(j);
+    const Eigen::Matrix3d world = limbs.linear[static_cast<size_t>(j)] / scale;
+    Eigen::Matrix3d base = limbs.linear[static_cast<size_t>(parent)] / scale;
+    const int clavicle = bodymodels::ClavicleRotation(j);
+    if (clavicle >= 0) base = base * bodymodels::JointRotation(theta, clavicle).toRotationMatrix();
+    const Eigen::Matrix3d local = base.transpose() * turn * world;
+    bodymodels::SetJointRotation(theta, j, Eigen::Quaterniond(local).normalized());
+  }
+}
+
 }  // namespace
 
 bodymodels::PoseVector InitialPose(const bodymodels::BodyModel& body,
@@ -101,6 +183,7 @@ bodymodels::PoseVector InitialPose(const bodymodels::BodyModel& body,
   theta[bodymodels::kScaleParameter] = scale;
   bodymodels::SetGlobalRotation(theta, Eigen::Quaterniond(rotation).normalized());
   theta.segment<3>(bodymodels::kTranslationParameter) = translation;
+  if (options.align_limbs) AlignLimbs(body, correspondences, options, theta);
   return theta;
 }
 

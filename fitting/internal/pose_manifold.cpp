@@ -45,7 +45,7 @@ int PoseManifold::TangentSize() const {
 bool PoseManifold::Plus(const double* x, const double* delta, double* x_plus_delta) const {
   const TangentLayout t(fit_scale_);
   x_plus_delta[kScaleParameter] =
-      fit_scale_ ? x[kScaleParameter] * std::exp(delta[t.scale]) : x[kScaleParameter];
+      fit_scale_ ? x[kScaleParameter] + delta[t.scale] : x[kScaleParameter];
   for (int i = 0; i < 3; ++i)
     x_plus_delta[kTranslationParameter + i] =
         x[kTranslationParameter + i] + delta[t.translation + i];
@@ -61,7 +61,7 @@ bool PoseManifold::PlusJacobian(const double* x, double* jacobian) const {
   const int cols = TangentSize();
   std::fill(jacobian, jacobian + kNumPoseParameters * cols, 0.0);
   auto at = [&](int row, int col) -> double& { return jacobian[row * cols + col]; };
-  if (fit_scale_) at(kScaleParameter, t.scale) = x[kScaleParameter];
+  if (fit_scale_) at(kScaleParameter, t.scale) = 1.0;
   for (int i = 0; i < 3; ++i) at(kTranslationParameter + i, t.translation + i) = 1.0;
   double block[12];
   for (int q = 0; q < kNumQuaternions; ++q) {
@@ -75,7 +75,7 @@ bool PoseManifold::PlusJacobian(const double* x, double* jacobian) const {
 
 bool PoseManifold::Minus(const double* y, const double* x, double* y_minus_x) const {
   const TangentLayout t(fit_scale_);
-  if (fit_scale_) y_minus_x[t.scale] = std::log(y[kScaleParameter] / x[kScaleParameter]);
+  if (fit_scale_) y_minus_x[t.scale] = y[kScaleParameter] - x[kScaleParameter];
   for (int i = 0; i < 3; ++i)
     y_minus_x[t.translation + i] = y[kTranslationParameter + i] - x[kTranslationParameter + i];
   for (int q = 0; q < kNumQuaternions; ++q) {
@@ -90,7 +90,7 @@ bool PoseManifold::MinusJacobian(const double* x, double* jacobian) const {
   const int rows = TangentSize();
   std::fill(jacobian, jacobian + rows * kNumPoseParameters, 0.0);
   auto at = [&](int row, int col) -> double& { return jacobian[row * kNumPoseParameters + col]; };
-  if (fit_scale_) at(t.scale, kScaleParameter) = 1.0 / x[kScaleParameter];
+  if (fit_scale_) at(t.scale, kScaleParameter) = 1.0;
   for (int i = 0; i < 3; ++i) at(t.translation + i, kTranslationParameter + i) = 1.0;
   double block[12];
   for (int q = 0; q < kNumQuaternions; ++q) {

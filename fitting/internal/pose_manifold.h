@@ -1,9 +1,9 @@
 // The manifold of θ for Ceres' GradientProblem (Ceres 2.1 takes a Manifold there): every
 // quaternion of θ (global and the 22 pose rotations) moves on the unit sphere through
-// ceres::QuaternionManifold, the translation is Euclidean and the scale multiplicative
-// (s exp(δ): it stays positive and its step is relative). One Manifold over the whole θ rather
-// than a ceres::ProductManifold of 25 factors: the layout is lbs.h's, and the scale can be held
-// fixed by leaving it out of the tangent space. Tangent order: [scale], global rotation (3),
+// ceres::QuaternionManifold, the translation and the scale are Euclidean (a multiplicative
+// scale, s exp(δ), overflows on the long first step of a line search). One Manifold over the whole
+// θ rather than a ceres::ProductManifold of 25 factors: the layout is lbs.h's, and the scale can be
+// held fixed by leaving it out of the tangent space. Tangent order: [scale], global rotation (3),
 // translation (3), pose rotations (3 each).
 #pragma once
 
