@@ -12,5 +12,6 @@ namespace py = pybind11;
 void BindDatasets(py::module_& m);    // python/datasets.cpp
 void BindForest(py::module_& m);      // python/forest.cpp
 void BindEvaluation(py::module_& m);  // python/module.cpp: generate, evaluate, prediction files
+void BindImagePredictions(py::module_& m);  // python/image_predictions.cpp: part, corr. folders
 
 }  // namespace posebench::python

@@ -285,4 +285,5 @@ PYBIND11_MODULE(posebench, m) {
   posebench::python::BindDatasets(m);
   posebench::python::BindForest(m);
   posebench::python::BindEvaluation(m);
+  posebench::python::BindImagePredictions(m);
 }
