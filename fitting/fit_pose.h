@@ -32,7 +32,7 @@ inline constexpr int kPoseDegreesOfFreedom = 1 + 3 + 3 + 3 * bodymodels::kNumPos
 struct FitOptions {
   // L-BFGS (MSIG §4.4: at most 300 iterations). Tolerances as Ceres' GradientProblemSolver.
   int max_iterations = 300;
-  double function_tolerance = 1e-6;  // Stop when |ΔE| / E falls below this.
+  double function_tolerance = 1e-5;  // Stop when |ΔE| / E falls below this.
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
   int lbfgs_rank = 40;    // Gradient pairs L-BFGS remembers.

@@ -5,13 +5,13 @@
 #include <ceres/jet.h>
 
 #include "core/error.h"
+#include "fitting/internal/kinematics_adjoint.h"
 
 namespace posebench::fitting::internal {
 namespace {
 
 using bodymodels::kNumJoints;
 using bodymodels::kNumPoseParameters;
-using Jet = ceres::Jet<double, kNumPoseParameters>;
 using Jet6 = ceres::Jet<double, 6>;
 using Jet7 = ceres::Jet<double, 7>;
 
@@ -66,16 +66,9 @@ std::vector<DataPoint> MakeDataPoints(std::span<const Correspondence> correspond
   return points;
 }
 
-struct PoseEnergy::Scratch {
-  std::array<Jet, kNumPoseParameters> theta;
-  bodymodels::LimbTransforms<Jet> limbs;
-};
-
 PoseEnergy::PoseEnergy(const FitBody& body, const GaussianPosePrior& prior,
                        const FitOptions& options)
-    : body_(&body), prior_(&prior), options_(options), scratch_(std::make_unique<Scratch>()) {}
-
-PoseEnergy::~PoseEnergy() = default;
+    : body_(&body), prior_(&prior), options_(options) {}
 
 void PoseEnergy::SetDataPoints(std::vector<DataPoint> points, double constant_data) {
   points_ = std::move(points);
@@ -87,23 +80,11 @@ double PoseEnergy::Evaluate(const double* theta, double* gradient, FitEnergy* te
   const std::vector<Eigen::Vector3f>& rest = body_->body().rest_mesh.positions;
   const std::vector<Eigen::Vector3f>& normals = body_->rest_normals();
   bodymodels::LimbTransforms<double> limbs;
-  if (gradient != nullptr) {
-    for (int i = 0; i < kNumPoseParameters; ++i)
-      scratch_->theta[static_cast<size_t>(i)] = Jet(theta[i], i);
-    bodymodels::ForwardKinematics<Jet>(rig.joints_m, scratch_->theta.data(), &scratch_->limbs,
-                                       nullptr);
-    for (size_t l = 0; l < static_cast<size_t>(kNumJoints); ++l) {
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) limbs.linear[l](r, c) = scratch_->limbs.linear[l](r, c).a;
-        limbs.offset[l][r] = scratch_->limbs.offset[l][r].a;
-      }
-    }
-  } else {
-    bodymodels::ForwardKinematics<double>(rig.joints_m, theta, &limbs, nullptr);
-  }
-  // dE/d(limb transform): the adjoints that the jets of the forward kinematics carry back to θ.
-  std::array<Eigen::Matrix3d, kNumJoints> adjoint_linear;
-  std::array<Eigen::Vector3d, kNumJoints> adjoint_offset;
+  std::array<Eigen::Vector3d, kNumJoints> joints;
+  bodymodels::ForwardKinematics<double>(rig.joints_m, theta, &limbs, &joints);
+  // dE/d(limb transform), carried back to θ by the reverse pass of the forward kinematics.
+  LimbLinearAdjoints adjoint_linear;
+  LimbOffsetAdjoints adjoint_offset;
   adjoint_linear.fill(Eigen::Matrix3d::Zero());
   adjoint_offset.fill(Eigen::Vector3d::Zero());
   Eigen::Map<Eigen::Matrix<double, kNumPoseParameters, 1>> grad(gradient, kNumPoseParameters);
@@ -194,17 +175,9 @@ double PoseEnergy::Evaluate(const double* theta, double* gradient, FitEnergy* te
     intersection *= options_.intersection_weight;
   }
 
-  if (gradient != nullptr) {
-    for (size_t l = 0; l < static_cast<size_t>(kNumJoints); ++l) {
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c)
-          if (adjoint_linear[l](r, c) != 0.0)
-            grad += adjoint_linear[l](r, c) * scratch_->limbs.linear[l](r, c).v;
-        if (adjoint_offset[l][r] != 0.0)
-          grad += adjoint_offset[l][r] * scratch_->limbs.offset[l][r].v;
-      }
-    }
-  }
+  if (gradient != nullptr)
+    AddForwardKinematicsGradient(rig.joints_m, theta, limbs, joints, adjoint_linear, adjoint_offset,
+                                 gradient);
 
   // Eq. 20.
   double prior = 0.0;

@@ -1,10 +1,10 @@
 // The energy of the MSIG paper's Eq. 22 as a function of θ for fixed correspondences, with its
-// exact gradient. Reverse accumulation in three automatic-differentiation pieces: forward
-// kinematics (θ -> limb transforms T_l(θ)T_l⁻¹(θ0)) in Ceres jets of all 96 parameters, once per
-// evaluation; each correspondence's term in 6-wide jets of its skinned position and blended
-// normal; and, exactly, the transpose of skinning (Eq. 16 is linear in the limb transforms) to
-// carry those 6 derivatives back to the limb transforms. So a correspondence costs a few hundred
-// flops, not a 96-wide jet pass through the skinning.
+// exact gradient, by reverse accumulation: each correspondence's term is differentiated by Ceres
+// jets (6 wide) in its skinned position and blended normal; the transpose of skinning (Eq. 16 is
+// linear in the limb transforms) carries those derivatives to the limb transforms; and the reverse
+// pass of the forward kinematics (kinematics_adjoint.h, jets through lbs.h's quaternion
+// matrices) carries them to θ. So a correspondence costs a few hundred flops and the kinematics a
+// few thousand, instead of 96-wide jets through the whole skinning.
 #pragma once
 
 #include <memory>
@@ -63,7 +63,6 @@ T PointEnergy(const Eigen::Matrix<T, 3, 1>& x, const Eigen::Matrix<T, 3, 1>& m, 
 class PoseEnergy {
  public:
   PoseEnergy(const FitBody& body, const GaussianPosePrior& prior, const FitOptions& options);
-  ~PoseEnergy();
 
   // Replaces the correspondences; `constant_data` is added to the data term as it is (ICP's
   // dropped pairs).
@@ -71,18 +70,14 @@ class PoseEnergy {
   const std::vector<DataPoint>& data_points() const { return points_; }
 
   // E(θ) of Eq. 22 for the 96 values at theta; when gradient is not null, dE/dθ (96 values).
-  // Not thread safe (scratch jets are reused).
   double Evaluate(const double* theta, double* gradient, FitEnergy* terms = nullptr) const;
 
  private:
-  struct Scratch;
-
   const FitBody* body_;
   const GaussianPosePrior* prior_;
   FitOptions options_;
   std::vector<DataPoint> points_;
   double constant_data_ = 0.0;
-  std::unique_ptr<Scratch> scratch_;
 };
 
 }  // namespace posebench::fitting::internal
