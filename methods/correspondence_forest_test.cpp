@@ -54,24 +54,27 @@ void Generate(std::string yaml, const fs::path& out, int64_t frames) {
   scenes::GenerateDataset(*loaded.generator, out, options);
 }
 
-// Datasets generated once for the whole test binary.
-struct TinyData {
-  core::ScopedTempDir dir{"posebench-corr-forest-test"};
-  fs::path train = dir.path() / "train", test = dir.path() / "test",
-           no_corr = dir.path() / "no_corr";
-  TinyData() {
-    Generate(std::string(kTinyConfig), train, 6);
-    std::string test_yaml(kTinyConfig);
-    test_yaml.replace(test_yaml.find("seed: 1"), 7, "seed: 2");
-    Generate(test_yaml, test, 3);
-    std::string no_corr_yaml(kTinyConfig);
-    no_corr_yaml.replace(no_corr_yaml.find("correspondences: true"), 21, "correspondences: false");
-    Generate(no_corr_yaml, no_corr, 2);
+// A dataset of the tiny config with `replace` -> `by` applied, generated once per test binary
+// and only when a test asks for it.
+fs::path Dataset(std::string_view name, int64_t frames, std::string_view replace = {},
+                 std::string_view by = {}) {
+  static const core::ScopedTempDir dir("posebench-corr-forest-test");
+  const fs::path out = dir.path() / name;
+  if (!fs::exists(out)) {
+    std::string yaml(kTinyConfig);
+    if (!replace.empty()) yaml.replace(yaml.find(replace), replace.size(), by);
+    Generate(yaml, out, frames);
   }
-};
-const TinyData& Data() {
-  static const TinyData data;
-  return data;
+  return out;
+}
+fs::path TrainSet() {
+  return Dataset("train", 6);
+}
+fs::path TestSet() {
+  return Dataset("test", 3, "seed: 1", "seed: 2");
+}
+fs::path NoCorrespondenceSet() {
+  return Dataset("no_corr", 2, "correspondences: true", "correspondences: false");
 }
 
 core::Json Params(const Method& method) {
@@ -83,9 +86,9 @@ TEST(CorrespondenceForest, ModelBytesAreIdenticalForOneAndTwoThreads) {
     const Method& method = FindMethod(name);
     core::ScopedTempDir out;
     core::SetDefaultThreadCount(1);
-    method.Train(Data().train, Params(method), out.path() / "one.model", {});
+    method.Train(TrainSet(), Params(method), out.path() / "one.model", {});
     core::SetDefaultThreadCount(2);
-    method.Train(Data().train, Params(method), out.path() / "two.model", {});
+    method.Train(TrainSet(), Params(method), out.path() / "two.model", {});
     EXPECT_EQ(core::ReadFileToString(out.path() / "one.model"),
               core::ReadFileToString(out.path() / "two.model"))
         << name;
@@ -96,7 +99,7 @@ TEST(CorrespondenceForest, RefusesADatasetWithoutCorrespondences) {
   const Method& method = FindMethod("msig_corr");
   core::ScopedTempDir out;
   try {
-    method.Train(Data().no_corr, Params(method), out.path() / "m.model", {});
+    method.Train(NoCorrespondenceSet(), Params(method), out.path() / "m.model", {});
     ADD_FAILURE() << "trained without correspondences";
   } catch (const core::Error& e) {
     EXPECT_EQ(e.kind(), core::ErrorKind::kBadInput);
@@ -110,10 +113,10 @@ TEST(CorrespondenceForest, RefusesAnotherMethodsModelNamingTheFile) {
   const Method& msig = FindMethod("msig_corr");
   core::ScopedTempDir out;
   const fs::path model = out.path() / "msig.model";
-  msig.Train(Data().train, Params(msig), model, {});
+  msig.Train(TrainSet(), Params(msig), model, {});
   for (const std::string_view other : {"vitruvian_parts", "shotton_parts"}) {
     try {
-      FindMethod(other).Predict(model, Data().test, out.path() / "p", "human_correspondences", {});
+      FindMethod(other).Predict(model, TestSet(), out.path() / "p", "human_correspondences", {});
       ADD_FAILURE() << other << " accepted an msig_corr model";
     } catch (const core::Error& e) {
       EXPECT_EQ(e.kind(), core::ErrorKind::kBadInput);
@@ -125,19 +128,19 @@ TEST(CorrespondenceForest, RefusesAnotherMethodsModelNamingTheFile) {
 // Predicts the test set with each method and scores it as `posebench eval --task
 // human_correspondences` does (geodesic error of each foreground pixel's discretisation point).
 TEST(CorrespondenceForest, BothMethodsPredictScorableCorrespondences) {
-  const auto body = CanonicalBody::ForDataset(Data().test);
-  const scenes::HumanDataset test = scenes::HumanDataset::Open(Data().test);
+  const auto body = CanonicalBody::ForDataset(TestSet());
+  const scenes::HumanDataset test = scenes::HumanDataset::Open(TestSet());
   for (const std::string_view name : {"vitruvian_parts", "msig_corr"}) {
     const Method& method = FindMethod(name);
     EXPECT_EQ(method.task(), "human_correspondences");
     core::ScopedTempDir out;
     const fs::path model_path = out.path() / "m.model", predictions = out.path() / "pred";
-    const TrainSummary trained = method.Train(Data().train, Params(method), model_path, {});
+    const TrainSummary trained = method.Train(TrainSet(), Params(method), model_path, {});
     EXPECT_EQ(trained.train_frames, 6);
     EXPECT_EQ(trained.details["structure_frames"], 3);
     EXPECT_GT(trained.details["repopulation_pixels"].get<int64_t>(),
               trained.details["structure_pixels"].get<int64_t>());
-    method.Predict(model_path, Data().test, predictions, "human_correspondences", {});
+    method.Predict(model_path, TestSet(), predictions, "human_correspondences", {});
     ASSERT_EQ(metrics::OpenPredictionFolder(predictions, metrics::kCorrespondencesFormat,
                                             metrics::kCorrespondencesFormatVersion)
                   .size(),
@@ -178,7 +181,7 @@ TEST(CorrespondenceForest, BothMethodsPredictScorableCorrespondences) {
 
     // human_parts: the part of each predicted vertex, 255 where nothing was predicted.
     const fs::path parts = out.path() / "parts";
-    method.Predict(model_path, Data().test, parts, "human_parts", {});
+    method.Predict(model_path, TestSet(), parts, "human_parts", {});
     int64_t labelled = 0, correct = 0;
     for (int64_t f = 0; f < test.frames(); ++f) {
       const scenes::HumanFrame frame = test.Read(f, {.parts = true, .correspondences = true});
