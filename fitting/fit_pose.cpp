@@ -142,13 +142,26 @@ FitResult FitPose(const FitBody& body, std::span<const Correspondence> correspon
   }
   summary.correspondences_used = static_cast<int>(points.size());
 
-  bodymodels::PoseVector theta =
-      options.initial_theta
-          ? *options.initial_theta
-          : InitialPose(body.body(), correspondences, prior, {.fit_scale = options.fit_scale});
   PoseEnergy energy(body, prior, options);
   energy.SetDataPoints(std::move(points));
-  summary.initial_energy = energy.Evaluate(theta.data(), nullptr);
+  bodymodels::PoseVector theta;
+  if (options.initial_theta) {
+    theta = *options.initial_theta;
+    summary.initial_energy = energy.Evaluate(theta.data(), nullptr);
+  } else {
+    // The limb-aligned start, unless the paper's global alignment alone has the lower energy
+    // (a limb turned by wrong correspondences).
+    InitialPoseOptions init{.fit_scale = options.fit_scale};
+    theta = InitialPose(body.body(), correspondences, prior, init);
+    summary.initial_energy = energy.Evaluate(theta.data(), nullptr);
+    init.align_limbs = false;
+    const bodymodels::PoseVector global = InitialPose(body.body(), correspondences, prior, init);
+    const double global_energy = energy.Evaluate(global.data(), nullptr);
+    if (global_energy < summary.initial_energy) {
+      theta = global;
+      summary.initial_energy = global_energy;
+    }
+  }
   const Minimisation fit = Minimise(energy, options, theta);
   summary.status = fit.status;
   summary.message = fit.message;

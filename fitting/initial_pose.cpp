@@ -142,10 +142,7 @@ bodymodels::PoseVector InitialPose(const bodymodels::BodyModel& body,
                                    std::span<const Correspondence> correspondences,
                                    const GaussianPosePrior& prior,
                                    const InitialPoseOptions& options) {
-  bodymodels::PoseVector theta = prior.MeanPose();
-  bodymodels::LimbTransforms<double> limbs;
-  bodymodels::ForwardKinematics<double>(body.rig.joints_m, theta.data(), &limbs, nullptr);
-  std::vector<Eigen::Vector3d> model, observed;
+  std::vector<Eigen::Vector3d> observed;
   std::vector<double> weights;
   for (size_t i = 0; i < correspondences.size(); ++i) {
     const Correspondence& c = correspondences[i];
@@ -153,37 +150,56 @@ bodymodels::PoseVector InitialPose(const bodymodels::BodyModel& body,
       throw core::Error::BadInput(core::StrCat("InitialPose: correspondences[", i, "].vertex"),
                                   core::StrCat(c.vertex, " is not a vertex of the body"));
     if (!c.point_m.allFinite() || !(c.weight > 0.0) || !std::isfinite(c.weight)) continue;
-    model.push_back(bodymodels::SkinVertex(limbs, body.rest_mesh.positions[c.vertex],
-                                           body.rig.weights[c.vertex]));
     observed.push_back(c.point_m);
     weights.push_back(c.weight);
   }
-  if (model.size() < 3) return theta;
-
-  double scale = 1.0;
-  if (options.fit_scale) {
-    const double model_size = MedianDistance(model, CoordinateMedian(model));
-    const double observed_size = MedianDistance(observed, CoordinateMedian(observed));
-    if (model_size > 0.0) scale = std::clamp(observed_size / model_size, 0.5, 2.0);
-  }
-  for (auto& x : model) x *= scale;
-  Eigen::Matrix3d rotation;
-  Eigen::Vector3d translation;
-  Kabsch(model, observed, weights, &rotation, &translation);
-  // Iteratively reweighted: Geman–McClure weights w η² / (e² + η²)² of the current residuals.
+  bodymodels::PoseVector theta = prior.MeanPose();
+  if (observed.size() < 3) return theta;
+  const Eigen::Vector3d observed_centre = CoordinateMedian(observed);
+  const double observed_size = MedianDistance(observed, observed_centre);
   const double eta_sq = options.robust_scale_m * options.robust_scale_m;
+  std::vector<Eigen::Vector3d> model;
   std::vector<double> robust(weights.size());
-  for (int round = 0; round < options.reweighting_rounds; ++round) {
-    for (size_t i = 0; i < model.size(); ++i) {
-      const double e_sq = (rotation * model[i] + translation - observed[i]).squaredNorm();
-      robust[i] = weights[i] * eta_sq / ((e_sq + eta_sq) * (e_sq + eta_sq));
+  // With the limbs aligned, the spread of the posed model matches the points' far better than
+  // the mean pose's does (a crouch is smaller than the A-pose), so scale and global alignment
+  // are estimated again after each limb alignment.
+  const int passes = options.align_limbs ? options.limb_passes : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    // The corresponded vertices in θ's joint rotations, without the global similarity.
+    bodymodels::PoseVector local = theta;
+    local[bodymodels::kScaleParameter] = 1.0;
+    bodymodels::SetGlobalRotation(local, Eigen::Quaterniond::Identity());
+    local.segment<3>(bodymodels::kTranslationParameter).setZero();
+    bodymodels::LimbTransforms<double> limbs;
+    bodymodels::ForwardKinematics<double>(body.rig.joints_m, local.data(), &limbs, nullptr);
+    model.clear();
+    for (const Correspondence& c : correspondences) {
+      if (!c.point_m.allFinite() || !(c.weight > 0.0) || !std::isfinite(c.weight)) continue;
+      model.push_back(bodymodels::SkinVertex(limbs, body.rest_mesh.positions[c.vertex],
+                                             body.rig.weights[c.vertex]));
     }
-    Kabsch(model, observed, robust, &rotation, &translation);
+    double scale = 1.0;
+    if (options.fit_scale) {
+      const double model_size = MedianDistance(model, CoordinateMedian(model));
+      if (model_size > 0.0) scale = std::clamp(observed_size / model_size, 0.5, 2.0);
+    }
+    for (auto& x : model) x *= scale;
+    Eigen::Matrix3d rotation;
+    Eigen::Vector3d translation;
+    Kabsch(model, observed, weights, &rotation, &translation);
+    // Iteratively reweighted: Geman–McClure weights w η² / (e² + η²)² of the current residuals.
+    for (int round = 0; round < options.reweighting_rounds; ++round) {
+      for (size_t i = 0; i < model.size(); ++i) {
+        const double e_sq = (rotation * model[i] + translation - observed[i]).squaredNorm();
+        robust[i] = weights[i] * eta_sq / ((e_sq + eta_sq) * (e_sq + eta_sq));
+      }
+      Kabsch(model, observed, robust, &rotation, &translation);
+    }
+    theta[bodymodels::kScaleParameter] = scale;
+    bodymodels::SetGlobalRotation(theta, Eigen::Quaterniond(rotation).normalized());
+    theta.segment<3>(bodymodels::kTranslationParameter) = translation;
+    if (options.align_limbs) AlignLimbs(body, correspondences, options, theta);
   }
-  theta[bodymodels::kScaleParameter] = scale;
-  bodymodels::SetGlobalRotation(theta, Eigen::Quaterniond(rotation).normalized());
-  theta.segment<3>(bodymodels::kTranslationParameter) = translation;
-  if (options.align_limbs) AlignLimbs(body, correspondences, options, theta);
   return theta;
 }
 

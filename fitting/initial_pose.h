@@ -23,6 +23,9 @@ struct InitialPoseOptions {
   // minima when the pose is far from the prior's mean.
   bool align_limbs = true;
   int min_limb_correspondences = 8;
+  // Scale, global alignment and limb alignment are repeated this many times, each from the
+  // previous pass's limbs (1: once, from the mean pose).
+  int limb_passes = 3;
 };
 
 // θ = prior.MeanPose() with scale s = median |y_i - med(y)| / median |x_i - med(x)| (x the mean
