@@ -1,3 +1,3 @@
 find_package(nanoflann REQUIRED CONFIG)
 posebench_add_module(NAME methods DEPS posebench::core posebench::forest posebench::scenes posebench::metrics
-                     posebench::bodymodels PRIVATE_DEPS nanoflann::nanoflann)
+                     posebench::bodymodels posebench::fitting PRIVATE_DEPS nanoflann::nanoflann)

@@ -39,20 +39,33 @@ std::string_view CorrespondenceMethodName(CorrespondenceObjective objective) {
   return objective == CorrespondenceObjective::kMsig ? "msig_corr" : "vitruvian_parts";
 }
 
+forest::Forest<Params> LoadCorrespondenceForest(const std::filesystem::path& path,
+                                                CorrespondenceObjective objective) {
+  return forest::LoadForest<Params>(path, internal::CorrespondenceForestTags(objective),
+                                    [](const Params& p) {
+                                      return std::isfinite(p.u_x) && std::isfinite(p.u_y) &&
+                                             std::isfinite(p.v_x) && std::isfinite(p.v_y);
+                                    });
+}
+
 CorrespondenceForestModel LoadCorrespondenceForestModel(const std::filesystem::path& path,
                                                         CorrespondenceObjective objective) {
-  const std::string where = path.string();
+  forest::Forest<Params> forest = LoadCorrespondenceForest(path, objective);
+  const core::Json meta = core::ParseJson(forest.metadata, path.string());
+  return CorrespondenceForestModelFromForest(std::move(forest), objective, meta, path.string());
+}
+
+CorrespondenceForestModel CorrespondenceForestModelFromForest(forest::Forest<Params> forest,
+                                                              CorrespondenceObjective objective,
+                                                              const core::Json& meta,
+                                                              std::string_view where_view) {
+  const std::string where(where_view);
   const std::string_view name = CorrespondenceMethodName(objective);
   CorrespondenceForestModel model;
   model.objective = objective;
-  model.forest = forest::LoadForest<Params>(path, internal::CorrespondenceForestTags(objective),
-                                            [](const Params& p) {
-                                              return std::isfinite(p.u_x) && std::isfinite(p.u_y) &&
-                                                     std::isfinite(p.v_x) && std::isfinite(p.v_y);
-                                            });
+  model.forest = std::move(forest);
   if (model.forest.leaf_size != kCorrespondenceLeafSize)
     throw core::Error::BadInput(where, "leaves do not hold a projected correspondence mode");
-  const core::Json meta = core::ParseJson(model.forest.metadata, where);
   if (!meta.is_object() ||
       meta.value("format", "") != internal::CorrespondenceFormatName(objective))
     throw core::Error::BadInput(where, core::StrCat("not a ", name, " model (metadata format)"));

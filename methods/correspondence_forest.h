@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "core/json.h"
 #include "forest/features.h"
 #include "forest/forest.h"
 #include "methods/correspondence_forest_options.h"
@@ -55,6 +56,15 @@ struct CorrespondenceForestModel {
 // any other file (another method's model included) or a damaged one.
 CorrespondenceForestModel LoadCorrespondenceForestModel(const std::filesystem::path& path,
                                                         CorrespondenceObjective objective);
+// The two halves of LoadCorrespondenceForestModel, for a method whose model file wraps the
+// forest's metadata in its own (the fitting methods): the forest of a model file with the
+// objective's tags, its metadata not read; and the model of such a forest with `meta`, the
+// metadata object the correspondence methods write. Bad-input Errors name `where`.
+forest::Forest<forest::DepthComparisonFeature::Params> LoadCorrespondenceForest(
+    const std::filesystem::path& path, CorrespondenceObjective objective);
+CorrespondenceForestModel CorrespondenceForestModelFromForest(
+    forest::Forest<forest::DepthComparisonFeature::Params> forest,
+    CorrespondenceObjective objective, const core::Json& meta, std::string_view where);
 
 // One foreground pixel's predicted correspondence.
 struct PixelCorrespondence {

@@ -39,39 +39,10 @@ class MeanPoseMethod final : public Method {
                      const InputFiles& inputs) const override {
     RequireInputs(*this, inputs, true, model_path.string());
     const auto start = core::SteadyClock::now();
-    const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
-    const int64_t frames = data.frames();
-    std::vector<std::array<Eigen::Vector3d, kJoints>> offsets(static_cast<size_t>(frames));
-    std::vector<uint8_t> used(static_cast<size_t>(frames), 0);
-    core::ParallelFor(0, frames, 1, [&](int64_t b, int64_t e) {
-      for (int64_t f = b; f < e; ++f) {
-        const scenes::HumanFrame frame =
-            data.Read(f, {.depth = true, .parts = false, .mask = true});
-        Eigen::Vector3d c;
-        if (!Centroid(frame, &c)) continue;
-        for (int j = 0; j < kJoints; ++j)
-          offsets[static_cast<size_t>(f)][static_cast<size_t>(j)] =
-              frame.joints_camera_m[static_cast<size_t>(j)] - c;
-        used[static_cast<size_t>(f)] = 1;
-      }
-    });
-    // Summed in frame order, so the model is identical for any thread count.
-    std::array<Eigen::Vector3d, kJoints> mean;
-    mean.fill(Eigen::Vector3d::Zero());
-    int64_t count = 0;
-    for (int64_t f = 0; f < frames; ++f) {
-      if (!used[static_cast<size_t>(f)]) continue;
-      ++count;
-      for (int j = 0; j < kJoints; ++j)
-        mean[static_cast<size_t>(j)] += offsets[static_cast<size_t>(f)][static_cast<size_t>(j)];
-    }
-    if (count == 0)
-      throw core::Error::BadInput(dataset_dir.string(), "no frame has a foreground to train on");
+    const MeanJointOffsets mean = TrainMeanJointOffsets(dataset_dir);
+    const int64_t count = mean.frames;
     core::Json rows = core::Json::array();
-    for (const Eigen::Vector3d& m : mean) {
-      const Eigen::Vector3d v = m / static_cast<double>(count);
-      rows.push_back({v.x(), v.y(), v.z()});
-    }
+    for (const Eigen::Vector3d& v : mean.offsets_m) rows.push_back({v.x(), v.y(), v.z()});
     core::WriteJsonFile(model_path, {{"format", kFormatName},
                                      {"version", kMeanPoseModelVersion},
                                      {"offsets_m", rows},
@@ -113,6 +84,42 @@ class MeanPoseMethod final : public Method {
 };
 
 }  // namespace
+
+MeanJointOffsets TrainMeanJointOffsets(const std::filesystem::path& dataset_dir) {
+  const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
+  const int64_t frames = data.frames();
+  std::vector<std::array<Eigen::Vector3d, kJoints>> offsets(static_cast<size_t>(frames));
+  std::vector<uint8_t> used(static_cast<size_t>(frames), 0);
+  core::ParallelFor(0, frames, 1, [&](int64_t b, int64_t e) {
+    for (int64_t f = b; f < e; ++f) {
+      const scenes::HumanFrame frame = data.Read(f, {.depth = true, .parts = false, .mask = true});
+      Eigen::Vector3d c;
+      if (!Centroid(frame, &c)) continue;
+      for (int j = 0; j < kJoints; ++j)
+        offsets[static_cast<size_t>(f)][static_cast<size_t>(j)] =
+            frame.joints_camera_m[static_cast<size_t>(j)] - c;
+      used[static_cast<size_t>(f)] = 1;
+    }
+  });
+  // Summed in frame order, so the model is identical for any thread count.
+  std::array<Eigen::Vector3d, kJoints> mean;
+  mean.fill(Eigen::Vector3d::Zero());
+  int64_t count = 0;
+  for (int64_t f = 0; f < frames; ++f) {
+    if (!used[static_cast<size_t>(f)]) continue;
+    ++count;
+    for (int j = 0; j < kJoints; ++j)
+      mean[static_cast<size_t>(j)] += offsets[static_cast<size_t>(f)][static_cast<size_t>(j)];
+  }
+  if (count == 0)
+    throw core::Error::BadInput(dataset_dir.string(), "no frame has a foreground to train on");
+  MeanJointOffsets result;
+  result.frames = count;
+  for (int j = 0; j < kJoints; ++j)
+    result.offsets_m[static_cast<size_t>(j)] =
+        mean[static_cast<size_t>(j)] / static_cast<double>(count);
+  return result;
+}
 
 std::array<Eigen::Vector3d, 20> LoadMeanPoseModel(const std::filesystem::path& path) {
   const std::string where = path.string();

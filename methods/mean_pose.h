@@ -20,6 +20,15 @@ inline constexpr int kMeanPoseModelVersion = 1;
 
 std::array<Eigen::Vector3d, 20> LoadMeanPoseModel(const std::filesystem::path& path);
 
+// The training: each joint's mean offset from the foreground centroid over the frames of the
+// dataset that have a foreground (camera frame, metres), summed in frame order. Also the fallback
+// skeleton of methods that find no joints in a frame. Bad-input Error when no frame has one.
+struct MeanJointOffsets {
+  std::array<Eigen::Vector3d, 20> offsets_m;
+  int64_t frames = 0;
+};
+MeanJointOffsets TrainMeanJointOffsets(const std::filesystem::path& dataset_dir);
+
 std::unique_ptr<Method> MakeMeanPoseMethod();
 
 }  // namespace posebench::methods

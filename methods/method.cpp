@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/strings.h"
+#include "methods/correspondence_fit.h"
 #include "methods/identity.h"
 #include "methods/mean_pose.h"
 #include "methods/msig_corr.h"
@@ -20,6 +21,8 @@ const std::vector<std::unique_ptr<Method>>& Methods() {
     list.push_back(MakeIdentityMethod());
     list.push_back(MakeVitruvianPartsMethod());
     list.push_back(MakeMsigCorrMethod());
+    list.push_back(MakeCorrespondenceFitMethod(CorrespondenceObjective::kParts));
+    list.push_back(MakeCorrespondenceFitMethod(CorrespondenceObjective::kMsig));
     return list;
   }();
   return methods;
