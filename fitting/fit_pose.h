@@ -57,7 +57,7 @@ struct FitOptions {
   int min_correspondences = kPoseDegreesOfFreedom;
   // More than this (0: no limit) are subsampled by an even stride, their weights scaled by
   // used / given so that the data term keeps its size relative to the prior.
-  int max_correspondences = 1000;
+  int max_correspondences = 500;
 
   // Articulated ICP (§4.4.2): alternations of closest-visible-vertex correspondences for the
   // depth points and a restarted L-BFGS; 0 or no depth points: none. Depth points are
