@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -13,5 +14,12 @@ struct Correspondence {
   uint32_t vertex = 0;      // Rest-mesh vertex index of the body being fitted.
   double weight = 1.0;      // Confidence; multiplies the depth weight z² of Eq. 17. <= 0: unused.
 };
+
+// Whether the fitter uses a correspondence: a finite point in front of the camera (z > 0) with a
+// finite positive weight. The vertex index is checked separately (an error, not a skip).
+inline bool IsUsable(const Correspondence& c) {
+  return c.point_m.allFinite() && c.point_m.z() > 0.0 && c.weight > 0.0 &&
+         c.weight < std::numeric_limits<double>::infinity();
+}
 
 }  // namespace posebench::fitting

@@ -95,7 +95,7 @@ void AlignLimbs(const bodymodels::BodyModel& body, std::span<const Correspondenc
   std::vector<std::vector<size_t>> by_limb(bodymodels::kNumJoints);
   for (size_t i = 0; i < correspondences.size(); ++i) {
     const Correspondence& c = correspondences[i];
-    if (!c.point_m.allFinite() || !(c.weight > 0.0) || !std::isfinite(c.weight)) continue;
+    if (!IsUsable(c)) continue;
     by_limb[static_cast<size_t>(DominantLimb(body.rig.weights[c.vertex]))].push_back(i);
   }
   const double eta_sq = options.robust_scale_m * options.robust_scale_m;
@@ -149,7 +149,7 @@ bodymodels::PoseVector InitialPose(const bodymodels::BodyModel& body,
     if (c.vertex >= body.rest_mesh.num_vertices())
       throw core::Error::BadInput(core::StrCat("InitialPose: correspondences[", i, "].vertex"),
                                   core::StrCat(c.vertex, " is not a vertex of the body"));
-    if (!c.point_m.allFinite() || !(c.weight > 0.0) || !std::isfinite(c.weight)) continue;
+    if (!IsUsable(c)) continue;
     observed.push_back(c.point_m);
     weights.push_back(c.weight);
   }
@@ -174,7 +174,7 @@ bodymodels::PoseVector InitialPose(const bodymodels::BodyModel& body,
     bodymodels::ForwardKinematics<double>(body.rig.joints_m, local.data(), &limbs, nullptr);
     model.clear();
     for (const Correspondence& c : correspondences) {
-      if (!c.point_m.allFinite() || !(c.weight > 0.0) || !std::isfinite(c.weight)) continue;
+      if (!IsUsable(c)) continue;
       model.push_back(bodymodels::SkinVertex(limbs, body.rest_mesh.positions[c.vertex],
                                              body.rig.weights[c.vertex]));
     }

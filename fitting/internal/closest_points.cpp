@@ -37,15 +37,7 @@ ClosestPoints ClosestVisibleVertices(const FitBody& body, const bodymodels::Pose
   for (size_t v = 0; v < model.rest_mesh.num_vertices(); ++v) {
     const bodymodels::VertexWeights& vw = model.rig.weights[v];
     const Eigen::Vector3d x = bodymodels::SkinVertex(limbs, model.rest_mesh.positions[v], vw);
-    Eigen::Vector3d m = Eigen::Vector3d::Zero();
-    const Eigen::Vector3d n = body.rest_normals()[v].cast<double>();
-    for (int k = 0; k < bodymodels::kMaxInfluences; ++k) {
-      const int l = vw.joints[static_cast<size_t>(k)];
-      if (l >= 0)
-        m += static_cast<double>(vw.weights[static_cast<size_t>(k)]) *
-             (limbs.linear[static_cast<size_t>(l)] * n);
-    }
-    if (m.dot(x) < 0.0) {
+    if (BlendNormal(limbs, body.rest_normals()[v], vw).dot(x) < 0.0) {
       visible.push_back(x);
       visible_vertex.push_back(static_cast<uint32_t>(v));
     }

@@ -36,6 +36,20 @@ Eigen::Vector3d ViewingRay(const Eigen::Vector3d& point_m) {
   return point_m.normalized();
 }
 
+Eigen::Vector3d BlendNormal(const bodymodels::LimbTransforms<double>& limbs,
+                            const Eigen::Vector3f& rest_normal,
+                            const bodymodels::VertexWeights& weights) {
+  const Eigen::Vector3d n = rest_normal.cast<double>();
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (int k = 0; k < bodymodels::kMaxInfluences; ++k) {
+    const int l = weights.joints[static_cast<size_t>(k)];
+    if (l >= 0)
+      m += static_cast<double>(weights.weights[static_cast<size_t>(k)]) *
+           (limbs.linear[static_cast<size_t>(l)] * n);
+  }
+  return m;
+}
+
 std::vector<DataPoint> MakeDataPoints(std::span<const Correspondence> correspondences,
                                       size_t num_vertices, const FitOptions& options,
                                       int* usable_count) {
@@ -46,8 +60,7 @@ std::vector<DataPoint> MakeDataPoints(std::span<const Correspondence> correspond
       throw core::Error::BadInput(
           core::StrCat("FitPose: correspondences[", i, "].vertex"),
           core::StrCat(c.vertex, " is not a vertex of the body (", num_vertices, " vertices)"));
-    if (c.point_m.allFinite() && c.point_m.z() > 0.0 && c.weight > 0.0 && std::isfinite(c.weight))
-      usable.push_back(i);
+    if (IsUsable(c)) usable.push_back(i);
   }
   if (usable_count != nullptr) *usable_count = static_cast<int>(usable.size());
   size_t keep = usable.size();

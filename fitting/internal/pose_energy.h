@@ -42,6 +42,12 @@ double DepthWeight(const Eigen::Vector3d& point_m, const FitOptions& options);
 // The unit viewing ray of a point (camera at the origin).
 Eigen::Vector3d ViewingRay(const Eigen::Vector3d& point_m);
 
+// The rest normal turned by the skinning blend of the limbs' linear parts, unnormalised: the
+// posed normal of the visibility term (exact where one limb moves the vertex).
+Eigen::Vector3d BlendNormal(const bodymodels::LimbTransforms<double>& limbs,
+                            const Eigen::Vector3f& rest_normal,
+                            const bodymodels::VertexWeights& weights);
+
 // Geman–McClure ρ(e) = e² / (e² + η²) of a squared distance.
 template <typename T>
 T GemanMcClure(const T& squared_distance, double eta_sq) {

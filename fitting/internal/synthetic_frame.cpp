@@ -6,6 +6,7 @@
 
 #include "bodymodels/procedural_poses.h"
 #include "core/rng.h"
+#include "fitting/internal/pose_energy.h"
 
 namespace posebench::fitting::internal {
 namespace {
@@ -37,13 +38,7 @@ SyntheticFrame MakeSyntheticFrame(const FitBody& body, int64_t item, int num_cor
   for (size_t v = 0; v < model.rest_mesh.num_vertices(); ++v) {
     const bodymodels::VertexWeights& vw = model.rig.weights[v];
     const Eigen::Vector3d x = bodymodels::SkinVertex(limbs, model.rest_mesh.positions[v], vw);
-    Eigen::Vector3d m = Eigen::Vector3d::Zero();
-    for (int k = 0; k < bodymodels::kMaxInfluences; ++k) {
-      const int l = vw.joints[static_cast<size_t>(k)];
-      if (l >= 0)
-        m += static_cast<double>(vw.weights[static_cast<size_t>(k)]) *
-             (limbs.linear[static_cast<size_t>(l)] * body.rest_normals()[v].cast<double>());
-    }
+    const Eigen::Vector3d m = BlendNormal(limbs, body.rest_normals()[v], vw);
     if (m.normalized().dot(x.normalized()) < -0.1) {
       facing.push_back(static_cast<uint32_t>(v));
       frame.depth_points_m.push_back(x);
