@@ -27,8 +27,10 @@ namespace posebench::methods {
 namespace {
 
 constexpr int kJoints = 20;
-constexpr std::array<std::string_view, 4> kFitKeys = {"icp_iterations", "fit_max_iterations",
-                                                      "prior_weight", "max_correspondences"};
+static_assert(CorrespondenceFitOptions{}.min_correspondences == fitting::kPoseDegreesOfFreedom);
+constexpr std::array<std::string_view, 5> kFitKeys = {"icp_iterations", "fit_max_iterations",
+                                                      "prior_weight", "max_correspondences",
+                                                      "min_correspondences"};
 
 template <typename Params>
 CorrespondenceFitOptions ReadFitOptions(const Params& node) {
@@ -39,6 +41,8 @@ CorrespondenceFitOptions ReadFitOptions(const Params& node) {
   o.prior_weight = node.template GetInRange<double>("prior_weight", o.prior_weight, 0.0, 1e6);
   o.max_correspondences =
       node.template GetInRange<int>("max_correspondences", o.max_correspondences, 0, 1 << 24);
+  o.min_correspondences = node.template GetInRange<int>(
+      "min_correspondences", o.min_correspondences, fitting::kPoseDegreesOfFreedom, 1 << 24);
   return o;
 }
 
@@ -46,7 +50,8 @@ core::Json FitOptionsJson(const CorrespondenceFitOptions& o) {
   return {{"icp_iterations", o.icp_iterations},
           {"fit_max_iterations", o.fit_max_iterations},
           {"prior_weight", o.prior_weight},
-          {"max_correspondences", o.max_correspondences}};
+          {"max_correspondences", o.max_correspondences},
+          {"min_correspondences", o.min_correspondences}};
 }
 
 // Resolved params: the forest's keys and the fit's, side by side.
@@ -164,6 +169,7 @@ class CorrespondenceFitMethod final : public Method {
     fit.max_iterations = model.fit.fit_max_iterations;
     fit.prior_weight = model.fit.prior_weight;
     fit.max_correspondences = model.fit.max_correspondences;
+    fit.min_correspondences = model.fit.min_correspondences;
 
     const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
     const int64_t frames = data.frames();

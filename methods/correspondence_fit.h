@@ -11,7 +11,8 @@
 // Model file: the forest model file of the correspondence method, its metadata
 // {"format": "posebench.<method>", "version": 1, "forest": <the correspondence method's metadata>,
 //  "prior": <fitting::GaussianPosePrior JSON>, "fallback_offsets_m": 20 x [x, y, z],
-//  "fit": {icp_iterations, fit_max_iterations, prior_weight, max_correspondences}}.
+//  "fit": {icp_iterations, fit_max_iterations, prior_weight, max_correspondences,
+//  min_correspondences}}.
 #pragma once
 
 #include <memory>
@@ -29,6 +30,9 @@ struct CorrespondenceFitOptions {
   int fit_max_iterations = 300;    // L-BFGS iterations (MSIG §4.4).
   double prior_weight = 0.1;       // λ_prior of Eq. 22.
   int max_correspondences = 1000;  // Per frame, subsampled evenly beyond (fitting::FitOptions).
+  // Fewer in a frame: not fitted, the fallback skeleton instead (at least the pose's 73 degrees
+  // of freedom).
+  int min_correspondences = 73;
 };
 
 // "vitruvian_parts_fit" or "msig_corr_fit".
