@@ -99,7 +99,7 @@ struct FitSummary {
   int correspondences_used = 0;  // After dropping unusable ones and subsampling.
   double initial_energy = 0.0;   // Eq. 22 at the initial θ, with the given correspondences.
   double final_energy = 0.0;     // Eq. 22 at the returned θ, with the last correspondences used
-                                 // (ICP's when it ran).
+                                 // (ICP's E(θ, C(θ)) when an ICP round was taken).
   FitEnergy final_terms;
   int iterations = 0;               // L-BFGS iterations of the correspondence fit.
   double icp_initial_energy = 0.0;  // E(θ, C(θ)) of the correspondence fit's θ, before ICP.
