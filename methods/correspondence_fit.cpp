@@ -221,11 +221,13 @@ class CorrespondenceFitMethod final : public Method {
     forest::Forest<forest::DepthComparisonFeature::Params> forest =
         LoadCorrespondenceForest(path, objective_);
     const core::Json meta = core::ParseJson(forest.metadata, where);
-    if (!meta.is_object() || meta.value("format", "") != format_)
+    // Copies, not get<>() through the object: gcc 12 warns of a null dereference otherwise.
+    if (!meta.is_object() || meta.value("format", core::Json()) != core::Json(format_))
       throw core::Error::BadInput(where, core::StrCat("not a ", name_, " model (metadata format)"));
-    if (meta.value("version", 0) != kCorrespondenceFitModelVersion)
+    const core::Json version = meta.value("version", core::Json(0));
+    if (version != core::Json(kCorrespondenceFitModelVersion))
       throw core::Error::BadInput(
-          where, core::StrCat(name_, " model version ", meta.value("version", 0), ", expected ",
+          where, core::StrCat(name_, " model version ", version.dump(), ", expected ",
                               kCorrespondenceFitModelVersion));
     for (const char* key : {"forest", "prior", "fallback_offsets_m", "fit"})
       if (!meta.contains(key))
