@@ -142,24 +142,25 @@ bodymodels::PoseVector InitialPose(const bodymodels::BodyModel& body,
                                    std::span<const Correspondence> correspondences,
                                    const GaussianPosePrior& prior,
                                    const InitialPoseOptions& options) {
-  std::vector<Eigen::Vector3d> observed;
-  std::vector<double> weights;
+  std::vector<const Correspondence*> usable, torso;
   for (size_t i = 0; i < correspondences.size(); ++i) {
     const Correspondence& c = correspondences[i];
     if (c.vertex >= body.rest_mesh.num_vertices())
       throw core::Error::BadInput(core::StrCat("InitialPose: correspondences[", i, "].vertex"),
                                   core::StrCat(c.vertex, " is not a vertex of the body"));
     if (!IsUsable(c)) continue;
-    observed.push_back(c.point_m);
-    weights.push_back(c.weight);
+    usable.push_back(&c);
+    const int limb = DominantLimb(body.rig.weights[c.vertex]);
+    if (limb == bodymodels::Index(bodymodels::Joint::kHipCenter) ||
+        limb == bodymodels::Index(bodymodels::Joint::kSpine) ||
+        limb == bodymodels::Index(bodymodels::Joint::kShoulderCenter))
+      torso.push_back(&c);
   }
   bodymodels::PoseVector theta = prior.MeanPose();
-  if (observed.size() < 3) return theta;
-  const Eigen::Vector3d observed_centre = CoordinateMedian(observed);
-  const double observed_size = MedianDistance(observed, observed_centre);
+  if (usable.size() < 3) return theta;
   const double eta_sq = options.robust_scale_m * options.robust_scale_m;
-  std::vector<Eigen::Vector3d> model;
-  std::vector<double> robust(weights.size());
+  std::vector<Eigen::Vector3d> model, observed;
+  std::vector<double> weights, robust;
   // With the limbs aligned, the spread of the posed model matches the points' far better than
   // the mean pose's does (a crouch is smaller than the A-pose), so scale and global alignment
   // are estimated again after each limb alignment.
@@ -172,14 +173,24 @@ bodymodels::PoseVector InitialPose(const bodymodels::BodyModel& body,
     local.segment<3>(bodymodels::kTranslationParameter).setZero();
     bodymodels::LimbTransforms<double> limbs;
     bodymodels::ForwardKinematics<double>(body.rig.joints_m, local.data(), &limbs, nullptr);
+    // The first pass, from the mean pose, aligns the torso alone (its shape hardly depends on
+    // the pose); later passes, with the limbs aligned, use every correspondence.
+    const bool torso_only =
+        options.align_limbs && pass == 0 &&
+        torso.size() >= static_cast<size_t>(std::max(3, options.min_limb_correspondences));
     model.clear();
-    for (const Correspondence& c : correspondences) {
-      if (!IsUsable(c)) continue;
-      model.push_back(bodymodels::SkinVertex(limbs, body.rest_mesh.positions[c.vertex],
-                                             body.rig.weights[c.vertex]));
+    observed.clear();
+    weights.clear();
+    for (const Correspondence* c : torso_only ? torso : usable) {
+      model.push_back(bodymodels::SkinVertex(limbs, body.rest_mesh.positions[c->vertex],
+                                             body.rig.weights[c->vertex]));
+      observed.push_back(c->point_m);
+      weights.push_back(c->weight);
     }
+    robust.resize(weights.size());
     double scale = 1.0;
     if (options.fit_scale) {
+      const double observed_size = MedianDistance(observed, CoordinateMedian(observed));
       const double model_size = MedianDistance(model, CoordinateMedian(model));
       if (model_size > 0.0) scale = std::clamp(observed_size / model_size, 0.5, 2.0);
     }
