@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include "bodymodels/capsule_body.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "fitting/initial_pose.h"
@@ -17,9 +16,7 @@ using internal::MakeSyntheticFrame;
 using internal::SyntheticFrame;
 
 const FitBody& Body() {
-  static const bodymodels::BodyModel model = bodymodels::MakeCapsuleBody();
-  static const FitBody body(model);
-  return body;
+  return internal::TestCapsuleBody();
 }
 
 const GaussianPosePrior& Prior() {

@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "bodymodels/capsule_body.h"
 #include "core/rng.h"
 #include "fitting/internal/pose_manifold.h"
 #include "fitting/internal/synthetic_frame.h"
@@ -15,9 +14,7 @@ using bodymodels::kNumPoseParameters;
 using bodymodels::PoseVector;
 
 const FitBody& Body() {
-  static const bodymodels::BodyModel model = bodymodels::MakeCapsuleBody();
-  static const FitBody body(model);
-  return body;
+  return internal::TestCapsuleBody();
 }
 
 // A pose near θ (every parameter moved by up to ±amplitude) with the legs crossed, so that the

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include "bodymodels/capsule_body.h"
 #include "bodymodels/procedural_poses.h"
 #include "core/rng.h"
 #include "fitting/internal/pose_energy.h"
@@ -54,6 +55,12 @@ SyntheticFrame MakeSyntheticFrame(const FitBody& body, int64_t item, int num_cor
     frame.correspondences.push_back(c);
   }
   return frame;
+}
+
+const FitBody& TestCapsuleBody() {
+  static const bodymodels::BodyModel model = bodymodels::MakeCapsuleBody();
+  static const FitBody body(model);
+  return body;
 }
 
 GaussianPosePrior ProceduralPosePrior(const FitBody& body, int num_poses) {

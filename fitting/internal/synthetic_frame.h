@@ -29,6 +29,9 @@ struct SyntheticFrame {
 SyntheticFrame MakeSyntheticFrame(const FitBody& body, int64_t item, int num_correspondences,
                                   double outlier_fraction, uint64_t seed, double distance_m = 3.0);
 
+// The capsule body (bodymodels::MakeCapsuleBody) prepared for fitting, built once per process.
+const FitBody& TestCapsuleBody();
+
 // The prior of procedural poses 0 .. num_poses-1 (seed 0) of the body's rig.
 GaussianPosePrior ProceduralPosePrior(const FitBody& body, int num_poses);
 
