@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "forest/internal/x_log_x.h"
+#include "forest/internal/x_log_x_array.h"
 
 namespace posebench::forest {
 
@@ -195,11 +196,11 @@ double MsigGainBound(const MsigScratch& s, size_t num_bins) {
 // no later bin reaches gives exactly 0). Each side's N * H (Eq. 14 with g = raw / N: -sum raw ln
 // raw + mass ln N) is built up from empty, the left from bin 0 on and the right from bin T down,
 // so neither subtracts entropy sums (no cancellation); each bin costs the rows its cells reach.
-// The x ln x go through contiguous loops, which vectorise (PortableXLogX is branch-free IEEE
-// arithmetic, so every lane computes what the scalar code would).
-bool SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_bins,
-                    std::span<double> left, std::span<double> right, double prune_below,
-                    MsigScratch& s) {
+// The x ln x go through contiguous arrays (PortableXLogXInPlace, on the CPU's widest vectors:
+// PortableXLogX is branch-free IEEE arithmetic, so every lane computes what the scalar code would).
+bool SweepBothSides(const MetricSpaceKernel& k, bool distinct_columns, const MsigBinEntry* cells,
+                    size_t num_bins, std::span<double> left, std::span<double> right,
+                    double prune_below, MsigScratch& s) {
   double* g = s.g.data();
   uint64_t* stamp = s.stamp.data();
   int32_t* rows = s.rows.data();  // Sized by the caller for every cell's column.
@@ -208,8 +209,27 @@ bool SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_
   s.bin_end.resize(num_bins);
   size_t total = 0;
   for (size_t b = 0; b < num_bins; ++b) {
-    const uint64_t tag = ++s.next_stamp;
     const size_t from = total;
+    if (distinct_columns && s.begin[b + 1] == s.begin[b] + 1) {
+      // A bin of one cell reaches each row of its column once: the same rows, g before and g
+      // after as the general loop below, without its first-reach test.
+      const auto j = static_cast<size_t>(cells[s.begin[b]].point);
+      const double count = cells[s.begin[b]].count;
+      const auto m0 = static_cast<size_t>(k.col_begin[j]);
+      const auto m1 = static_cast<size_t>(k.col_begin[j + 1]);
+      for (size_t m = m0; m < m1; ++m, ++total) {
+        const int32_t row = k.col_row[m];
+        rows[total] = row;
+        const double old = g[row];
+        before[total] = old;
+        const double fresh = old + count * k.col_weight[m];
+        g[row] = fresh;
+        after[total] = fresh;
+      }
+      s.bin_end[b] = total;
+      continue;
+    }
+    const uint64_t tag = ++s.next_stamp;
     for (size_t c = s.begin[b]; c < s.begin[b + 1]; ++c) {
       const auto j = static_cast<size_t>(cells[c].point);
       const double count = cells[c].count;
@@ -247,8 +267,8 @@ bool SweepBothSides(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_
   } else {
     for (size_t r = 0; r < total; ++r) before[r] = g[rows[r]] - before[r];
   }
-  for (size_t r = 0; r < total; ++r) after[r] = internal::PortableXLogX(after[r]);
-  for (size_t r = 0; r < total; ++r) before[r] = internal::PortableXLogX(before[r]);
+  internal::PortableXLogXInPlace(after, total);
+  internal::PortableXLogXInPlace(before, total);
   // Left after bins 0..q, q < T.
   double sum = 0.0, n = 0.0, mass = 0.0;
   for (size_t q = 0; q < t; ++q) {
@@ -285,6 +305,16 @@ MsigObjective::MsigObjective(std::span<const int32_t> bins, const MetricSpaceKer
   for (int32_t b : bins)
     if (b < 0 || b >= kernel.num_points)
       throw core::Error::BadInput("forest.msig_bins", "bin outside the discretisation");
+  // Whether no kernel column lists a row twice (FromRows allows repeated neighbours).
+  std::vector<int32_t> last(static_cast<size_t>(kernel.num_points), -1);
+  for (int32_t j = 0; j < kernel.num_points && distinct_columns_; ++j) {
+    for (int32_t m = kernel.col_begin[static_cast<size_t>(j)];
+         m < kernel.col_begin[static_cast<size_t>(j) + 1]; ++m) {
+      int32_t& seen = last[static_cast<size_t>(kernel.col_row[static_cast<size_t>(m)])];
+      if (seen == j) distinct_columns_ = false;
+      seen = j;
+    }
+  }
 }
 
 bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
@@ -390,7 +420,8 @@ bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
     MsigSplitTerms(s, num_bins);
     if (MsigPointBound(*kernel_, s.cells.data(), num_bins, s) < floor) return false;
   }
-  return SweepBothSides(*kernel_, s.cells.data(), num_bins, left, right, floor, s);
+  return SweepBothSides(*kernel_, distinct_columns_, s.cells.data(), num_bins, left, right, floor,
+                        s);
 }
 
 double MsigObjective::WeightedImpurity(const double* stats, int /*mode*/) const {

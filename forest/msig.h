@@ -49,6 +49,7 @@ class MsigObjective {
  private:
   std::span<const int32_t> bins_;
   const MetricSpaceKernel* kernel_;
+  bool distinct_columns_ = true;  // No kernel column lists a row twice.
 };
 
 static_assert(SweepObjective<MsigObjective>);
