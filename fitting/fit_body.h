@@ -16,6 +16,9 @@ class FitBody {
  public:
   explicit FitBody(const bodymodels::BodyModel& body,
                    const bodymodels::SphereOptions& sphere_options = {});
+  // It keeps a pointer to the body: a temporary would dangle.
+  explicit FitBody(bodymodels::BodyModel&& body,
+                   const bodymodels::SphereOptions& sphere_options = {}) = delete;
 
   const bodymodels::BodyModel& body() const { return *body_; }
   size_t num_vertices() const { return body_->rest_mesh.num_vertices(); }

@@ -4,7 +4,8 @@
 // optionally refined by articulated ICP against the frame's depth points (§4.4.2). Single
 // threaded and deterministic: the same inputs give the same θ bit for bit.
 //
-//   const fitting::FitBody body(bodymodels::LoadMakeHumanBody());
+//   const bodymodels::BodyModel model = bodymodels::LoadMakeHumanBody();
+//   const fitting::FitBody body(model);  // once per body
 //   const fitting::FitResult fit = fitting::FitPose(body, correspondences, prior, {}, points);
 //   if (fit.summary.status == fitting::FitStatus::kTooFewCorrespondences) ...
 #pragma once
