@@ -14,7 +14,7 @@ datasets:
       - "body.shapes=[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]"
       - "pose.frame_range=[0, 0.8]"
       - seed=201
-      - output.correspondences=false
+      - output.correspondences=true   # the correspondence forests train on them
   human_depth_quick_test:
     config: ../../scenes/configs/human_depth_quick.yaml
     frames: 100
@@ -56,3 +56,38 @@ runs:
     train: human_depth_quick_train
     test: human_depth_quick_test
     inputs: {estimates: shotton@human_depth_quick_test}
+  # The MSIG paper's correspondence forests (same data and settings, PARTS vs MSIG structure) and
+  # the body-model fits to their correspondences (docs/methods_msig.md).
+  - method: vitruvian_parts
+    task: human_correspondences
+    train: human_depth_quick_train
+    test: human_depth_quick_test
+    params: &corr_params
+      num_trees: 3
+      max_depth: 18
+      pixels_per_image: 500
+      candidate_features: 200
+      candidate_thresholds: 24
+      min_samples_leaf: 10
+      repopulate_pixels_per_image: 500
+  - method: msig_corr
+    task: human_correspondences
+    train: human_depth_quick_train
+    test: human_depth_quick_test
+    params: *corr_params
+  - method: vitruvian_parts_fit
+    train: human_depth_quick_train
+    test: human_depth_quick_test
+    params: &fit_params
+      num_trees: 3
+      max_depth: 18
+      pixels_per_image: 500
+      candidate_features: 200
+      candidate_thresholds: 24
+      min_samples_leaf: 10
+      repopulate_pixels_per_image: 500
+      icp_iterations: 10
+  - method: msig_corr_fit
+    train: human_depth_quick_train
+    test: human_depth_quick_test
+    params: *fit_params

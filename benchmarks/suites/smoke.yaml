@@ -17,7 +17,7 @@ datasets:
       - seed=101
       - camera.width=160
       - camera.height=120
-      - output.correspondences=false
+      - output.correspondences=true   # the correspondence forests train on them
   human_depth_smoke_test:
     config: ../../scenes/configs/human_depth_quick.yaml
     frames: 16
@@ -62,3 +62,36 @@ runs:
     train: human_depth_smoke_train
     test: human_depth_smoke_test
     inputs: {estimates: shotton@human_depth_smoke_test}
+  # The MSIG paper's correspondence forests (same data and settings, PARTS vs MSIG structure) and
+  # the body-model fits to their correspondences (docs/methods_msig.md).
+  - method: vitruvian_parts
+    task: human_correspondences
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test
+    params: &corr_params
+      num_trees: 1
+      max_depth: 12
+      pixels_per_image: 300
+      candidate_features: 100
+      candidate_thresholds: 16
+      repopulate_pixels_per_image: 300
+  - method: msig_corr
+    task: human_correspondences
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test
+    params: *corr_params
+  - method: vitruvian_parts_fit
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test
+    params: &fit_params
+      num_trees: 1
+      max_depth: 12
+      pixels_per_image: 300
+      candidate_features: 100
+      candidate_thresholds: 16
+      repopulate_pixels_per_image: 300
+      icp_iterations: 3
+  - method: msig_corr_fit
+    train: human_depth_smoke_train
+    test: human_depth_smoke_test
+    params: *fit_params
