@@ -1,6 +1,7 @@
 #include "forest/msig.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "core/error.h"
@@ -58,7 +59,6 @@ struct MsigScratch {
   uint64_t next_stamp = 0;
   std::vector<int32_t> rows;            // Per (bin, row reached by the bin), bins in sweep order.
   std::vector<double> after, before;    // g of that row after / before the bin, then x ln x.
-  std::vector<double> change;           // What the bin changed L (T - L) / T by (MsigGainBound).
   std::vector<size_t> bin_end;          // Per bin: end of its rows.
   std::vector<double> bin_n, bin_mass;  // Per bin: its samples and smoothed mass.
   std::vector<size_t> begin;            // Per threshold bin: its first cell.
@@ -69,6 +69,13 @@ struct MsigScratch {
   std::vector<double> split, point_penalty;  // Per threshold (MsigSplitTerms, MsigPointBound).
   double n_total = 0.0;
   std::vector<int32_t> bin_points;  // The distinct points of one bin.
+  // The node of the last bounded call (its objective and samples) and its raw smoothed mass T
+  // per U' row with 1 / T (zeros outside node_rows), which every candidate of the node shares;
+  // left_mass is MsigGainBound's L per row, zeros between calls.
+  uint64_t node_objective = 0;
+  std::vector<uint32_t> node_samples;
+  std::vector<double> node_total, node_inverse, left_mass;
+  std::vector<int32_t> node_rows;
 
   void Reserve(size_t v) {
     if (g.size() < v) {
@@ -78,6 +85,9 @@ struct MsigScratch {
       stamp.resize(v, 0);
       point_count.resize(v, 0);
       point_left.resize(v, 0);
+      node_total.resize(v, 0.0);
+      node_inverse.resize(v, 0.0);
+      left_mass.resize(v, 0.0);
     }
   }
 };
@@ -175,16 +185,72 @@ double MsigPointBound(const MetricSpaceKernel& k, const MsigBinEntry* cells, siz
   return best / s.n_total;
 }
 
-// The best gain per sample that both penalty bounds allow, from s.change (per recorded row: what
-// its bin changed L (T - L) / T by).
-double MsigGainBound(const MsigScratch& s, size_t num_bins) {
+// Makes s.node_total the raw smoothed mass T of the node whose samples these are (Eq. 12 times
+// N), unless it is that already: the node's candidates come one after another on a thread.
+void CacheNodeTotal(const MetricSpaceKernel& k, uint64_t objective,
+                    std::span<const uint32_t> samples, const MsigBinEntry* cells, size_t num_cells,
+                    MsigScratch& s) {
+  if (s.node_objective == objective && s.node_samples.size() == samples.size() &&
+      std::equal(samples.begin(), samples.end(), s.node_samples.begin()))
+    return;
+  double* total = s.node_total.data();
+  double* inverse = s.node_inverse.data();
+  for (int32_t r : s.node_rows) total[r] = inverse[r] = 0.0;
+  s.node_rows.clear();
+  s.node_objective = objective;
+  s.node_samples.assign(samples.begin(), samples.end());
+  for (size_t c = 0; c < num_cells; ++c) {
+    const auto j = static_cast<size_t>(cells[c].point);
+    for (auto m = static_cast<size_t>(k.col_begin[j]); m < static_cast<size_t>(k.col_begin[j + 1]);
+         ++m) {
+      const int32_t row = k.col_row[m];
+      if (total[row] == 0.0) s.node_rows.push_back(row);
+      total[row] += cells[c].count * k.col_weight[m];
+    }
+  }
+  for (int32_t r : s.node_rows) inverse[r] = total[r] > 0.0 ? 1.0 / total[r] : 0.0;
+}
+
+// The best gain per sample that both penalty bounds allow. The cross sum sum_r L_r R_r / T_r
+// after each bin comes from the node's T (CacheNodeTotal) in one pass over the cells: adding d
+// to L_r changes L_r (T_r - L_r) / T_r by d (T_r - 2 L_r - d) / T_r.
+double MsigGainBound(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_bins,
+                     MsigScratch& s) {
   constexpr double kFourLn2 = 4.0 * 0.6931471805599453094;
+  const double* total = s.node_total.data();
+  const double* inverse = s.node_inverse.data();
+  double* left = s.left_mass.data();
   double best = -std::numeric_limits<double>::infinity(), cross = 0.0;
-  size_t r = 0;
+  size_t c = 0;
   for (size_t b = 0; b + 1 < num_bins; ++b) {
-    for (; r < s.bin_end[b]; ++r) cross += s.change[r];
+    double p0 = 0.0, p1 = 0.0;  // Two chains, so the adds overlap.
+    for (; c < s.begin[b + 1]; ++c) {
+      const auto j = static_cast<size_t>(cells[c].point);
+      const double count = cells[c].count;
+      const auto m1 = static_cast<size_t>(k.col_begin[j + 1]);
+      auto m = static_cast<size_t>(k.col_begin[j]);
+      // One row after the other: a column may list a row twice.
+      for (; m + 1 < m1; m += 2) {
+        const int32_t r0 = k.col_row[m];
+        const double d0 = count * k.col_weight[m], l0 = left[r0];
+        p0 += d0 * (total[r0] - 2.0 * l0 - d0) * inverse[r0];
+        left[r0] = l0 + d0;
+        const int32_t r1 = k.col_row[m + 1];
+        const double d1 = count * k.col_weight[m + 1], l1 = left[r1];
+        p1 += d1 * (total[r1] - 2.0 * l1 - d1) * inverse[r1];
+        left[r1] = l1 + d1;
+      }
+      if (m < m1) {
+        const int32_t r0 = k.col_row[m];
+        const double d0 = count * k.col_weight[m], l0 = left[r0];
+        p0 += d0 * (total[r0] - 2.0 * l0 - d0) * inverse[r0];
+        left[r0] = l0 + d0;
+      }
+    }
+    cross += p0 + p1;
     best = std::max(best, s.split[b] - std::max(s.point_penalty[b], kFourLn2 * cross));
   }
+  for (int32_t r : s.node_rows) left[r] = 0.0;  // Every row the node's cells reach.
   return best / s.n_total;
 }
 
@@ -198,9 +264,9 @@ double MsigGainBound(const MsigScratch& s, size_t num_bins) {
 // so neither subtracts entropy sums (no cancellation); each bin costs the rows its cells reach.
 // The x ln x go through contiguous arrays (PortableXLogXInPlace, on the CPU's widest vectors:
 // PortableXLogX is branch-free IEEE arithmetic, so every lane computes what the scalar code would).
-bool SweepBothSides(const MetricSpaceKernel& k, bool distinct_columns, const MsigBinEntry* cells,
+void SweepBothSides(const MetricSpaceKernel& k, bool distinct_columns, const MsigBinEntry* cells,
                     size_t num_bins, std::span<double> left, std::span<double> right,
-                    double prune_below, MsigScratch& s) {
+                    MsigScratch& s) {
   double* g = s.g.data();
   uint64_t* stamp = s.stamp.data();
   int32_t* rows = s.rows.data();  // Sized by the caller for every cell's column.
@@ -249,24 +315,7 @@ bool SweepBothSides(const MetricSpaceKernel& k, bool distinct_columns, const Msi
   }
   const size_t t = num_bins - 1;
   // g is now T, the whole node. The right side before bin b reaches a row: T_r - g_r before b.
-  if (prune_below > -std::numeric_limits<double>::infinity()) {
-    // The bound below needs, per row, the change of L (T - L) / T that each bin makes.
-    // The gather first, then one branch-free loop that vectorises (where T = 0 the bin added
-    // nothing, so c = a = 0 and the numerator is 0).
-    double* change = s.change.data();
-    for (size_t r = 0; r < total; ++r) change[r] = g[rows[r]];
-    for (size_t r = 0; r < total; ++r) {
-      const double tr = change[r], a = before[r], c = after[r];
-      change[r] = (c - a) * (tr - c - a) / std::max(tr, std::numeric_limits<double>::min());
-      before[r] = tr - a;
-    }
-    if (MsigGainBound(s, num_bins) < prune_below) {
-      for (size_t i = 0; i < total; ++i) g[rows[i]] = 0.0;
-      return false;
-    }
-  } else {
-    for (size_t r = 0; r < total; ++r) before[r] = g[rows[r]] - before[r];
-  }
+  for (size_t r = 0; r < total; ++r) before[r] = g[rows[r]] - before[r];
   internal::PortableXLogXInPlace(after, total);
   internal::PortableXLogXInPlace(before, total);
   // Left after bins 0..q, q < T.
@@ -295,13 +344,19 @@ bool SweepBothSides(const MetricSpaceKernel& k, bool distinct_columns, const Msi
     xl[rows[i]] = 0.0;
     xr[rows[i]] = 0.0;
   }
-  return true;
+}
+
+// A number no other objective of this process has: what the per-thread node cache is keyed on
+// (another objective's targets or kernel may live at the same addresses later).
+uint64_t NextObjectiveId() {
+  static std::atomic<uint64_t> next{0};
+  return ++next;
 }
 
 }  // namespace
 
 MsigObjective::MsigObjective(std::span<const int32_t> bins, const MetricSpaceKernel& kernel)
-    : bins_(bins), kernel_(&kernel) {
+    : bins_(bins), kernel_(&kernel), id_(NextObjectiveId()) {
   for (int32_t b : bins)
     if (b < 0 || b >= kernel.num_points)
       throw core::Error::BadInput("forest.msig_bins", "bin outside the discretisation");
@@ -412,16 +467,17 @@ bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
     s.rows.resize(reach);
     s.after.resize(reach);
     s.before.resize(reach);
-    s.change.resize(reach);
   }
   double floor = -std::numeric_limits<double>::infinity();
   if (prune_below > floor) {
     floor = prune_below - 1e-9 * (1.0 + std::abs(prune_below));
     MsigSplitTerms(s, num_bins);
     if (MsigPointBound(*kernel_, s.cells.data(), num_bins, s) < floor) return false;
+    CacheNodeTotal(*kernel_, id_, samples, s.cells.data(), s.cells.size(), s);
+    if (MsigGainBound(*kernel_, s.cells.data(), num_bins, s) < floor) return false;
   }
-  return SweepBothSides(*kernel_, distinct_columns_, s.cells.data(), num_bins, left, right, floor,
-                        s);
+  SweepBothSides(*kernel_, distinct_columns_, s.cells.data(), num_bins, left, right, s);
+  return true;
 }
 
 double MsigObjective::WeightedImpurity(const double* stats, int /*mode*/) const {

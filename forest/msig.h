@@ -50,6 +50,7 @@ class MsigObjective {
   std::span<const int32_t> bins_;
   const MetricSpaceKernel* kernel_;
   bool distinct_columns_ = true;  // No kernel column lists a row twice.
+  uint64_t id_;                   // Keys the per-thread node cache of SweepSamples.
 };
 
 static_assert(SweepObjective<MsigObjective>);
