@@ -141,6 +141,7 @@ TEST_F(ChainedRuns, RunSuiteFeedsPredictionsDownstreamAndKeysTheCacheByTheChain)
   EXPECT_EQ(input.at("predictions"), "parts@te");
   EXPECT_TRUE(input.at("training_predictions").is_null());  // identity trains on no input.
   EXPECT_EQ(EntryLabel(identity), "identity \u2190 parts");
+  EXPECT_EQ(EntryLabel(upstream), "shotton_parts [parts]");
   // The results file keeps run and inputs.
   const SuiteResults read = ReadSuiteResults(options.out_dir / "results.json");
   EXPECT_EQ(EntryOf(read, "identity").inputs, identity.inputs);

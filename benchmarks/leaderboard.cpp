@@ -250,7 +250,7 @@ std::string CurveSvg(const SuiteResults& results, const std::string& curve_name,
     svg << "<rect x=\"" << left + 8 << "\" y=\"" << ly - 9
         << "\" width=\"12\" height=\"12\" fill=\"" << colour << "\"/>\n";
     svg << "<text x=\"" << left + 26 << "\" y=\"" << ly + 1 << "\" font-size=\"11\">"
-        << EscapeHtml(entries[k]->method) << "</text>\n";
+        << EscapeHtml(EntryLabel(*entries[k])) << "</text>\n";
   }
   svg << "</svg>\n";
   return svg.str();

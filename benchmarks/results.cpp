@@ -99,7 +99,8 @@ SuiteResults SuiteResultsFromJson(const core::Json& json, std::string_view where
 }
 
 std::string EntryLabel(const ResultEntry& entry) {
-  if (!entry.inputs.is_object() || entry.inputs.empty()) return entry.method;
+  if (!entry.inputs.is_object() || entry.inputs.empty())
+    return entry.run.empty() ? entry.method : core::StrCat(entry.method, " [", entry.run, "]");
   std::vector<std::string> upstream;
   for (const auto& [name, input] : entry.inputs.items())
     upstream.push_back(input.is_object() ? input.value("run", name) : name);

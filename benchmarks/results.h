@@ -53,8 +53,8 @@ struct ResultEntry {
   core::Json inputs = nullptr;
 };
 
-// What a reader calls an entry: its method, and for a chained run the runs it reads
-// ("identity ← parts").
+// What a reader calls an entry: its method; for a chained run with the runs it reads
+// ("identity ← parts"), for another named run with its id ("msig_corr [msig_d16]").
 std::string EntryLabel(const ResultEntry& entry);
 
 struct SuiteResults {

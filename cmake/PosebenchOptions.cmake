@@ -15,4 +15,10 @@ if(POSEBENCH_SANITIZERS)
   target_compile_options(posebench_flags INTERFACE
     -fsanitize=${_posebench_sanitizers} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(posebench_flags INTERFACE -fsanitize=${_posebench_sanitizers})
+  # Eigen falls back to its own aligned allocator when it sees AddressSanitizer, but the Eigen
+  # code inside Debian's static libceres.a (uninstrumented) uses plain malloc/realloc; the linker
+  # keeps one copy of each shared template (e.g. the AMD ordering the auto-rig's sparse Cholesky
+  # uses), so the two would free each other's memory. glibc's malloc is 16-byte aligned on x86-64
+  # with or without the sanitizer, which is all Eigen needs here.
+  target_compile_definitions(posebench_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()

@@ -28,6 +28,8 @@ namespace {
 
 constexpr int kJoints = 20;
 static_assert(CorrespondenceFitOptions{}.min_correspondences == fitting::kPoseDegreesOfFreedom);
+static_assert(CorrespondenceFitOptions{}.max_correspondences ==
+              fitting::FitOptions{}.max_correspondences);
 constexpr std::array<std::string_view, 5> kFitKeys = {"icp_iterations", "fit_max_iterations",
                                                       "prior_weight", "max_correspondences",
                                                       "min_correspondences"};

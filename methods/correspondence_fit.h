@@ -26,10 +26,10 @@ inline constexpr int kCorrespondenceFitModelVersion = 1;
 
 // The fit parameters of the methods (flat keys beside the forest's).
 struct CorrespondenceFitOptions {
-  int icp_iterations = 10;         // Articulated ICP alternations; 0: none.
-  int fit_max_iterations = 300;    // L-BFGS iterations (MSIG §4.4).
-  double prior_weight = 0.1;       // λ_prior of Eq. 22.
-  int max_correspondences = 1000;  // Per frame, subsampled evenly beyond (fitting::FitOptions).
+  int icp_iterations = 10;        // Articulated ICP alternations; 0: none.
+  int fit_max_iterations = 300;   // L-BFGS iterations (MSIG §4.4).
+  double prior_weight = 0.1;      // λ_prior of Eq. 22.
+  int max_correspondences = 500;  // Per frame, subsampled evenly beyond (fitting::FitOptions).
   // Fewer in a frame: not fitted, the fallback skeleton instead (at least the pose's 73 degrees
   // of freedom).
   int min_correspondences = 73;

@@ -121,7 +121,7 @@ def label(e):
     """What the leaderboard calls an entry: its method, and for a chained run the runs it reads."""
     inputs = e.get("inputs") or {}
     if not inputs:
-        return e.get("method")
+        return e.get("method") + (f" [{e['run']}]" if e.get("run") else "")
     return e.get("method") + " ← " + ", ".join(i.get("run", n) for n, i in inputs.items())
 
 
