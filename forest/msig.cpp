@@ -114,8 +114,9 @@ inline double AddBinDelta(const int32_t* rows, const double* fresh, size_t from,
 }
 
 // Upper bounds on a candidate's gains, so that a candidate which cannot beat the best gain found
-// so far skips the exact sweep (or all of it but the cells). With the node's raw mass T = L + R
-// per U' row (left and right sides), Eq. 14 gives
+// so far skips the exact sweep: the point bound needs the cells alone, the row bound one pass
+// over their kernel columns with the node's T, shared by the node's candidates. With the node's raw
+// mass T = L + R per U' row (left and right sides), Eq. 14 gives
 //   N * gain = m_L ln(N / N_L) + m_R ln(N / N_R) - sum_r T_r H_b(L_r / T_r),
 // m the smoothed masses and H_b the binary entropy in nats. The sum (the mixing penalty) has two
 // lower bounds that need no logarithm per row: H_b is concave and L_r / T_r is a weighted mean of

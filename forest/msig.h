@@ -40,8 +40,8 @@ class MsigObjective {
   // reach through the kernel, so the entropies (Eq. 14) are updated incrementally, O(n + cells *
   // M) per candidate, with no O(V) or O(T V) term. With prune_below > -inf, an upper bound on
   // every threshold's gain per sample below prune_below (the best gain the caller has already)
-  // returns false: the candidate cannot win, and the bound skips the logarithms of the exact
-  // sweep.
+  // returns false: the candidate cannot win, and the bound skips the exact sweep (its scatter and
+  // logarithms).
   bool SweepSamples(std::span<const uint32_t> samples, std::span<const uint32_t> sample_bins,
                     size_t num_bins, std::span<double> left, std::span<double> right,
                     double prune_below = -std::numeric_limits<double>::infinity()) const;
