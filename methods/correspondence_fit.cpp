@@ -90,6 +90,45 @@ struct FitModel {
   CorrespondenceFitOptions fit;
 };
 
+FitModel LoadFitModel(const std::filesystem::path& path, CorrespondenceObjective objective) {
+  const std::string name = core::StrCat(CorrespondenceMethodName(objective), "_fit");
+  const std::string format = core::StrCat("posebench.", name);
+  const std::string where = path.string();
+  forest::Forest<forest::DepthComparisonFeature::Params> forest =
+      LoadCorrespondenceForest(path, objective);
+  const core::Json meta = core::ParseJson(forest.metadata, where);
+  // Copies, not get<>() through the object: gcc 12 warns of a null dereference otherwise.
+  if (!meta.is_object() || meta.value("format", core::Json()) != core::Json(format))
+    throw core::Error::BadInput(where, core::StrCat("not a ", name, " model (metadata format)"));
+  const core::Json version = meta.value("version", core::Json(0));
+  if (version != core::Json(kCorrespondenceFitModelVersion))
+    throw core::Error::BadInput(where, core::StrCat(name, " model version ", version.dump(),
+                                                    ", expected ", kCorrespondenceFitModelVersion));
+  for (const char* key : {"forest", "prior", "fallback_offsets_m", "fit"})
+    if (!meta.contains(key)) throw core::Error::BadInput(where, core::StrCat("metadata: no ", key));
+  FitModel model;
+  model.forest =
+      CorrespondenceForestModelFromForest(std::move(forest), objective, meta.at("forest"), where);
+  model.prior = fitting::GaussianPosePrior::FromJson(meta.at("prior"),
+                                                     core::StrCat(where, ": metadata prior"));
+  const core::Json& rows = meta.at("fallback_offsets_m");
+  if (!rows.is_array() || rows.size() != kJoints)
+    throw core::Error::BadInput(where, "metadata: fallback_offsets_m must list 20 joints");
+  for (int j = 0; j < kJoints; ++j) {
+    const core::Json& row = rows[static_cast<size_t>(j)];
+    if (!row.is_array() || row.size() != 3 || !row[0].is_number() || !row[1].is_number() ||
+        !row[2].is_number())
+      throw core::Error::BadInput(
+          where, core::StrCat("metadata: fallback_offsets_m[", j, "] must be [x, y, z]"));
+    model.fallback_offsets_m[static_cast<size_t>(j)] = {row[0].get<double>(), row[1].get<double>(),
+                                                        row[2].get<double>()};
+  }
+  const core::JsonParams reader(meta.at("fit"), core::StrCat(where, ": metadata fit"));
+  model.fit = ReadFitOptions(reader);
+  reader.RejectUnknownKeys();
+  return model;
+}
+
 class CorrespondenceFitMethod final : public Method {
  public:
   explicit CorrespondenceFitMethod(CorrespondenceObjective objective)
@@ -158,49 +197,21 @@ class CorrespondenceFitMethod final : public Method {
     RequireTask(*this, task);
     RequireInputs(*this, inputs, false, predictions_path.string());
     const auto start = core::SteadyClock::now();
-    const FitModel model = Load(model_path);
-    const bodymodels::BodyModel body_model = FitBodyModel(model.forest.body);
-    if (body_model.rest_mesh.num_vertices() != model.forest.body_vertices)
-      throw core::Error::BadInput(
-          model_path.string(),
-          core::StrCat("trained on a ", model.forest.body, " body of ", model.forest.body_vertices,
-                       " vertices, this one has ", body_model.rest_mesh.num_vertices()));
-    const fitting::FitBody body(body_model);
-    fitting::FitOptions fit;
-    fit.icp_iterations = model.fit.icp_iterations;
-    fit.max_iterations = model.fit.fit_max_iterations;
-    fit.prior_weight = model.fit.prior_weight;
-    fit.max_correspondences = model.fit.max_correspondences;
-    fit.min_correspondences = model.fit.min_correspondences;
-
+    const CorrespondenceFitter fitter = CorrespondenceFitter::Load(model_path, objective_);
     const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
     const int64_t frames = data.frames();
     std::vector<metrics::JointPredictionFrame> predicted(static_cast<size_t>(frames));
     std::vector<fitting::FitStatus> status(static_cast<size_t>(frames));
     core::ParallelFor(0, frames, 1, [&](int64_t b, int64_t e) {
       for (int64_t f = b; f < e; ++f) {
-        const scenes::HumanFrame frame =
-            data.Read(f, {.depth = true, .parts = false, .mask = true});
-        const internal::Foreground fg = internal::ExtractForeground(frame);
-        std::vector<fitting::Correspondence> correspondences;
-        for (const PixelCorrespondence& c : PredictFrameCorrespondences(model.forest, frame))
-          correspondences.push_back({c.point_m, c.vertex, static_cast<double>(c.confidence)});
-        const fitting::FitResult result =
-            fitting::FitPose(body, correspondences, model.prior, fit, fg.points_m);
+        const CorrespondenceFitter::FrameFit fit =
+            fitter.Fit(data.Read(f, {.depth = true, .parts = false, .mask = true}));
+        status[static_cast<size_t>(f)] = fit.fit.summary.status;
         metrics::JointSet& joints = predicted[static_cast<size_t>(f)].joints;
         joints = metrics::JointSet::Constant(kJoints, 3, std::numeric_limits<double>::quiet_NaN());
-        status[static_cast<size_t>(f)] = result.summary.status;
-        if (result.summary.status == fitting::FitStatus::kConverged ||
-            result.summary.status == fitting::FitStatus::kMaxIterations) {
+        if (fit.has_joints)
           for (int j = 0; j < kJoints; ++j)
-            joints.row(j) = result.joints_m[static_cast<size_t>(j)].transpose();
-          continue;
-        }
-        // Not fitted: the training set's mean skeleton at the foreground centroid.
-        Eigen::Vector3d c;
-        if (!internal::ForegroundCentroid(fg, &c)) continue;  // Nothing seen: nothing predicted.
-        for (int j = 0; j < kJoints; ++j)
-          joints.row(j) = (c + model.fallback_offsets_m[static_cast<size_t>(j)]).transpose();
+            joints.row(j) = fit.joints_m[static_cast<size_t>(j)].transpose();
       }
     });
     std::map<int64_t, metrics::JointPredictionFrame> file;
@@ -218,51 +229,74 @@ class CorrespondenceFitMethod final : public Method {
   }
 
  private:
-  FitModel Load(const std::filesystem::path& path) const {
-    const std::string where = path.string();
-    forest::Forest<forest::DepthComparisonFeature::Params> forest =
-        LoadCorrespondenceForest(path, objective_);
-    const core::Json meta = core::ParseJson(forest.metadata, where);
-    // Copies, not get<>() through the object: gcc 12 warns of a null dereference otherwise.
-    if (!meta.is_object() || meta.value("format", core::Json()) != core::Json(format_))
-      throw core::Error::BadInput(where, core::StrCat("not a ", name_, " model (metadata format)"));
-    const core::Json version = meta.value("version", core::Json(0));
-    if (version != core::Json(kCorrespondenceFitModelVersion))
-      throw core::Error::BadInput(
-          where, core::StrCat(name_, " model version ", version.dump(), ", expected ",
-                              kCorrespondenceFitModelVersion));
-    for (const char* key : {"forest", "prior", "fallback_offsets_m", "fit"})
-      if (!meta.contains(key))
-        throw core::Error::BadInput(where, core::StrCat("metadata: no ", key));
-    FitModel model;
-    model.forest = CorrespondenceForestModelFromForest(std::move(forest), objective_,
-                                                       meta.at("forest"), where);
-    model.prior = fitting::GaussianPosePrior::FromJson(meta.at("prior"),
-                                                       core::StrCat(where, ": metadata prior"));
-    const core::Json& rows = meta.at("fallback_offsets_m");
-    if (!rows.is_array() || rows.size() != kJoints)
-      throw core::Error::BadInput(where, "metadata: fallback_offsets_m must list 20 joints");
-    for (int j = 0; j < kJoints; ++j) {
-      const core::Json& row = rows[static_cast<size_t>(j)];
-      if (!row.is_array() || row.size() != 3 || !row[0].is_number() || !row[1].is_number() ||
-          !row[2].is_number())
-        throw core::Error::BadInput(
-            where, core::StrCat("metadata: fallback_offsets_m[", j, "] must be [x, y, z]"));
-      model.fallback_offsets_m[static_cast<size_t>(j)] = {
-          row[0].get<double>(), row[1].get<double>(), row[2].get<double>()};
-    }
-    const core::JsonParams reader(meta.at("fit"), core::StrCat(where, ": metadata fit"));
-    model.fit = ReadFitOptions(reader);
-    reader.RejectUnknownKeys();
-    return model;
-  }
-
   CorrespondenceObjective objective_;
   std::string name_;
   std::string format_;
 };
 
 }  // namespace
+
+struct CorrespondenceFitter::State {
+  FitModel model;
+  std::unique_ptr<const bodymodels::BodyModel> body_model;
+  std::unique_ptr<const fitting::FitBody> body;
+  fitting::FitOptions options;
+};
+
+CorrespondenceFitter::CorrespondenceFitter(std::shared_ptr<const State> state)
+    : state_(std::move(state)) {}
+
+CorrespondenceFitter CorrespondenceFitter::Load(const std::filesystem::path& path,
+                                                CorrespondenceObjective objective) {
+  auto state = std::make_shared<State>();
+  state->model = LoadFitModel(path, objective);
+  const CorrespondenceForestModel& forest = state->model.forest;
+  state->body_model = std::make_unique<const bodymodels::BodyModel>(FitBodyModel(forest.body));
+  if (state->body_model->rest_mesh.num_vertices() != forest.body_vertices)
+    throw core::Error::BadInput(
+        path.string(),
+        core::StrCat("trained on a ", forest.body, " body of ", forest.body_vertices,
+                     " vertices, this one has ", state->body_model->rest_mesh.num_vertices()));
+  state->body = std::make_unique<const fitting::FitBody>(*state->body_model);
+  const CorrespondenceFitOptions& fit = state->model.fit;
+  state->options.icp_iterations = fit.icp_iterations;
+  state->options.max_iterations = fit.fit_max_iterations;
+  state->options.prior_weight = fit.prior_weight;
+  state->options.max_correspondences = fit.max_correspondences;
+  state->options.min_correspondences = fit.min_correspondences;
+  return CorrespondenceFitter(std::move(state));
+}
+
+const bodymodels::BodyModel& CorrespondenceFitter::body() const {
+  return *state_->body_model;
+}
+
+CorrespondenceFitter::FrameFit CorrespondenceFitter::Fit(const scenes::HumanFrame& frame) const {
+  const FitModel& model = state_->model;
+  FrameFit out;
+  const internal::Foreground fg = internal::ExtractForeground(frame);
+  out.correspondences = PredictFrameCorrespondences(model.forest, frame);
+  std::vector<fitting::Correspondence> correspondences;
+  correspondences.reserve(out.correspondences.size());
+  for (const PixelCorrespondence& c : out.correspondences)
+    correspondences.push_back({c.point_m, c.vertex, static_cast<double>(c.confidence)});
+  out.fit =
+      fitting::FitPose(*state_->body, correspondences, model.prior, state_->options, fg.points_m);
+  out.fitted = out.fit.summary.status == fitting::FitStatus::kConverged ||
+               out.fit.summary.status == fitting::FitStatus::kMaxIterations;
+  if (out.fitted) {
+    out.joints_m = out.fit.joints_m;
+    out.has_joints = true;
+    return out;
+  }
+  // Not fitted: the training set's mean skeleton at the foreground centroid.
+  Eigen::Vector3d c;
+  if (!internal::ForegroundCentroid(fg, &c)) return out;  // Nothing seen: nothing predicted.
+  for (int j = 0; j < kJoints; ++j)
+    out.joints_m[static_cast<size_t>(j)] = c + model.fallback_offsets_m[static_cast<size_t>(j)];
+  out.has_joints = true;
+  return out;
+}
 
 std::unique_ptr<Method> MakeCorrespondenceFitMethod(CorrespondenceObjective objective) {
   return std::make_unique<CorrespondenceFitMethod>(objective);

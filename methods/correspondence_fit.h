@@ -15,8 +15,15 @@
 //  min_correspondences}}.
 #pragma once
 
+#include <array>
+#include <filesystem>
 #include <memory>
+#include <vector>
 
+#include <Eigen/Core>
+
+#include "bodymodels/body_model.h"
+#include "fitting/fit_pose.h"
 #include "methods/correspondence_forest.h"
 #include "methods/method.h"
 
@@ -37,5 +44,31 @@ struct CorrespondenceFitOptions {
 
 // "vitruvian_parts_fit" or "msig_corr_fit".
 std::unique_ptr<Method> MakeCorrespondenceFitMethod(CorrespondenceObjective objective);
+
+// A loaded model of one of the methods, fitting frames one at a time (what Predict does per
+// frame; also for pictures and tools). Copies share the loaded state; Fit is thread-safe.
+class CorrespondenceFitter {
+ public:
+  // A bad-input Error naming the file for another method's model or a damaged one.
+  static CorrespondenceFitter Load(const std::filesystem::path& path,
+                                   CorrespondenceObjective objective);
+
+  struct FrameFit {
+    std::vector<PixelCorrespondence> correspondences;  // The forest's, per foreground pixel.
+    fitting::FitResult fit;                            // fit.theta: the fitted pose.
+    bool fitted = false;                       // The fit converged or ran out of iterations.
+    bool has_joints = false;                   // false: no foreground (nothing predicted).
+    std::array<Eigen::Vector3d, 20> joints_m;  // The fitted joints, or the fallback skeleton.
+  };
+  // Fits one frame read with at least depth and mask.
+  FrameFit Fit(const scenes::HumanFrame& frame) const;
+  // The body fitted (its rest mesh and rig; the vertices the forest predicts index it).
+  const bodymodels::BodyModel& body() const;
+
+ private:
+  struct State;
+  explicit CorrespondenceFitter(std::shared_ptr<const State> state);
+  std::shared_ptr<const State> state_;
+};
 
 }  // namespace posebench::methods
