@@ -1,5 +1,6 @@
 #include "forest/msig.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -89,6 +90,56 @@ TEST(Msig, BodyStyleKernelFeedsMsigObjectiveAndTraining) {
   const auto forest = Train(feature, objective, leaf, n, options);
   ASSERT_FALSE(forest.trees[0].nodes[0].is_leaf());
   EXPECT_EQ(forest.trees[0].nodes[0].params.index, 0u);
+}
+
+// The bounds only drop a candidate whose best gain is below the bar, and the exact sweep gives
+// the same bits with a bar as without. Two objectives share the samples but not the targets, so
+// the per-thread node mass must not carry over from one to the other.
+TEST(Msig, PruningDropsOnlyCandidatesBelowTheBar) {
+  const int v = 200;
+  const core::SparseKernel kernel = BodyStyleKernel(v, 0.03, 0.09);
+  core::Rng rng = core::Rng::ForItem(22, core::RngStream::kTest, 0);
+  const size_t n = 300;
+  std::vector<int32_t> smooth(n), rough(n);
+  std::vector<float> base(n);
+  for (size_t i = 0; i < n; ++i) {
+    base[i] = rng.UniformFloat();
+    smooth[i] = static_cast<int32_t>(base[i] * (v - 1));
+    rough[i] = static_cast<int32_t>(rng.Uniform() * (v - 1));
+  }
+  std::vector<uint32_t> samples(n);
+  std::iota(samples.begin(), samples.end(), 0u);
+  const std::vector<float> thresholds = {0.1f, 0.3f, 0.45f, 0.5f, 0.55f, 0.7f, 0.9f};
+  std::vector<double> bins, exact(thresholds.size()), pruned(thresholds.size());
+  std::vector<int64_t> counts;
+  int dropped = 0, kept = 0;
+  for (const std::vector<int32_t>* alpha : {&smooth, &rough, &smooth}) {
+    const MsigObjective objective(*alpha, kernel);
+    for (int c = 0; c < 20; ++c) {
+      // Responses from the target's feature mixed with noise, more noise for later candidates.
+      const double mix = c / 19.0;
+      std::vector<float> responses(n);
+      for (size_t i = 0; i < n; ++i)
+        responses[i] = static_cast<float>((1.0 - mix) * base[i] + mix * rng.Uniform());
+      internal::EvaluateThresholds(objective, samples, responses, thresholds, 0, 1, bins, counts,
+                                   exact);
+      const double best = *std::max_element(exact.begin(), exact.end());
+      for (double bar : {best * 0.5, best, best * 1.0001, best * 2.0}) {
+        internal::EvaluateThresholds(objective, samples, responses, thresholds, 0, 1, bins, counts,
+                                     pruned, nullptr, 0, bar);
+        if (std::isinf(pruned[0]) && pruned[0] < 0.0 &&
+            std::all_of(pruned.begin(), pruned.end(), [](double g) { return std::isinf(g); })) {
+          EXPECT_LT(best, bar) << c;
+          ++dropped;
+        } else {
+          for (size_t k = 0; k < thresholds.size(); ++k) EXPECT_EQ(pruned[k], exact[k]) << c;
+          ++kept;
+        }
+      }
+    }
+  }
+  EXPECT_GT(dropped, 0);
+  EXPECT_GT(kept, 0);
 }
 
 }  // namespace
