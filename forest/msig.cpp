@@ -67,6 +67,7 @@ struct MsigScratch {
   std::vector<int32_t> point_count;     // Per U' point; zeros between sweeps.
   std::vector<int32_t> point_left;      // Per U' point; zeros between sweeps (MsigPointBound).
   std::vector<double> split, point_penalty;  // Per threshold (MsigSplitTerms, MsigPointBound).
+  std::vector<double> point_best;  // Per threshold k: max over k2 >= k of split - point_penalty.
   double n_total = 0.0;
   std::vector<int32_t> bin_points;  // The distinct points of one bin.
   // The node of the last bounded call (its objective and samples) and its raw smoothed mass T
@@ -212,18 +213,26 @@ void CacheNodeTotal(const MetricSpaceKernel& k, uint64_t objective,
   for (int32_t r : s.node_rows) inverse[r] = total[r] > 0.0 ? 1.0 / total[r] : 0.0;
 }
 
-// The best gain per sample that both penalty bounds allow. The cross sum sum_r L_r R_r / T_r
-// after each bin comes from the node's T (CacheNodeTotal) in one pass over the cells: adding d
-// to L_r changes L_r (T_r - L_r) / T_r by d (T_r - 2 L_r - d) / T_r.
-double MsigGainBound(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_bins,
-                     MsigScratch& s) {
+// Whether both penalty bounds keep every threshold's gain per sample below `floor`. The cross
+// sum sum_r L_r R_r / T_r after each bin comes from the node's T (CacheNodeTotal) in one pass
+// over the cells: adding d to L_r changes L_r (T_r - L_r) / T_r by d (T_r - 2 L_r - d) / T_r. The
+// pass stops at the first threshold whose bound reaches the floor, or where no later threshold
+// can reach it even with the point bound alone (s.point_best, from the last threshold down).
+bool MsigGainBoundBelow(const MetricSpaceKernel& k, const MsigBinEntry* cells, size_t num_bins,
+                        double floor, MsigScratch& s) {
   constexpr double kFourLn2 = 4.0 * 0.6931471805599453094;
   const double* total = s.node_total.data();
   const double* inverse = s.node_inverse.data();
   double* left = s.left_mass.data();
-  double best = -std::numeric_limits<double>::infinity(), cross = 0.0;
+  s.point_best.resize(num_bins);
+  double later = -std::numeric_limits<double>::infinity();
+  for (size_t b = num_bins - 1; b-- > 0;)
+    s.point_best[b] = later = std::max(later, s.split[b] - s.point_penalty[b]);
+  double cross = 0.0;
+  bool below = true;
   size_t c = 0;
   for (size_t b = 0; b + 1 < num_bins; ++b) {
+    if (s.point_best[b] / s.n_total < floor) break;
     double p0 = 0.0, p1 = 0.0;  // Two chains, so the adds overlap.
     for (; c < s.begin[b + 1]; ++c) {
       const auto j = static_cast<size_t>(cells[c].point);
@@ -249,10 +258,13 @@ double MsigGainBound(const MetricSpaceKernel& k, const MsigBinEntry* cells, size
       }
     }
     cross += p0 + p1;
-    best = std::max(best, s.split[b] - std::max(s.point_penalty[b], kFourLn2 * cross));
+    if ((s.split[b] - std::max(s.point_penalty[b], kFourLn2 * cross)) / s.n_total >= floor) {
+      below = false;
+      break;
+    }
   }
   for (int32_t r : s.node_rows) left[r] = 0.0;  // Every row the node's cells reach.
-  return best / s.n_total;
+  return below;
 }
 
 // One pass over the threshold bins 0..T adds each bin's cells to g (Eq. 12 transposed: a cell
@@ -475,7 +487,7 @@ bool MsigObjective::SweepSamples(std::span<const uint32_t> samples,
     MsigSplitTerms(s, num_bins);
     if (MsigPointBound(*kernel_, s.cells.data(), num_bins, s) < floor) return false;
     CacheNodeTotal(*kernel_, id_, samples, s.cells.data(), s.cells.size(), s);
-    if (MsigGainBound(*kernel_, s.cells.data(), num_bins, s) < floor) return false;
+    if (MsigGainBoundBelow(*kernel_, s.cells.data(), num_bins, floor, s)) return false;
   }
   SweepBothSides(*kernel_, distinct_columns_, s.cells.data(), num_bins, left, right, s);
   return true;
