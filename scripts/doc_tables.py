@@ -142,6 +142,9 @@ def metric_cell(source, index, metric):
     return f"{fixed(value, 3)} [{fixed(low, 3)}, {fixed(high, 3)}]"
 
 
+METHODS_PAGE = ("shotton_parts", "mean_pose", "identity")
+
+
 def table_results_methods(overrides):
     """Key metrics of every method in the smoke and quick suites (docs/methods.md)."""
     sources = {s: suite_source(s, overrides) for s in SUITES}
@@ -149,7 +152,8 @@ def table_results_methods(overrides):
     for suite in SUITES:
         methods = []
         for e in sources[suite].get("entries"):
-            if label(e) not in methods:
+            # The MSIG paper's methods have their own table (docs/methods_msig.md).
+            if e.get("method") in METHODS_PAGE and label(e) not in methods:
                 methods.append(label(e))
         columns += [(suite, m) for m in methods]
     lines = ["| metric | " + " | ".join(f"{s}: `{m}`" for s, m in columns) + " |",
@@ -382,6 +386,77 @@ def table_generate_bench(overrides):
     return "\n".join(lines)
 
 
+# ---- results/msig/results.json ----------------------------------------------------------------
+
+
+def table_results_msig(overrides):
+    """PARTS vs MSIG per depth, and the fits without and with ICP (docs/methods_msig.md)."""
+    s = suite_source("msig", overrides)
+    entries = s.get("entries")
+    corr = {}
+    fits = []
+    for i, e in enumerate(entries):
+        depth = s.get("entries", i, "params", "max_depth")
+        if e.get("task") == "human_correspondences":
+            corr[(depth, e.get("method"))] = i
+        elif e.get("method", "").endswith("_fit"):
+            fits.append(i)
+
+    def train_s(i):
+        t = s.get("entries", i, "timings")
+        return t["train_s"] if "train_s" in t else None
+
+    lines = ["| depth | PARTS corr_acc@0.15 | MSIG corr_acc@0.15 | PARTS mean geodesic error (m) | "
+             "MSIG mean geodesic error (m) | PARTS train s | MSIG train s | MSIG / PARTS |",
+             "|---|---|---|---|---|---|---|---|"]
+    for depth in sorted({d for d, _ in corr}):
+        p, m = corr.get((depth, "vitruvian_parts")), corr.get((depth, "msig_corr"))
+        tp, tm = (train_s(p) if p is not None else None), (train_s(m) if m is not None else None)
+        ratio = f"{tm / tp:.2f}×" if tp and tm else "—"
+        lines.append(f"| {depth} | {metric_cell(s, p, 'corr_acc@0.15')} | "
+                     f"{metric_cell(s, m, 'corr_acc@0.15')} | "
+                     f"{metric_cell(s, p, 'corr_mean_error_m')} | "
+                     f"{metric_cell(s, m, 'corr_mean_error_m')} | "
+                     f"{fixed(tp, 1) if tp else '—'} | {fixed(tm, 1) if tm else '—'} | {ratio} |")
+    lines += ["", "| fit | forest depth | ICP alternations | worst_joint_acc@0.10 | "
+              "worst_joint_acc@0.20 | joint_acc@0.10 | msJE (m) |", "|---|---|---|---|---|---|---|"]
+    for i in fits:
+        method = s.get("entries", i, "method")
+        depth = s.get("entries", i, "params", "max_depth")
+        icp = s.get("entries", i, "params", "icp_iterations")
+        cells = [metric_cell(s, i, m) for m in
+                 ("worst_joint_acc@0.10", "worst_joint_acc@0.20", "joint_acc@0.10", "msJE")]
+        lines.append(f"| `{method}` | {depth} | {icp} | " + " | ".join(cells) + " |")
+    lines += ["", "Value [95% bootstrap interval over test frames]; train s: wall-clock training "
+              "of that run's model (structure and repopulation).",
+              s.machine_line("posebench bench --suite msig")]
+    return "\n".join(lines)
+
+
+# ---- fitting/bench_fit_result.json ------------------------------------------------------------
+
+
+def table_fit_bench(overrides):
+    s = Source("fitting/bench_fit_result.json", overrides)
+    f = ("fitting",)
+    lines = ["| fit | ms per frame (1 thread) | mean L-BFGS iterations | mean joint error (m) |",
+             "|---|---|---|---|"]
+    for key, what in (("fit", "L-BFGS on the correspondences"),
+                      ("fit_icp", "then 10 articulated ICP alternations")):
+        lines.append(f"| {what} | {fixed(s.get(*f, key + '_ms_per_frame'), 1)} | "
+                     f"{fixed(s.get(*f, key + '_mean_lbfgs_iterations'), 0)} | "
+                     f"{fixed(s.get(*f, key + '_mean_joint_error_m'), 4)} |")
+    corr = s.get(*f, "mean_correspondences_per_frame")
+    lines += ["", f"{s.get('frames')} test frames, {corr:.0f} true correspondences per frame on "
+              f"average ({s.get(*f, 'max_correspondences_used')} used). Training of the same "
+              f"forests on the training frames: MSIG / PARTS = "
+              f"{s.get('msig_over_parts_train_time'):.2f}× ({s.get('forests', 'forest_threads')} "
+              f"threads).",
+              s.machine_line(s.data.get("command", "posebench bench fit --json "
+                                        "fitting/bench_fit_result.json"))]
+    return "\n".join(lines)
+
+
 TABLES = {
     "results_methods": table_results_methods,
     "results_suites": table_results_suites,
@@ -390,6 +465,8 @@ TABLES = {
     "forest_bench": table_forest_bench,
     "render_bench": table_render_bench,
     "generate_bench": table_generate_bench,
+    "results_msig": table_results_msig,
+    "fit_bench": table_fit_bench,
 }
 
 
