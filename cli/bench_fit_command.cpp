@@ -214,7 +214,13 @@ void AddBenchFitCommand(CLI::App& app, CommandRegistry& registry, const GlobalOp
     core::ScopedTempDir temp("posebench-bench-fit");
     const fs::path train = Generate(temp.path(), true, args->train_frames);
     const fs::path test = Generate(temp.path(), false, args->frames);
+    std::string invocation = core::StrCat("posebench bench fit --frames ", args->frames,
+                                          " --train-frames ", args->train_frames);
+    if (!args->forest_params.empty())
+      invocation = core::StrCat(invocation, " --forest-params ", args->forest_params);
+    if (args->skip_forests) invocation = core::StrCat(invocation, " --skip-forests");
     core::Json results = {{"benchmark", "fit"},
+                          {"command", core::StrCat(invocation, " --json ", args->json)},
                           {"frames", args->frames},
                           {"train_frames", args->train_frames},
                           {"data",
