@@ -13,5 +13,6 @@ void BindDatasets(py::module_& m);    // python/datasets.cpp
 void BindForest(py::module_& m);      // python/forest.cpp
 void BindEvaluation(py::module_& m);  // python/module.cpp: generate, evaluate, prediction files
 void BindImagePredictions(py::module_& m);  // python/image_predictions.cpp: part, corr. folders
+void BindFitting(py::module_& m);           // python/fitting.cpp: body-model fitting, pose priors
 
 }  // namespace posebench::python

@@ -286,4 +286,5 @@ PYBIND11_MODULE(posebench, m) {
   posebench::python::BindForest(m);
   posebench::python::BindEvaluation(m);
   posebench::python::BindImagePredictions(m);
+  posebench::python::BindFitting(m);
 }
