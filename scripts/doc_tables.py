@@ -448,8 +448,11 @@ def table_fit_bench(overrides):
                      f"{fixed(s.get(*f, key + '_mean_joint_error_m'), 4)} |")
     corr = s.get(*f, "mean_correspondences_per_frame")
     lines += ["", f"{s.get('frames')} test frames, {corr:.0f} true correspondences per frame on "
-              f"average ({s.get(*f, 'max_correspondences_used')} used). Training of the same "
-              f"forests on the training frames: MSIG / PARTS = "
+              f"average ({s.get(*f, 'max_correspondences_used')} used). `vitruvian_parts` and "
+              f"`msig_corr` trained with the same parameters (`forest_params` of the file) on "
+              f"the {s.get('train_frames')} training frames: "
+              f"{fixed(s.get('forests', 'vitruvian_parts_train_s'), 1)} s and "
+              f"{fixed(s.get('forests', 'msig_corr_train_s'), 1)} s, MSIG / PARTS = "
               f"{s.get('msig_over_parts_train_time'):.2f}× ({s.get('forests', 'forest_threads')} "
               f"threads).",
               s.machine_line(s.data.get("command", "posebench bench fit --json "
