@@ -257,8 +257,8 @@ PYBIND11_MODULE(posebench, m) {
   using posebench::python::g_bad_input_error;
   using posebench::python::g_error;
   m.doc() =
-      "posebench: synthetic pose-estimation datasets as numpy arrays, generation, scoring "
-      "and forest inference (docs/python.md)";
+      "posebench: synthetic pose-estimation datasets as numpy arrays, generation, scoring, "
+      "prediction files, forest inference and body-model fitting (docs/python.md)";
   m.attr("__version__") = posebench::core::GetBuildInfo().version;
 
   g_error = PyErr_NewExceptionWithDoc(
