@@ -11,10 +11,10 @@ cd "$(dirname "$0")/.."
 forbidden=(
   '\bsessions?\b'
   '\bhelper [0-9]'
-  '\bthe lead\b'
+  '\bthe l[e]ad\b'
   '\.\./shared'
   '\breference\.md'
-  'notes/bin'
+  'notes/b[i]n'
   'quiet\.sh'
   '/work/'
   'issue #?[0-9]+'
