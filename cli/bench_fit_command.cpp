@@ -165,11 +165,9 @@ core::Json BenchFits(const fs::path& train, const fs::path& test) {
 std::vector<std::pair<std::string, core::Json>> ForestParams(const std::string& yaml,
                                                              const std::string& source) {
   std::vector<std::pair<std::string, core::Json>> params;
-  for (const char* name : {"vitruvian_parts", "msig_corr"}) {
-    const core::ConfigNode node = core::ParseYamlConfig(yaml, source);
-    params.emplace_back(name, methods::FindMethod(name).ResolveParams(node));
-    node.RejectUnknownKeys();
-  }
+  for (const char* name : {"vitruvian_parts", "msig_corr"})
+    params.emplace_back(name,
+                        methods::ResolveParamsFromText(methods::FindMethod(name), yaml, source));
   return params;
 }
 

@@ -76,9 +76,17 @@ const Method& FindMethod(std::string_view name) {
       core::StrCat("unknown method '", name, "' (known: ", core::StrJoin(names, ", "), ")"));
 }
 
+core::Json ResolveParamsFromText(const Method& method, std::string_view yaml,
+                                 std::string_view source_name) {
+  const core::ConfigNode node = core::ParseYamlConfig(yaml, source_name);
+  core::Json params = method.ResolveParams(node);
+  node.RejectUnknownKeys();
+  return params;
+}
+
 core::Json ResolveParamsFromFile(const Method& method, const std::filesystem::path& yaml_path) {
-  const core::ConfigNode node =
-      yaml_path.empty() ? core::ParseYamlConfig("{}", "params") : core::LoadYamlConfig(yaml_path);
+  if (yaml_path.empty()) return ResolveParamsFromText(method, "{}", "params");
+  const core::ConfigNode node = core::LoadYamlConfig(yaml_path);
   core::Json params = method.ResolveParams(node);
   node.RejectUnknownKeys();
   return params;

@@ -86,5 +86,8 @@ void RequireInputs(const Method& method, const InputFiles& files, bool training,
 const Method& FindMethod(std::string_view name);
 // Parameters from a YAML file (empty path: all defaults), resolved by `method`.
 core::Json ResolveParamsFromFile(const Method& method, const std::filesystem::path& yaml_path);
+// The same from YAML text; errors name `source_name`.
+core::Json ResolveParamsFromText(const Method& method, std::string_view yaml,
+                                 std::string_view source_name);
 
 }  // namespace posebench::methods
