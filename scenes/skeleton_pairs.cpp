@@ -7,6 +7,7 @@
 
 #include "bodymodels/body_model.h"
 #include "bodymodels/lbs.h"
+#include "bodymodels/pose_sampler.h"
 #include "bodymodels/retarget.h"
 #include "bodymodels/shapes.h"
 #include "core/error.h"
@@ -181,6 +182,21 @@ class SkeletonPairsGenerator final : public KindGenerator {
     }
     stride_ = config.GetInRange<int>("motion.frame_stride", 4, 1, 1000);
     sequence_frames_ = config.GetInRange<int64_t>("motion.sequence_frames", 30, 1, 1000000);
+    // motion.frame_range: only the clip frames f with begin <= f / num_frames < end
+    // (bodymodels::InFrameRange), so that a training and a test set of disjoint ranges share no
+    // mocap frame. Recorded only when not [0, 1], so datasets made before the key stay
+    // byte-identical.
+    {
+      constexpr std::string_view kKey = "motion.frame_range";
+      const auto range = config.node().Get<std::vector<double>>(kKey, {0.0, 1.0});
+      if (range.size() != 2 || !(range[0] >= 0.0) || !(range[0] < range[1]) || !(range[1] <= 1.0)) {
+        throw core::Error::BadInput(config.Where(kKey),
+                                    "must be [begin, end] with 0 <= begin < end <= 1");
+      }
+      frame_begin_ = range[0];
+      frame_end_ = range[1];
+      if (range[0] != 0.0 || range[1] != 1.0) config.Record(kKey, core::Json(range));
+    }
 
     const auto& shapes = bodymodels::StandardBodyShapes();
     std::vector<int> all_shapes;
@@ -220,11 +236,17 @@ class SkeletonPairsGenerator final : public KindGenerator {
     }
     for (size_t c = 0; c < clip_ids_.size(); ++c) {
       clips_.push_back(bodymodels::LoadMocapClip(clip_ids_[c], base_.rig));
-      for (size_t f = 0; f < clips_.back().poses.size(); f += static_cast<size_t>(stride_)) {
-        schedule_.emplace_back(static_cast<int>(c), static_cast<int>(f));
+      const size_t clip_frames = clips_.back().poses.size();
+      for (size_t f = 0; f < clip_frames; f += static_cast<size_t>(stride_)) {
+        if (bodymodels::InFrameRange(static_cast<int>(f), clip_frames, frame_begin_, frame_end_))
+          schedule_.emplace_back(static_cast<int>(c), static_cast<int>(f));
       }
     }
-    POSEBENCH_CHECK(!schedule_.empty());
+    if (schedule_.empty()) {
+      throw core::Error::BadInput(
+          config.Where("motion.frame_range"),
+          core::StrCat("[", frame_begin_, ", ", frame_end_, "] selects no frame of the clips"));
+    }
     intrinsics_ = core::PinholeIntrinsics::FromHorizontalFov(camera_.width, camera_.height,
                                                              camera_.horizontal_fov_deg);
   }
@@ -423,6 +445,8 @@ class SkeletonPairsGenerator final : public KindGenerator {
   std::vector<std::string> clip_ids_;
   int stride_ = 4;
   int64_t sequence_frames_ = 30;
+  double frame_begin_ = 0.0;
+  double frame_end_ = 1.0;
   std::vector<int> shape_ids_;
   SkeletonEstimatorSimulatorOptions simulator_;
   bool write_depth_ = true;

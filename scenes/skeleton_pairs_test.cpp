@@ -1,11 +1,14 @@
 #include "scenes/skeleton_pairs.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/file.h"
+#include "core/strings.h"
 #include "core/temp_dir.h"
 #include "core/thread_pool.h"
 #include "scenes/dataset.h"
@@ -177,6 +180,30 @@ TEST(SkeletonPairs, GeneratesReadableDeterministicPairs) {
   EXPECT_LT(msje_m, 5.0);
 }
 
+TEST(SkeletonPairs, FrameRangesOfOneClipShareNoMocapFrame) {
+  const core::ScopedTempDir temp;
+  const auto make = [&](const std::string& range, const std::string& name) {
+    const std::string yaml = core::StrCat(
+        "kind: skeleton_pairs\nseed: 5\nframes: 8\ncamera: {width: 64, height: 48}\n"
+        "motion: {clips: [bvh_01_01], frame_stride: 10, sequence_frames: 4, frame_range: ",
+        range, "}\nbody: {shapes: [0]}\noutput: {write_depth: false}\n");
+    auto loaded = LoadGeneratorFromText(yaml, name + ".yaml");
+    GenerateDataset(*loaded.generator, temp.path() / name, Quiet(8));
+    return SkeletonPairsDataset::Open(temp.path() / name);
+  };
+  const SkeletonPairsDataset first = make("[0, 0.5]", "first");
+  const SkeletonPairsDataset second = make("[0.5, 1]", "second");
+  int64_t first_max = -1, second_min = std::numeric_limits<int64_t>::max();
+  for (int64_t k = 0; k < 8; ++k) {
+    first_max = std::max(first_max, first.Read(k).mocap_frame);
+    second_min = std::min(second_min, second.Read(k).mocap_frame);
+  }
+  EXPECT_LT(first_max, second_min);
+  // The key is recorded only when not the default, so older datasets keep their bytes.
+  EXPECT_THAT(core::ReadFileToString(temp.path() / "first" / "config.yaml"),
+              ::testing::HasSubstr("frame_range"));
+}
+
 TEST(SkeletonPairs, BadConfigsNameTheKey) {
   auto message = [](const std::string& yaml) {
     try {
@@ -192,6 +219,8 @@ TEST(SkeletonPairs, BadConfigsNameTheKey) {
               ::testing::HasSubstr("body.shapes"));
   EXPECT_THAT(message("kind: skeleton_pairs\ncamera: {width: 2}\n"),
               ::testing::HasSubstr("camera.width"));
+  EXPECT_THAT(message("kind: skeleton_pairs\nmotion: {frame_range: [0.5, 0.5]}\n"),
+              ::testing::HasSubstr("motion.frame_range"));
   EXPECT_THAT(message("kind: skeleton_pairs\nestimator: {name: kinect_sdk}\n"),
               ::testing::HasSubstr("estimator.name"));
   EXPECT_THAT(message("kind: skeleton_pairs\nestimator: {sigma_visble_m: 0.1}\n"),
