@@ -12,7 +12,7 @@ packages=(
   # Build tools.
   cmake ninja-build g++ pkg-config clang-format clang-tidy git
   # Linear algebra, geometry, solvers.
-  libeigen3-dev libceres-dev libnanoflann-dev
+  libeigen3-dev libceres-dev libnanoflann-dev libspectra-dev
   # Rendering: Embree 3 ray casting, OSMesa and EGL/GL rasterisation.
   libembree-dev libosmesa6-dev libegl-dev libgl-dev libopengl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   # Mesh and image I/O, stereo matching.
