@@ -5,8 +5,8 @@
 #include "core/json.h"
 #include "core/strings.h"
 #include "core/timing.h"
+#include "methods/internal/correction_pairs.h"
 #include "metrics/prediction_files.h"
-#include "scenes/human_dataset.h"
 
 namespace posebench::methods {
 namespace {
@@ -32,7 +32,9 @@ void CheckModel(const std::filesystem::path& path) {
 class IdentityMethod final : public Method {
  public:
   std::string_view name() const override { return "identity"; }
-  std::vector<std::string> tasks() const override { return {"human_joints"}; }
+  std::vector<std::string> tasks() const override {
+    return {"human_joints", "skeleton_correction"};
+  }
   std::string_view summary() const override {
     return "Baseline: the input joint estimates unchanged (the uncorrected skeletons)";
   }
@@ -51,11 +53,11 @@ class IdentityMethod final : public Method {
                      const InputFiles& inputs) const override {
     RequireInputs(*this, inputs, true, model_path.string());
     const auto start = core::SteadyClock::now();
-    const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
+    const int64_t frames = internal::CorrectionDatasetFrames(dataset_dir);
     core::WriteJsonFile(model_path, {{"format", kFormatName}, {"version", kIdentityModelVersion}});
     TrainSummary summary;
     summary.elapsed_s = core::SecondsSince(start);
-    summary.train_frames = data.frames();
+    summary.train_frames = frames;
     return summary;
   }
 
@@ -67,7 +69,7 @@ class IdentityMethod final : public Method {
     RequireInputs(*this, inputs, false, predictions_path.string());
     const auto start = core::SteadyClock::now();
     CheckModel(model_path);
-    const int64_t frames = scenes::HumanDataset::Open(dataset_dir).frames();
+    const int64_t frames = internal::CorrectionDatasetFrames(dataset_dir);
     const std::filesystem::path& estimates_path = inputs.at("estimates");
     std::map<int64_t, metrics::JointPredictionFrame> estimates =
         metrics::ReadJointPredictions(estimates_path, kJoints);

@@ -4,11 +4,14 @@
 
 #include "core/error.h"
 #include "core/strings.h"
+#include "methods/correction_methods.h"
 #include "methods/correspondence_fit.h"
 #include "methods/identity.h"
+#include "methods/ksys_nn.h"
 #include "methods/mean_pose.h"
 #include "methods/msig_corr.h"
 #include "methods/shotton_parts.h"
+#include "methods/skeleton_simulator.h"
 #include "methods/vitruvian_parts.h"
 
 namespace posebench::methods {
@@ -23,6 +26,11 @@ const std::vector<std::unique_ptr<Method>>& Methods() {
     list.push_back(MakeMsigCorrMethod());
     list.push_back(MakeCorrespondenceFitMethod(CorrespondenceObjective::kParts));
     list.push_back(MakeCorrespondenceFitMethod(CorrespondenceObjective::kMsig));
+    list.push_back(MakeSkeletonSimulatorMethod());
+    list.push_back(MakeKsysNnMethod());
+    list.push_back(MakePoseCorrectionMethod(CorrectionPriorKind::kNone));
+    list.push_back(MakePoseCorrectionMethod(CorrectionPriorKind::kVmf));
+    list.push_back(MakePoseCorrectionMethod(CorrectionPriorKind::kGaussian));
     return list;
   }();
   return methods;
