@@ -98,10 +98,17 @@ VmfPosePrior VmfPosePrior::Learn(std::span<const JointPositions> ground_truth,
     features.push_back(SkeletonFeature(ground_truth[i]));
   }
 
-  NormalizedCutOptions cut_options = options.cut;
-  cut_options.clusters = options.clusters;
-  const NormalizedCutSummary cut =
-      NormalizedCut(SkeletonAffinity(features, options.affinity_bandwidth), cut_options);
+  // One cluster needs no partition (nor the N x N affinity).
+  NormalizedCutSummary cut;
+  if (options.clusters == 1) {
+    cut.clusters = 1;
+    cut.labels.assign(features.size(), 0);
+    cut.cluster_sizes.push_back(static_cast<int>(features.size()));
+  } else {
+    NormalizedCutOptions cut_options = options.cut;
+    cut_options.clusters = options.clusters;
+    cut = NormalizedCut(SkeletonAffinity(features, options.affinity_bandwidth), cut_options);
+  }
 
   std::vector<BoneDirections> resultants(static_cast<size_t>(cut.clusters), BoneDirections::Zero());
   for (size_t i = 0; i < features.size(); ++i)
