@@ -18,6 +18,7 @@
 #include "scenes/dataset_writer.h"
 #include "scenes/human_dataset.h"
 #include "scenes/human_scene.h"
+#include "scenes/skeleton_pairs.h"
 
 namespace posebench::benchmarks {
 namespace {
@@ -93,7 +94,33 @@ struct FramePoses {
   std::vector<int> shapes;
 };
 
+// The ground-truth skeletons of a skeleton_pairs dataset, in the world frame.
+FramePoses ReadPairPoses(const fs::path& dir) {
+  const scenes::SkeletonPairsDataset data = scenes::SkeletonPairsDataset::Open(dir);
+  constexpr int kJoints = bodymodels::kNumJoints;
+  FramePoses out;
+  out.joints.resize(static_cast<size_t>(data.frames() * kJoints * 3));
+  out.mocap.resize(static_cast<size_t>(data.frames()));
+  out.shapes.resize(static_cast<size_t>(data.frames()));
+  core::ParallelFor(0, data.frames(), 16, [&](int64_t b, int64_t e) {
+    for (int64_t f = b; f < e; ++f) {
+      const scenes::SkeletonPair pair = data.Read(f);
+      for (int j = 0; j < kJoints; ++j) {
+        const Eigen::Vector3d& p = pair.gt_world_m[static_cast<size_t>(j)];
+        const auto at = static_cast<size_t>((f * kJoints + j) * 3);
+        out.joints[at] = p.x();
+        out.joints[at + 1] = p.y();
+        out.joints[at + 2] = p.z();
+      }
+      out.mocap[static_cast<size_t>(f)] = {pair.mocap_clip, pair.mocap_frame};
+      out.shapes[static_cast<size_t>(f)] = pair.shape_id;
+    }
+  });
+  return out;
+}
+
 FramePoses ReadFramePoses(const fs::path& dir) {
+  if (fs::exists(dir / "skeleton_pairs.json")) return ReadPairPoses(dir);
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dir);
   constexpr int kJoints = bodymodels::kNumJoints;
   FramePoses out;
@@ -135,21 +162,37 @@ PoseMaterial ReadPoseMaterial(const std::string& config_yaml, std::string_view w
   }
   PoseMaterial m;
   m.kind = Get<std::string>(root, "kind", "", where);
-  if (m.kind != "human_depth" && m.kind != "human_stereo")
+  const bool pairs = m.kind == "skeleton_pairs";
+  if (m.kind != "human_depth" && m.kind != "human_stereo" && !pairs)
     throw core::Error::BadInput(
-        where, core::StrCat("test_of needs human_depth or human_stereo datasets, not kind '",
+        where, core::StrCat("test_of needs human_depth, human_stereo or skeleton_pairs datasets, "
+                            "not kind '",
                             m.kind, "'"));
   std::vector<int> all_shapes;
   for (int i = 0; i < static_cast<int>(bodymodels::StandardBodyShapes().size()); ++i)
     all_shapes.push_back(i);
   m.shapes = Get<std::vector<int>>(root, "body.shapes", all_shapes, where);
-  m.clips = Get<std::vector<std::string>>(root, "pose.clips", bodymodels::MocapClipIds(), where);
-  const std::vector<double> range =
-      Get<std::vector<double>>(root, "pose.frame_range", {0.0, 1.0}, where);
+  // skeleton_pairs names its pose keys motion.* (docs/datasets_human.md).
+  const std::string clips_key = pairs ? "motion.clips" : "pose.clips";
+  const std::string range_key = pairs ? "motion.frame_range" : "pose.frame_range";
+  m.clips = Get<std::vector<std::string>>(root, clips_key, bodymodels::MocapClipIds(), where);
+  const std::vector<double> range = Get<std::vector<double>>(root, range_key, {0.0, 1.0}, where);
   if (range.size() != 2)
-    throw core::Error::BadInput(core::StrCat(where, ": pose.frame_range"), "must be [begin, end]");
+    throw core::Error::BadInput(core::StrCat(where, ": ", range_key), "must be [begin, end]");
   m.frame_begin = range[0];
   m.frame_end = range[1];
+  if (pairs) {
+    // Its camera keys differ too: a distance range, a height range and a yaw of ±max_yaw_deg
+    // about the sequence's first facing direction.
+    m.distance_min_m = Get<double>(root, "camera.min_distance_m", 2.0, where);
+    m.distance_max_m = Get<double>(root, "camera.max_distance_m", 4.0, where);
+    m.height_min_m = Get<double>(root, "camera.min_height_m", 0.8, where);
+    m.height_max_m = Get<double>(root, "camera.max_height_m", 1.6, where);
+    const double yaw = Get<double>(root, "camera.max_yaw_deg", 180.0, where);
+    m.yaw_min_deg = -yaw;
+    m.yaw_max_deg = yaw;
+    return m;
+  }
   m.procedural_fraction = Get<double>(root, "pose.procedural_fraction", 0.0, where);
   const scenes::HumanSceneOptions d;
   m.distance_min_m = Get<double>(root, "camera.distance_min_m", d.distance_min_m, where);

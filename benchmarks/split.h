@@ -30,7 +30,8 @@ struct PoseMaterial {
   double yaw_min_deg = 0.0, yaw_max_deg = 0.0;
 };
 
-// From a dataset config's text (overrides applied). A kind other than human_depth / human_stereo,
+// From a dataset config's text (overrides applied). A kind other than human_depth, human_stereo or
+// skeleton_pairs (whose keys are motion.clips and motion.frame_range),
 // or a malformed key, is a bad-input Error naming `where`.
 PoseMaterial ReadPoseMaterial(const std::string& config_yaml, std::string_view where);
 

@@ -41,6 +41,21 @@ TEST(ReadPoseMaterial, TakesTheGeneratorDefaultsForAbsentKeys) {
   EXPECT_THROW(ReadPoseMaterial("kind: object_rgbd\n", "x"), core::Error);
 }
 
+TEST(ReadPoseMaterial, ReadsTheMotionKeysOfSkeletonPairs) {
+  const PoseMaterial m = ReadPoseMaterial(
+      "kind: skeleton_pairs\nbody: {shapes: [3]}\n"
+      "motion: {clips: [bvh_01_03], frame_range: [0.75, 1]}\ncamera: {max_yaw_deg: 90}\n",
+      "x");
+  EXPECT_EQ(m.shapes, (std::vector<int>{3}));
+  EXPECT_EQ(m.clips, (std::vector<std::string>{"bvh_01_03"}));
+  EXPECT_EQ(m.frame_begin, 0.75);
+  EXPECT_EQ(m.yaw_min_deg, -90.0);
+  EXPECT_EQ(m.distance_min_m, 2.0);  // The generator's default.
+  EXPECT_FALSE(CheckSplit(ReadPoseMaterial("kind: skeleton_pairs\nbody: {shapes: [1]}\n", "a"),
+                          m)
+                   .disjoint);  // [0, 1] of every clip overlaps [0.75, 1] of bvh_01_03.
+}
+
 TEST(CheckSplit, AcceptsDisjointShapesAndTouchingFrameRanges) {
   const SplitCheck ok = CheckSplit(Material({0, 1, 2}, 0.0, 0.8), Material({3, 4}, 0.8, 1.0));
   EXPECT_TRUE(ok.disjoint) << ok.problem;
