@@ -47,6 +47,7 @@ enum class RngStream : uint64_t {
   kBenchForestDense = 110,   // bench forest: the dense synthetic classification set
   kBenchForestFigure = 111,  // bench forest: the depth figures
   kBenchForestPixel = 112,   // bench forest: the sampled pixels of each figure
+  kOrientationKMeans = 120,  // stereo orientation clusters: the seed of each k-means restart
 };
 
 class Rng {

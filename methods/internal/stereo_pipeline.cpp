@@ -1,0 +1,253 @@
+#include "methods/internal/stereo_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/thread_pool.h"
+#include "forest/leaves.h"
+#include "forest/objectives.h"
+#include "forest/train.h"
+#include "scenes/pixel_sampling.h"
+
+namespace posebench::methods::internal {
+namespace {
+
+// Column-major features of the samples `ids` of a row-major matrix (what AxisAlignedFeature reads).
+std::vector<float> Columns(std::span<const float> rows, int dims, std::span<const int64_t> ids) {
+  std::vector<float> columns(ids.size() * static_cast<size_t>(dims));
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const float* row = rows.data() + static_cast<size_t>(ids[i]) * static_cast<size_t>(dims);
+    for (int d = 0; d < dims; ++d) columns[static_cast<size_t>(d) * ids.size() + i] = row[d];
+  }
+  return columns;
+}
+
+forest::TrainOptions StageOptions(const StereoGridOptions& options, int trees, int depth,
+                                  uint64_t seed) {
+  forest::TrainOptions train;
+  train.num_trees = trees;
+  train.max_depth = depth;
+  train.candidate_features = options.candidate_features;
+  train.candidate_thresholds = options.candidate_thresholds;
+  train.min_samples_leaf = options.min_samples_leaf;
+  // §3.4: each tree sees a bootstrap of the training data (here of the pixels).
+  train.bootstrap = true;
+  train.seed = seed;
+  return train;
+}
+
+}  // namespace
+
+void JointModesLeaf::Fit(std::span<const uint32_t> samples, core::Rng& rng, float* out) const {
+  std::fill(out, out + leaf_size(), 0.0f);
+  if (samples.empty()) return;
+  const std::vector<uint32_t> kept = forest::ReservoirSample(samples, reservoir_, rng);
+  const double scale = static_cast<double>(samples.size()) / static_cast<double>(kept.size());
+  const std::vector<double> ones(kept.size(), 1.0);
+  std::vector<Eigen::Vector3d> points(kept.size());
+  MeanShiftOptions mean_shift;
+  mean_shift.max_modes = 1;
+  mean_shift.max_points = reservoir_;
+  for (int j = 0; j < kNumJoints; ++j) {
+    for (size_t i = 0; i < kept.size(); ++i) {
+      const float* o = offsets_.data() + static_cast<size_t>(kept[i]) * kOffsetSize + 3 * j;
+      points[i] = Eigen::Vector3d(o[0], o[1], o[2]);
+    }
+    const std::vector<Mode> modes = MeanShiftModes(points, ones, bandwidth_m_, mean_shift);
+    if (modes.empty()) continue;
+    const Eigen::Vector3d& m = modes.front().position_m;
+    int64_t votes = 0;
+    for (const Eigen::Vector3d& p : points) votes += (p - m).norm() <= bandwidth_m_;
+    float* leaf = out + 4 * j;
+    leaf[0] = static_cast<float>(static_cast<double>(votes) * scale);
+    for (int c = 0; c < 3; ++c) leaf[1 + c] = static_cast<float>(m[c]);
+  }
+}
+
+StereoForeground ExtractStereoForeground(const scenes::HumanFrame& frame, uint64_t dataset_seed,
+                                         int count) {
+  const int w = frame.depth_m.width(), h = frame.depth_m.height();
+  StereoForeground fg;
+  fg.points_m = core::Image<float>(w, h, 3, 0.0f);
+  fg.mask = core::Image<uint8_t>(w, h, 1, 0);
+  const bool has_mask = frame.mask.width() == w && frame.mask.height() == h;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float d = frame.depth_m(x, y);
+      if (!has_mask || frame.mask(x, y) == 0 || !(d > 0.0f) || !std::isfinite(d)) continue;
+      fg.mask(x, y) = 1;
+      const Eigen::Vector3d p = frame.camera.intrinsics.Unproject(Eigen::Vector2d(x, y), d);
+      for (int c = 0; c < 3; ++c) fg.points_m(x, y, c) = static_cast<float>(p[c]);
+    }
+  for (const scenes::PixelCoord& p :
+       scenes::SampleForegroundPixels(fg.mask.view(), count, dataset_seed, frame.frame))
+    fg.pixels.push_back({0, static_cast<uint16_t>(p.x), static_cast<uint16_t>(p.y)});
+  return fg;
+}
+
+StereoTrainingSet ReadStereoTrainingSet(const scenes::HumanDataset& data, int64_t num_frames,
+                                        int pixels_per_image, std::span<const GridSize> grids) {
+  struct FrameSamples {
+    std::vector<std::vector<float>> features;
+    std::vector<float> offsets;
+  };
+  const uint64_t seed = data.dataset().manifest().seed;
+  std::vector<FrameSamples> frames(static_cast<size_t>(num_frames));
+  core::ParallelFor(0, num_frames, 1, [&](int64_t b, int64_t e) {
+    for (int64_t f = b; f < e; ++f) {
+      const scenes::HumanFrame frame = data.Read(f, {.depth = true, .parts = false, .mask = true});
+      const StereoForeground fg = ExtractStereoForeground(frame, seed, pixels_per_image);
+      FrameSamples& out = frames[static_cast<size_t>(f)];
+      for (const GridSize& g : grids)
+        out.features.push_back(forest::ComputeGridFeatures(
+            fg.points_m.view(), fg.mask.view(), fg.pixels, g.rows, g.cols, kEmptyCellValue));
+      for (const forest::PixelSample& px : fg.pixels)
+        for (int j = 0; j < kNumJoints; ++j)
+          for (int c = 0; c < 3; ++c)
+            out.offsets.push_back(static_cast<float>(
+                frame.joints_camera_m[static_cast<size_t>(j)][c] - fg.points_m(px.x, px.y, c)));
+    }
+  });
+  StereoTrainingSet set;
+  set.features.resize(grids.size());
+  for (int64_t f = 0; f < num_frames; ++f) {
+    FrameSamples& s = frames[static_cast<size_t>(f)];
+    for (size_t g = 0; g < grids.size(); ++g)
+      set.features[g].insert(set.features[g].end(), s.features[g].begin(), s.features[g].end());
+    set.offsets.insert(set.offsets.end(), s.offsets.begin(), s.offsets.end());
+    set.frame.insert(set.frame.end(), s.offsets.size() / kOffsetSize, static_cast<int32_t>(f));
+    s = {};
+  }
+  return set;
+}
+
+GridForest TrainOrientationForest(const StereoTrainingSet& set, int grid_index,
+                                  std::span<const int64_t> ids, std::span<const int> frame_clusters,
+                                  int num_clusters, const StereoGridOptions& options,
+                                  forest::TrainSummary* summary) {
+  const std::vector<float>& rows = set.features[static_cast<size_t>(grid_index)];
+  const int dims = static_cast<int>(rows.size() / static_cast<size_t>(set.size()));
+  const std::vector<float> columns = Columns(rows, dims, ids);
+  std::vector<int32_t> labels(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i)
+    labels[i] = frame_clusters[static_cast<size_t>(set.frame[static_cast<size_t>(ids[i])])];
+  const auto n = static_cast<int64_t>(ids.size());
+  const forest::AxisAlignedFeature feature(columns, n, dims);
+  // Eq. 3: class weights from the whole training set's cluster frequencies.
+  const forest::ReweightedShannonObjective objective(labels, num_clusters);
+  const forest::ClassHistogramLeaf leaf(labels, num_clusters);
+  return forest::Train(
+      feature, objective, leaf, n,
+      StageOptions(options, options.stage1_trees, options.stage1_depth, options.seed), summary);
+}
+
+GridForest TrainPoseForest(const StereoTrainingSet& set, int grid_index,
+                           std::span<const int> frame_clusters, int cluster,
+                           const StereoGridOptions& options, forest::TrainSummary* summary) {
+  std::vector<int64_t> ids;
+  for (int64_t s = 0; s < set.size(); ++s)
+    if (frame_clusters[static_cast<size_t>(set.frame[static_cast<size_t>(s)])] == cluster)
+      ids.push_back(s);
+  if (ids.size() < 2) {
+    GridForest empty;
+    empty.tags = {forest::AxisAlignedFeature::kTag, forest::GaussianEntropyObjective::kTag,
+                  JointModesLeaf::kTag};
+    empty.leaf_size = 4 * kNumJoints;
+    if (summary != nullptr) *summary = {};
+    return empty;
+  }
+  const std::vector<float>& rows = set.features[static_cast<size_t>(grid_index)];
+  const int dims = static_cast<int>(rows.size() / static_cast<size_t>(set.size()));
+  const std::vector<float> columns = Columns(rows, dims, ids);
+  std::vector<float> offsets(ids.size() * kOffsetSize);
+  for (size_t i = 0; i < ids.size(); ++i)
+    std::copy_n(set.offsets.begin() + static_cast<std::ptrdiff_t>(ids[i]) * kOffsetSize,
+                kOffsetSize, offsets.begin() + static_cast<std::ptrdiff_t>(i) * kOffsetSize);
+  const auto n = static_cast<int64_t>(ids.size());
+  const forest::AxisAlignedFeature feature(columns, n, dims);
+  // Eq. 4: joints independent, so the covariance of the 3N offsets is diagonal.
+  const forest::GaussianEntropyObjective objective(
+      offsets, kOffsetSize, {forest::Covariance::kDiagonal, {}, 1e-6, false});
+  const JointModesLeaf leaf(offsets, options.leaf_bandwidth_m, options.leaf_reservoir);
+  const uint64_t seed = core::HashCombine(options.seed, static_cast<uint64_t>(cluster) + 1);
+  return forest::Train(feature, objective, leaf, n,
+                       StageOptions(options, options.stage2_trees, options.stage2_depth, seed),
+                       summary);
+}
+
+std::vector<double> ClusterProbabilities(const GridForest& forest, std::span<const float> features,
+                                         int64_t n, int dims, int num_clusters) {
+  std::vector<double> p(static_cast<size_t>(num_clusters), 0.0);
+  if (n == 0 || forest.trees.empty()) return p;
+  const std::vector<float> columns = forest::ToColumnMajor(features, n, dims);
+  const forest::AxisAlignedFeature feature(columns, n, dims);
+  std::vector<float> histograms(static_cast<size_t>(n) * static_cast<size_t>(num_clusters));
+  forest::PredictAverage(forest, feature, n, histograms);
+  for (int64_t s = 0; s < n; ++s)
+    for (int c = 0; c < num_clusters; ++c)
+      p[static_cast<size_t>(c)] += histograms[static_cast<size_t>(s * num_clusters + c)];
+  for (double& v : p) v /= static_cast<double>(n);
+  return p;
+}
+
+StereoFramePrediction PredictStereoFrame(const StereoGridModelView& model,
+                                         const StereoForeground& fg, bool joints) {
+  const int k = model.clusters->num_clusters;
+  const int dims = model.grid.dims();
+  StereoFramePrediction out;
+  out.joints_m.setConstant(std::numeric_limits<double>::quiet_NaN());
+  const auto n = static_cast<int64_t>(fg.pixels.size());
+  const std::vector<float> rows =
+      forest::ComputeGridFeatures(fg.points_m.view(), fg.mask.view(), fg.pixels, model.grid.rows,
+                                  model.grid.cols, kEmptyCellValue);
+  out.cluster_probabilities = ClusterProbabilities(*model.orientation, rows, n, dims, k);
+  // The most probable clusters, ties to the lower index.
+  std::vector<int> order(static_cast<size_t>(k));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return out.cluster_probabilities[static_cast<size_t>(a)] >
+           out.cluster_probabilities[static_cast<size_t>(b)];
+  });
+  out.cluster = order.front();
+  if (n == 0 || !joints) return out;
+  const std::vector<float> columns = forest::ToColumnMajor(rows, n, dims);
+  const forest::AxisAlignedFeature feature(columns, n, dims);
+  std::array<std::vector<Eigen::Vector3d>, kNumJoints> votes;
+  std::array<std::vector<double>, kNumJoints> weights;
+  const int top = std::min(model.options->top_clusters, k);
+  for (int rank = 0; rank < top; ++rank) {
+    const int c = order[static_cast<size_t>(rank)];
+    const GridForest& forest = model.pose[static_cast<size_t>(c)];
+    const double p = out.cluster_probabilities[static_cast<size_t>(c)];
+    if (forest.trees.empty() || !(p > 0.0)) continue;
+    const auto trees = static_cast<int64_t>(forest.trees.size());
+    std::vector<float> leaves(static_cast<size_t>(n * trees) * (4 * kNumJoints));
+    forest::PredictPooled(forest, feature, n, leaves);
+    for (int64_t s = 0; s < n; ++s) {
+      const forest::PixelSample& px = fg.pixels[static_cast<size_t>(s)];
+      const Eigen::Vector3d point(fg.points_m(px.x, px.y, 0), fg.points_m(px.x, px.y, 1),
+                                  fg.points_m(px.x, px.y, 2));
+      for (int64_t t = 0; t < trees; ++t) {
+        const float* leaf = leaves.data() + static_cast<size_t>(s * trees + t) * (4 * kNumJoints);
+        for (int j = 0; j < kNumJoints; ++j) {
+          const float* m = leaf + 4 * j;
+          if (!(m[0] > 0.0f)) continue;
+          votes[static_cast<size_t>(j)].push_back(point + Eigen::Vector3d(m[1], m[2], m[3]));
+          // A vote counts its leaf mode's weight times its cluster's probability.
+          weights[static_cast<size_t>(j)].push_back(p * m[0]);
+        }
+      }
+    }
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    const std::vector<Mode> modes =
+        MeanShiftModes(votes[static_cast<size_t>(j)], weights[static_cast<size_t>(j)],
+                       model.options->vote_bandwidth_m, {.max_modes = 1});
+    if (!modes.empty()) out.joints_m.row(j) = modes.front().position_m.transpose();
+  }
+  return out;
+}
+
+}  // namespace posebench::methods::internal
