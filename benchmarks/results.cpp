@@ -206,13 +206,13 @@ MetricDirection DirectionOf(std::string_view name) {
   const auto contains = [&](std::string_view part) {
     return name.find(part) != std::string_view::npos;
   };
-  if (name == "msJE" || contains("error") ||
+  if (name == "msJE" || contains("error") || contains("violation") ||
       (name.size() > 2 && name.substr(name.size() - 2) == "_m")) {
     return MetricDirection::kLowerIsBetter;
   }
-  if (contains("acc") || starts("mAP") || starts("AP") || contains("f_measure") ||
-      contains("precision") || contains("recall") || starts("add@") || starts("adi@") ||
-      contains("5cm5deg")) {
+  if (contains("acc") || name == "regularity" || starts("mAP") || starts("AP") ||
+      contains("f_measure") || contains("precision") || contains("recall") || starts("add@") ||
+      starts("adi@") || contains("5cm5deg")) {
     return MetricDirection::kHigherIsBetter;
   }
   return MetricDirection::kUnknown;

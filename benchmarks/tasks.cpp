@@ -1,89 +1,26 @@
 #include "benchmarks/tasks.h"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 
 #include "benchmarks/image_tasks.h"
+#include "benchmarks/internal/joint_ground_truth.h"
+#include "benchmarks/skeleton_tasks.h"
 #include "bodymodels/skeleton.h"
 #include "core/error.h"
 #include "core/json.h"
 #include "core/strings.h"
-#include "core/thread_pool.h"
 #include "metrics/prediction_files.h"
-#include "scenes/human_dataset.h"
 
 namespace posebench::benchmarks {
 namespace {
 
 constexpr int kJoints = bodymodels::kNumJoints;
 
-// 1-based line of `path` whose JSON object has "frame": frame (0 if none), for error messages.
-int64_t LineOfFrame(const std::filesystem::path& path, int64_t frame) {
-  std::ifstream in(path);
-  int64_t line_number = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_number;
-    const core::Json json = core::Json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (json.is_object() && json.contains("frame") && json["frame"].is_number_integer() &&
-        json["frame"].get<int64_t>() == frame)
-      return line_number;
-  }
-  return 0;
-}
-
-std::vector<std::string> JointNames() {
-  std::vector<std::string> names;
-  for (int j = 0; j < kJoints; ++j) names.emplace_back(bodymodels::JointName(j));
-  return names;
-}
-
-Curve PerJointCurve(std::string y_label, std::vector<double> values) {
-  Curve curve;
-  curve.x_label = "joint";
-  curve.y_label = std::move(y_label);
-  for (int j = 0; j < static_cast<int>(values.size()); ++j) curve.x.push_back(j);
-  curve.y = std::move(values);
-  curve.x_names = JointNames();
-  return curve;
-}
-
-struct HumanGroundTruth {
-  std::vector<metrics::JointSet> joints;
-  metrics::VisibilityMask visible;
-};
-
-HumanGroundTruth ReadHumanGroundTruth(const std::filesystem::path& dataset_dir) {
-  const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
-  const int64_t frames = data.frames();
-  HumanGroundTruth gt;
-  gt.joints.resize(static_cast<size_t>(frames));
-  gt.visible.resize(frames, kJoints);
-  core::ParallelFor(0, frames, 8, [&](int64_t b, int64_t e) {
-    for (int64_t f = b; f < e; ++f) {
-      const scenes::HumanFrame frame =
-          data.Read(f, {.depth = false, .parts = false, .mask = false});
-      if (frame.joints_camera_m.size() != static_cast<size_t>(kJoints))
-        throw core::Error::BadInput(dataset_dir.string(),
-                                    core::StrCat("frame ", f, " has ", frame.joints_camera_m.size(),
-                                                 " joints, expected ", kJoints));
-      metrics::JointSet& set = gt.joints[static_cast<size_t>(f)];
-      set.resize(kJoints, 3);
-      for (int j = 0; j < kJoints; ++j) {
-        set.row(j) = frame.joints_camera_m[static_cast<size_t>(j)].transpose();
-        gt.visible(f, j) = frame.joint_visible.size() == static_cast<size_t>(kJoints)
-                               ? frame.joint_visible[static_cast<size_t>(j)] != 0
-                               : true;
-      }
-    }
-  });
-  return gt;
-}
-
 TaskEvaluation EvaluateHumanJoints(const std::filesystem::path& dataset_dir,
                                    const std::filesystem::path& predictions,
                                    const EvalOptions& options) {
-  const HumanGroundTruth gt = ReadHumanGroundTruth(dataset_dir);
+  const internal::JointGroundTruth gt = internal::ReadJointGroundTruth(dataset_dir);
   const auto frames = static_cast<int64_t>(gt.joints.size());
   const std::map<int64_t, metrics::JointPredictionFrame> file =
       metrics::ReadJointPredictions(predictions, kJoints);
@@ -92,12 +29,10 @@ TaskEvaluation EvaluateHumanJoints(const std::filesystem::path& dataset_dir,
       metrics::JointSet::Constant(kJoints, 3, std::numeric_limits<double>::quiet_NaN()));
   std::vector<metrics::JointProposal> proposals;
   for (const auto& [frame, entry] : file) {
-    if (frame < 0 || frame >= frames) {
-      const int64_t line = LineOfFrame(predictions, frame);
+    if (frame < 0 || frame >= frames)
       throw core::Error::BadInput(
-          line > 0 ? core::StrCat(predictions.string(), ":", line) : predictions.string(),
+          internal::FrameWhere(predictions, frame),
           core::StrCat("frame ", frame, " is not in the dataset (frames 0..", frames - 1, ")"));
-    }
     predicted[static_cast<size_t>(frame)] = entry.joints;
     if (!entry.proposals.empty()) {
       for (metrics::JointProposal p : entry.proposals) {
@@ -116,11 +51,14 @@ TaskEvaluation EvaluateHumanJoints(const std::filesystem::path& dataset_dir,
   return evaluation;
 }
 
-void ExportHumanJoints(const std::filesystem::path& dataset_dir, const std::filesystem::path& out) {
-  const HumanGroundTruth gt = ReadHumanGroundTruth(dataset_dir);
-  std::map<int64_t, metrics::JointPredictionFrame> file;
-  for (size_t f = 0; f < gt.joints.size(); ++f) file[static_cast<int64_t>(f)].joints = gt.joints[f];
-  metrics::WriteJointPredictions(out, file);
+// The columns of the MSIG paper's 19 evaluation joints.
+Eigen::MatrixXd MsigJointErrors(const Eigen::MatrixXd& errors) {
+  const std::span<const int> joints = bodymodels::MsigEvaluationJoints().joints;
+  if (errors.cols() == 0) return errors;  // No frames.
+  Eigen::MatrixXd out(errors.rows(), static_cast<Eigen::Index>(joints.size()));
+  for (size_t k = 0; k < joints.size(); ++k)
+    out.col(static_cast<Eigen::Index>(k)) = errors.col(joints[k]);
+  return out;
 }
 
 void RequireTask(std::string_view task) {
@@ -142,17 +80,21 @@ core::Json EstimateJson(const metrics::Estimate& e) {
 
 const std::vector<std::string>& Tasks() {
   static const std::vector<std::string> tasks = {"human_joints", "human_parts",
-                                                 "human_correspondences"};
+                                                 "human_correspondences", "skeleton_correction"};
   return tasks;
 }
 
 const std::vector<std::string>& TaskMetricNames(std::string_view task) {
   static const std::map<std::string, std::vector<std::string>, std::less<>> names = {
       {"human_joints",
-       {"worst_joint_acc@0.10", "worst_joint_acc@0.20", "joint_acc@0.10", "mAP@0.10", "msJE"}},
+       {"worst_joint_acc@0.10", "worst_joint_acc@0.20", "joint_acc@0.10", "mAP@0.10", "msJE",
+        "worst_joint_acc19@0.10", "worst_joint_acc19@0.20"}},
       {"human_parts", {"part_acc", "part_mean_class_acc"}},
       {"human_correspondences",
-       {"corr_acc@0.05", "corr_acc@0.10", "corr_acc@0.15", "corr_acc_mean", "corr_mean_error_m"}}};
+       {"corr_acc@0.05", "corr_acc@0.10", "corr_acc@0.15", "corr_acc_mean", "corr_mean_error_m"}},
+      {"skeleton_correction",
+       {"msJE", "joint_acc@0.10", "worst_joint_acc@0.10", "regularity", "bone_length_error",
+        "angle_violation_fraction"}}};
   RequireTask(task);
   return names.find(task)->second;
 }
@@ -173,20 +115,28 @@ TaskEvaluation EvaluateJoints(std::span<const metrics::JointSet> ground_truth,
   m["joint_acc@0.10"] = metrics::JointAccuracy(errors, 0.10, b);
   m["mAP@0.10"] = metrics::MeanAveragePrecision(ground_truth, visible, proposals, 0.10, b);
   m["msJE"] = metrics::MeanSumJointError(errors, b);
+  // The MSIG paper's 19 evaluation joints (§5: every canonical joint but Spine).
+  const Eigen::MatrixXd errors19 = MsigJointErrors(errors);
+  m["worst_joint_acc19@0.10"] = metrics::WorstJointAccuracy(errors19, 0.10, b);
+  m["worst_joint_acc19@0.20"] = metrics::WorstJointAccuracy(errors19, 0.20, b);
 
   Curve worst;
   worst.x_label = "D (m)";
   worst.y_label = "fraction of frames with worst joint error <= D";
   worst.x = metrics::Thresholds(0.0, 0.30, 0.01);
   worst.y = metrics::WorstJointCurve(errors, worst.x);
+  Curve worst19 = worst;
+  worst19.y_label = "fraction of frames with worst error over the 19 MSIG joints <= D";
+  worst19.y = metrics::WorstJointCurve(errors19, worst19.x);
   evaluation.curves["worst_joint"] = std::move(worst);
+  evaluation.curves["worst_joint19"] = std::move(worst19);
   evaluation.curves["joint_acc@0.10"] =
-      PerJointCurve("accuracy within 0.10 m", metrics::PerJointAccuracy(errors, 0.10));
-  evaluation.curves["AP@0.10"] =
-      PerJointCurve("average precision at 0.10 m",
-                    metrics::AveragePrecisionPerJoint(ground_truth, visible, proposals, 0.10));
+      internal::PerJointCurve("accuracy within 0.10 m", metrics::PerJointAccuracy(errors, 0.10));
+  evaluation.curves["AP@0.10"] = internal::PerJointCurve(
+      "average precision at 0.10 m",
+      metrics::AveragePrecisionPerJoint(ground_truth, visible, proposals, 0.10));
   evaluation.curves["median_error_m"] =
-      PerJointCurve("median error (m)", metrics::PerJointMedianError(errors));
+      internal::PerJointCurve("median error (m)", metrics::PerJointMedianError(errors));
   return evaluation;
 }
 
@@ -196,6 +146,8 @@ TaskEvaluation EvaluateTask(std::string_view task, const std::filesystem::path& 
   if (task == "human_parts") return EvaluateHumanParts(dataset_dir, predictions, options);
   if (task == "human_correspondences")
     return EvaluateHumanCorrespondences(dataset_dir, predictions, options);
+  if (task == "skeleton_correction")
+    return EvaluateSkeletonCorrection(dataset_dir, predictions, options);
   return EvaluateHumanJoints(dataset_dir, predictions, options);
 }
 
@@ -204,7 +156,8 @@ void ExportGroundTruth(std::string_view task, const std::filesystem::path& datas
   RequireTask(task);
   if (task == "human_parts") return ExportHumanParts(dataset_dir, out);
   if (task == "human_correspondences") return ExportHumanCorrespondences(dataset_dir, out);
-  ExportHumanJoints(dataset_dir, out);
+  // human_joints and skeleton_correction share the format and the ground truth.
+  ExportJointGroundTruth(dataset_dir, out);
 }
 
 core::Json TaskEvaluationToJson(const TaskEvaluation& evaluation) {

@@ -2,10 +2,11 @@
 // prediction format, so that any method — ours or an external one — is scored the same way
 // (`posebench eval`, `posebench export-gt`, the suites).
 //
-// Task human_joints (datasets of kind human_depth or human_stereo): joint prediction files
-// (metrics/prediction_files.h, docs/formats.md), scored with worst-joint accuracy (MSIG / Taylor),
-// accuracy within 10 cm (stereo paper), AP per joint and mAP at 0.1 m (Shotton 2011) and msJE
-// (pose-correction paper), every one with a bootstrap 95% interval over frames.
+// Task human_joints (datasets of kind human_depth, human_stereo or skeleton_pairs): joint
+// prediction files (metrics/prediction_files.h, docs/formats.md), scored with worst-joint accuracy
+// over all 20 joints and over the MSIG paper's 19 (MSIG / Taylor), accuracy within 10 cm (stereo
+// paper), AP per joint and mAP at 0.1 m (Shotton 2011) and msJE (pose-correction paper), every one
+// with a bootstrap 95% interval over frames. Task skeleton_correction: benchmarks/skeleton_tasks.h.
 #pragma once
 
 #include <filesystem>
