@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "benchmarks/internal/report_text.h"
+#include "benchmarks/internal/sweep_plot.h"
 #include "benchmarks/split.h"
 #include "core/file.h"
 #include "core/strings.h"
@@ -110,8 +111,33 @@ bool HasProtocol(const SuiteResults& results) {
   return false;
 }
 
-constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                    "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+// The sweeps of the results (benchmarks/internal/sweep_plot.h): a Markdown table each.
+void SweepsMarkdown(const SuiteResults& results, std::ostringstream& md) {
+  const std::vector<internal::Sweep> sweeps = internal::FindSweeps(results);
+  if (sweeps.empty()) return;
+  md << "## Parameter sweeps\n\nRuns of one method on one task and test set whose resolved "
+        "parameters differ in one numeric key only, by that key (plots in "
+        "`leaderboard.html`).\n\n";
+  for (const internal::Sweep& sweep : sweeps)
+    md << "### " << sweep.key << ": " << sweep.task << " on " << sweep.dataset << "\n\n"
+       << internal::SweepMarkdown(sweep) << "\n";
+}
+
+// The same as plots: every metric of the task against the key, per sweep.
+void SweepsHtml(const SuiteResults& results, std::ostringstream& html) {
+  const std::vector<internal::Sweep> sweeps = internal::FindSweeps(results);
+  if (sweeps.empty()) return;
+  html << "<h2>Parameter sweeps</h2>\n<p class=\"note\">Runs of one method on one task and test "
+          "set whose resolved parameters differ in one numeric key only: each metric against "
+          "that key, with its 95% interval.</p>\n";
+  for (const internal::Sweep& sweep : sweeps) {
+    html << "<h3>" << EscapeHtml(sweep.key) << ": " << EscapeHtml(sweep.task) << " on "
+         << EscapeHtml(sweep.dataset) << "</h3>\n<div class=\"plots\">\n";
+    for (const std::string& metric : internal::SweepMetrics(sweep))
+      html << internal::SweepSvg(sweep, metric);
+    html << "</div>\n";
+  }
+}
 
 }  // namespace
 
@@ -146,6 +172,7 @@ std::string LeaderboardMarkdown(const SuiteResults& results) {
     md << "Timings (seconds; not compared):\n\n";
     table(timings, true);
   }
+  SweepsMarkdown(results, md);
   if (HasProtocol(results)) {
     md << "## Protocol\n\nPer run: the split, the distribution of each test frame's nearest "
           "training pose (mean joint distance in the world frame after aligning the hip centre; "
@@ -199,12 +226,7 @@ std::string CurveSvg(const SuiteResults& results, const std::string& curve_name,
   const auto px = [&](double x) { return left + (x - x_min) / (x_max - x_min) * pw; };
   const auto py = [&](double y) { return top + ph - std::clamp(y / y_max, 0.0, 1.0) * ph; };
   std::ostringstream svg;
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
-      << "\" viewBox=\"0 0 " << w << " " << h << "\" role=\"img\">\n";
-  svg << "<title>" << EscapeHtml(title) << "</title>\n";
-  svg << "<rect x=\"0\" y=\"0\" width=\"" << w << "\" height=\"" << h << "\" fill=\"#fff\"/>\n";
-  svg << "<text x=\"" << left << "\" y=\"18\" font-size=\"14\" font-weight=\"bold\">"
-      << EscapeHtml(title) << "</text>\n";
+  svg << internal::SvgOpening(w, h, left, title);
   // Grid and y ticks.
   for (int k = 0; k <= 5; ++k) {
     const double y = y_max * k / 5.0;
@@ -235,7 +257,7 @@ std::string CurveSvg(const SuiteResults& results, const std::string& curve_name,
   // One polyline (and markers) per entry; non-finite points break the line.
   for (size_t k = 0; k < entries.size(); ++k) {
     const Curve& c = entries[k]->curves.at(curve_name);
-    const char* colour = kColours[k % std::size(kColours)];
+    const char* colour = internal::SeriesColour(k);
     std::ostringstream points;
     for (size_t i = 0; i < c.x.size(); ++i) {
       if (!std::isfinite(c.y[i])) continue;
@@ -324,7 +346,9 @@ std::string LeaderboardHtml(const SuiteResults& results) {
   html << CurveSvg(results, "median_error_m", "Median error per joint (m)");
   html << CurveSvg(results, "correspondence", "Correspondences within geodesic error d");
   html << CurveSvg(results, "part_class_acc", "Per-pixel accuracy per body part");
-  html << "</div>\n</body>\n</html>\n";
+  html << "</div>\n";
+  SweepsHtml(results, html);
+  html << "</body>\n</html>\n";
   return html.str();
 }
 

@@ -1,6 +1,8 @@
 // Leaderboards of a suite's results: a markdown table per task (every metric with its 95%
 // interval, timings, paper figures for context), and a self-contained HTML page (inline CSS and
-// SVG, no scripts, no external resources) with the same tables and plots of the curves.
+// SVG, no scripts, no external resources) with the same tables and plots of the curves. Runs of
+// one method that differ in one numeric parameter get a section of their own: a table, and plots
+// of the task's metrics against that parameter (benchmarks/internal/sweep_plot.h).
 #pragma once
 
 #include <filesystem>
