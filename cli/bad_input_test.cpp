@@ -357,6 +357,66 @@ TEST_F(BadInput, JointPredictionFilesExitTwoNamingTheFileAndLine) {
   });
 }
 
+// skeleton_correction scores complete skeletons: a missing frame or a null joint is refused, not
+// scored as missed; so is a skeleton_pairs dataset without its ground-truth skeleton (GS).
+TEST_F(BadInput, SkeletonCorrectionInputsExitTwoNamingTheFileAndFrame) {
+  const std::string gt = core::ReadFileToString(Dir() / "gt.jsonl");
+  std::vector<core::Json> lines;
+  for (const auto& line : core::StrSplit(gt, '\n'))
+    if (!line.empty()) lines.push_back(core::Json::parse(line));
+  auto jsonl = [](const std::vector<core::Json>& rows) {
+    std::string text;
+    for (const auto& row : rows) text += row.dump() + "\n";
+    return text;
+  };
+  std::vector<core::Json> missing = lines;
+  missing.erase(missing.begin() + 2);
+  std::vector<core::Json> null_joint = lines;
+  null_joint[1]["joints"][6] = nullptr;
+  std::vector<core::Json> short_rows = lines;
+  short_rows[0]["joints"].erase(19);
+  std::string nan_line = lines[1].dump();
+  nan_line.replace(nan_line.find("[[") + 2,
+                   nan_line.find(',', nan_line.find("[[")) - (nan_line.find("[[") + 2), "NaN");
+
+  const fs::path pairs_config = Dir() / "pairs.yaml";
+  core::WriteFileAtomically(pairs_config,
+                            "kind: skeleton_pairs\nseed: 5\nframes: 3\ncamera: {width: 64, "
+                            "height: 48}\nmotion: {clips: [bvh_01_01], frame_stride: 20, "
+                            "sequence_frames: 3}\nbody: {shapes: [0]}\noutput: {write_depth: "
+                            "false}\n");
+  const fs::path pairs = Dir() / "pairs_no_gs";
+  ASSERT_EQ(RunPosebenchCommand(
+                core::StrCat("--quiet generate ", Quote(pairs_config), " --out ", Quote(pairs)))
+                .exit_code,
+            0);
+  core::Json frame = core::ReadJsonFile(pairs / "frames/000001.json");
+  frame.erase("gt_camera_m");
+  core::WriteJsonFile(pairs / "frames/000001.json", frame);
+
+  const std::string eval = "eval --task skeleton_correction --bootstrap-resamples 10 --json " +
+                           Quote(Dir() / "out" / "e.json") + " --dataset ";
+  const std::string human = eval + Quote(Dir() / "human") + " --predictions ";
+  Expect({
+      {"skeleton corrections", "missing frame", human + Write("sc_missing.jsonl", jsonl(missing)),
+       "sc_missing.jsonl: frame 2 has no prediction"},
+      {"skeleton corrections", "null joint", human + Write("sc_null.jsonl", jsonl(null_joint)),
+       "sc_null.jsonl:2: frame 1: joint 6 (WristLeft) is null"},
+      {"skeleton corrections", "NaN",
+       human + Write("sc_nan.jsonl", lines[0].dump() + "\n" + nan_line + "\n"), "sc_nan.jsonl:2:"},
+      {"skeleton corrections", "wrong joint count",
+       human + Write("sc_count.jsonl", jsonl(short_rows)),
+       "sc_count.jsonl:1: \"joints\" has 19 rows, expected 20"},
+      {"skeleton_pairs dataset", "frame without its GS",
+       eval + Quote(pairs) + " --predictions " + Quote(Dir() / "gt.jsonl"),
+       "frames/000001.json: [json.exception.out_of_range.403] key 'gt_camera_m' not found"},
+      {"skeleton_pairs dataset", "frame without its GS (export-gt)",
+       "export-gt --task skeleton_correction --dataset " + Quote(pairs) + " --out " +
+           Quote(Dir() / "out" / "gt.jsonl"),
+       "frames/000001.json: [json.exception.out_of_range.403] key 'gt_camera_m' not found"},
+  });
+}
+
 TEST_F(BadInput, DatasetsOnDiskExitTwoNamingTheFile) {
   const std::string predict = "predict --method mean_pose --model " + Quote(Dir() / "mean.model") +
                               " --out " + Quote(Dir() / "out" / "p.jsonl") + " --dataset ";

@@ -239,6 +239,60 @@ TEST(EvalCommand, PartsAndCorrespondenceFoldersRoundTripAndBadFoldersExitTwo) {
   EXPECT_THAT(b.output, HasSubstr("000001.png"));
 }
 
+// skeleton_correction and human_joints on a skeleton_pairs dataset: both score the ground-truth
+// skeletons (GS) that export-gt writes, in the joint prediction format.
+TEST(EvalCommand, SkeletonCorrectionScoresSkeletonPairsThroughTheBinary) {
+  core::ScopedTempDir temp("posebench-eval-test");
+  const fs::path config = temp.path() / "pairs.yaml";
+  core::WriteFileAtomically(config,
+                            "kind: skeleton_pairs\nseed: 5\nframes: 4\ncamera: {width: 64, "
+                            "height: 48}\nmotion: {clips: [bvh_01_01], frame_stride: 20, "
+                            "sequence_frames: 2}\nbody: {shapes: [0, 7]}\noutput: {write_depth: "
+                            "false}\n");
+  const fs::path data = temp.path() / "pairs";
+  ASSERT_EQ(RunCli(core::StrCat("generate ", config.string(), " --out ", data.string())).exit_code,
+            0);
+  const fs::path gt = temp.path() / "gt.jsonl";
+  const fs::path gt_joints = temp.path() / "gt_joints.jsonl";
+  ASSERT_EQ(RunCli(core::StrCat("export-gt --task skeleton_correction --dataset ", data.string(),
+                                " --out ", gt.string()))
+                .exit_code,
+            0);
+  ASSERT_EQ(RunCli(core::StrCat("export-gt --task human_joints --dataset ", data.string(),
+                                " --out ", gt_joints.string()))
+                .exit_code,
+            0);
+  EXPECT_EQ(core::ReadFileToString(gt), core::ReadFileToString(gt_joints));
+
+  const fs::path out = temp.path() / "eval.json";
+  const Result r = RunCli(core::StrCat("eval --task skeleton_correction --dataset ", data.string(),
+                                       " --predictions ", gt.string(), " --json ", out.string(),
+                                       " --bootstrap-resamples 20"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const core::Json eval = core::ReadJsonFile(out);
+  EXPECT_EQ(eval["task"], "skeleton_correction");
+  EXPECT_EQ(eval["frames"], 4);
+  for (const char* key : {"value", "ci_low", "ci_high"}) {
+    EXPECT_EQ(eval["metrics"]["msJE"][key].get<double>(), 0.0) << key;
+    EXPECT_EQ(eval["metrics"]["regularity"][key].get<double>(), 1.0) << key;
+  }
+  for (const char* name : {"joint_acc@0.10", "worst_joint_acc@0.10"})
+    EXPECT_EQ(eval["metrics"][name]["value"].get<double>(), 1.0) << name;
+  for (const char* name : {"bone_length_error", "angle_violation_fraction"})
+    EXPECT_EQ(eval["metrics"][name]["value"].get<double>(), 0.0) << name;
+  EXPECT_EQ(eval["curves"]["per_joint_error_m"]["y"].size(), 20u);
+  EXPECT_TRUE(eval["curves"].contains("worst_joint"));
+
+  const Result joints =
+      RunCli(core::StrCat("eval --task human_joints --dataset ", data.string(), " --predictions ",
+                          gt.string(), " --json ", out.string(), " --bootstrap-resamples 20"));
+  ASSERT_EQ(joints.exit_code, 0) << joints.output;
+  const core::Json scored = core::ReadJsonFile(out);
+  for (const char* name : {"worst_joint_acc@0.10", "worst_joint_acc19@0.10", "mAP@0.10"})
+    EXPECT_EQ(scored["metrics"][name]["value"].get<double>(), 1.0) << name;
+  EXPECT_TRUE(scored["curves"].contains("worst_joint19"));
+}
+
 TEST(MethodsCommand, ShottonPartsPredictsPartsAndCorrespondencesDeterministically) {
   core::ScopedTempDir temp("posebench-methods-image-test");
   const fs::path train = GenerateTinyDataset(temp.path(), "train", 33);
