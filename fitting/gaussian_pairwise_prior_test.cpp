@@ -10,25 +10,11 @@
 namespace posebench::fitting {
 namespace {
 
+using internal::BadInputMessage;
 using ::testing::HasSubstr;
 
 std::vector<JointPositions> TrainingSkeletons(int n, uint64_t seed) {
-  std::vector<JointPositions> skeletons;
-  for (int i = 0; i < n; ++i) {
-    core::Rng rng = core::Rng::ForItem(seed, core::RngStream::kTest, static_cast<uint64_t>(i));
-    skeletons.push_back(internal::RandomTestSkeleton(false, 0.3, rng.Uniform(0.8, 1.2), rng));
-  }
-  return skeletons;
-}
-
-std::string BadInputMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::Error& e) {
-    EXPECT_EQ(e.kind(), core::ErrorKind::kBadInput);
-    return e.what();
-  }
-  return "no error";
+  return internal::RandomTestSkeletons(n, seed, 0.3, 0);
 }
 
 TEST(GaussianPairwisePrior, MeansAreTheScaleNormalisedOffsets) {

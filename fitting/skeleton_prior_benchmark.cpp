@@ -12,12 +12,7 @@ namespace posebench::fitting {
 namespace {
 
 std::vector<JointPositions> Skeletons(int n) {
-  std::vector<JointPositions> skeletons;
-  for (int i = 0; i < n; ++i) {
-    core::Rng rng = core::Rng::ForItem(1, core::RngStream::kTest, static_cast<uint64_t>(i));
-    skeletons.push_back(internal::RandomTestSkeleton(i % 3 == 0, 0.6, rng.Uniform(0.8, 1.2), rng));
-  }
-  return skeletons;
+  return internal::RandomTestSkeletons(n, 1, 0.6, 3);
 }
 
 VmfPriorOptions Clusters(int k) {

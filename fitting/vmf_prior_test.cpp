@@ -13,6 +13,7 @@
 namespace posebench::fitting {
 namespace {
 
+using internal::BadInputMessage;
 using ::testing::HasSubstr;
 
 // Wood's algorithm ("Simulation of the von Mises Fisher distribution") on S², where the cosine to
@@ -46,28 +47,13 @@ std::vector<JointPositions> VmfSkeletons(int n, const BoneDirections& means,
 
 // Half the skeletons with the arms down, half raised, interleaved; bones jittered by up to 0.3 rad.
 std::vector<JointPositions> TwoPoseFamilies(int n, uint64_t seed) {
-  std::vector<JointPositions> skeletons;
-  for (int i = 0; i < n; ++i) {
-    core::Rng rng = core::Rng::ForItem(seed, core::RngStream::kTest, static_cast<uint64_t>(i));
-    skeletons.push_back(internal::RandomTestSkeleton(i % 2 == 1, 0.3, rng.Uniform(0.8, 1.2), rng));
-  }
-  return skeletons;
+  return internal::RandomTestSkeletons(n, seed, 0.3, 2);
 }
 
 VmfPriorOptions Clusters(int k) {
   VmfPriorOptions options;
   options.clusters = k;
   return options;
-}
-
-std::string BadInputMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::Error& e) {
-    EXPECT_EQ(e.kind(), core::ErrorKind::kBadInput);
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(VmfLogNormalizer, MatchesTheClosedFormAndIntegratesToOne) {

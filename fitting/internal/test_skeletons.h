@@ -1,11 +1,16 @@
-// Synthetic 20-joint skeletons for the skeleton-prior tests: a standing body with the arms down
-// or raised, bones rotated at random around it, and skeletons built from given bone directions.
+// Synthetic 20-joint skeletons for the skeleton-prior tests and benchmarks: a standing body with
+// the arms down or raised, bones rotated at random around it, and skeletons built from given bone
+// offsets; plus the message of the bad-input Error a call throws.
 #pragma once
 
 #include <array>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
+#include "core/error.h"
 #include "core/rng.h"
 #include "fitting/skeleton_feature.h"
 
@@ -49,6 +54,30 @@ inline JointPositions RandomTestSkeleton(bool arms_raised, double max_angle_rad,
   }
   const Eigen::Vector3d root(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.2, 0.2), rng.Uniform(2.5, 3.5));
   return SkeletonFromOffsets(offsets, root);
+}
+
+// n skeletons, skeleton i drawn from the stream (seed, kTest, i): RandomTestSkeleton at a scale in
+// [0.8, 1.2), arms raised when raised_period > 0 and i % raised_period == raised_period - 1.
+inline std::vector<JointPositions> RandomTestSkeletons(int n, uint64_t seed, double max_angle_rad,
+                                                       int raised_period) {
+  std::vector<JointPositions> skeletons;
+  for (int i = 0; i < n; ++i) {
+    core::Rng rng = core::Rng::ForItem(seed, core::RngStream::kTest, static_cast<uint64_t>(i));
+    const bool raised = raised_period > 0 && i % raised_period == raised_period - 1;
+    skeletons.push_back(RandomTestSkeleton(raised, max_angle_rad, rng.Uniform(0.8, 1.2), rng));
+  }
+  return skeletons;
+}
+
+// The message of the bad-input Error that f throws; "no error", or "internal: <message>" for an
+// internal Error.
+inline std::string BadInputMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::Error& e) {
+    return e.kind() == core::ErrorKind::kBadInput ? e.what() : std::string("internal: ") + e.what();
+  }
+  return "no error";
 }
 
 }  // namespace posebench::fitting::internal
