@@ -11,6 +11,7 @@
 #include "forest/leaves.h"
 #include "forest/model_file.h"
 #include "forest/objectives.h"
+#include "methods/internal/correction_io.h"
 #include "methods/internal/correction_pairs.h"
 #include "methods/internal/correction_priors.h"
 #include "methods/pose_correction.h"
@@ -90,11 +91,7 @@ class PoseCorrectionMethod final : public Method {
     const PoseCorrectionOptions options =
         PoseCorrectionOptionsFromJson(params, set(), core::StrCat(name(), " params"));
     const internal::CorrectionTrainingPairs pairs =
-        internal::ReadCorrectionTrainingPairs(dataset_dir, inputs.at("estimates"));
-    if (pairs.estimates.empty())
-      throw core::Error::BadInput(
-          inputs.at("estimates").string(),
-          core::StrCat("no frame of ", dataset_dir.string(), " has a finite estimate to train on"));
+        internal::ReadNonEmptyTrainingPairs(dataset_dir, inputs.at("estimates"));
     forest::TrainSummary forest_summary;
     CorrectionForest forest =
         TrainCorrectionForest(pairs.estimates, pairs.ground_truth, options, &forest_summary);
@@ -139,33 +136,17 @@ class PoseCorrectionMethod final : public Method {
     const int64_t frames = internal::CorrectionDatasetFrames(dataset_dir);
     const std::map<int64_t, CorrectionSkeleton> estimates =
         internal::ReadEstimateSkeletons(inputs.at("estimates"), frames, dataset_dir);
-    std::vector<int64_t> keys;
-    std::vector<const CorrectionSkeleton*> es;
-    for (const auto& [f, skeleton] : estimates) {
-      keys.push_back(f);
-      es.push_back(&skeleton);
-    }
-    std::vector<metrics::JointPredictionFrame> corrected(keys.size());
-    const auto descent_start = core::SteadyClock::now();
-    core::ParallelFor(0, static_cast<int64_t>(keys.size()), 4, [&](int64_t b, int64_t e) {
-      for (int64_t n = b; n < e; ++n) {
-        const CorrectionSkeleton& estimate = *es[static_cast<size_t>(n)];
-        // A frame whose ES has a null or non-finite joint is passed through unchanged.
-        corrected[static_cast<size_t>(n)].joints =
-            estimate.allFinite()
-                ? CorrectSkeleton(model.forest, model.prior.get(), model.options, estimate)
-                      .corrected
-                : estimate;
-      }
-    });
-    const double descent_s = core::SecondsSince(descent_start);
-    if (!keys.empty())
-      core::LogInfo(name(), ": ", keys.size(), " skeletons corrected, ",
-                    1000.0 * descent_s / static_cast<double>(keys.size()), " ms each on ",
+    // A frame whose ES has a null or non-finite joint is passed through unchanged.
+    const double descent_s = internal::WriteCorrectedPredictions(
+        estimates,
+        [&](const CorrectionSkeleton& es) {
+          return CorrectSkeleton(model.forest, model.prior.get(), model.options, es).corrected;
+        },
+        predictions_path);
+    if (!estimates.empty())
+      core::LogInfo(name(), ": ", estimates.size(), " skeletons corrected, ",
+                    1000.0 * descent_s / static_cast<double>(estimates.size()), " ms each on ",
                     core::DefaultThreadCount(), " thread(s)");
-    std::map<int64_t, metrics::JointPredictionFrame> file;
-    for (size_t n = 0; n < keys.size(); ++n) file[keys[n]] = std::move(corrected[n]);
-    metrics::WriteJointPredictions(predictions_path, file);
     return {core::SecondsSince(start), frames};
   }
 

@@ -8,6 +8,7 @@
 #include "core/strings.h"
 #include "core/thread_pool.h"
 #include "core/timing.h"
+#include "methods/internal/correction_io.h"
 #include "methods/internal/correction_pairs.h"
 #include "metrics/prediction_files.h"
 
@@ -53,19 +54,8 @@ struct KsysModel {
 
 KsysModel LoadModel(const std::filesystem::path& path) {
   const std::string where = path.string();
-  const std::string text = core::ReadFileToString(path);
-  if (text.starts_with("PBFOREST"))
-    throw core::Error::BadInput(where, "is a posebench forest model, not a ksys_nn model");
-  const core::Json model = core::ParseJson(text, where);
-  const std::string format = model.is_object() ? model.value("format", "") : "";
-  if (format != kFormatName)
-    throw core::Error::BadInput(
-        where, core::StrCat("not a ksys_nn model",
-                            format.empty() ? "" : core::StrCat(" (it holds ", format, ")")));
-  if (model.value("version", 0) != kKsysNnModelVersion)
-    throw core::Error::BadInput(
-        where, core::StrCat("ksys_nn model version ", model.value("version", 0), ", expected ",
-                            kKsysNnModelVersion));
+  const core::Json model =
+      internal::ReadJsonModel(path, kFormatName, "ksys_nn", kKsysNnModelVersion);
   KsysModel out;
   out.estimates = FeaturesFromJson(model.value("estimate_features", core::Json()),
                                    where + ": estimate_features");
@@ -103,11 +93,7 @@ class KsysNnMethod final : public Method {
     RequireInputs(*this, inputs, true, model_path.string());
     const auto start = core::SteadyClock::now();
     const internal::CorrectionTrainingPairs pairs =
-        internal::ReadCorrectionTrainingPairs(dataset_dir, inputs.at("estimates"));
-    if (pairs.estimates.empty())
-      throw core::Error::BadInput(
-          inputs.at("estimates").string(),
-          core::StrCat("no frame of ", dataset_dir.string(), " has a finite estimate to train on"));
+        internal::ReadNonEmptyTrainingPairs(dataset_dir, inputs.at("estimates"));
     std::vector<fitting::BoneDirections> es, gs;
     for (size_t n = 0; n < pairs.estimates.size(); ++n) {
       es.push_back(fitting::SkeletonFeature(pairs.estimates[n]));
@@ -137,23 +123,14 @@ class KsysNnMethod final : public Method {
     const int64_t frames = internal::CorrectionDatasetFrames(dataset_dir);
     const std::map<int64_t, fitting::JointPositions> estimates =
         internal::ReadEstimateSkeletons(inputs.at("estimates"), frames, dataset_dir);
-    std::vector<std::pair<int64_t, const fitting::JointPositions*>> items;
-    for (const auto& [f, skeleton] : estimates) items.emplace_back(f, &skeleton);
-    std::vector<metrics::JointPredictionFrame> corrected(items.size());
-    core::ParallelFor(0, static_cast<int64_t>(items.size()), 16, [&](int64_t b, int64_t e) {
-      for (int64_t n = b; n < e; ++n) {
-        const fitting::JointPositions& es = *items[static_cast<size_t>(n)].second;
-        // A null or non-finite joint: the ES passes through unchanged.
-        corrected[static_cast<size_t>(n)].joints =
-            es.allFinite()
-                ? MergeBoneDirections(es, model.ground_truth[NearestSkeletonFeature(
-                                              model.estimates, fitting::SkeletonFeature(es))])
-                : es;
-      }
-    });
-    std::map<int64_t, metrics::JointPredictionFrame> file;
-    for (size_t n = 0; n < items.size(); ++n) file[items[n].first] = std::move(corrected[n]);
-    metrics::WriteJointPredictions(predictions_path, file);
+    // A null or non-finite joint: the ES passes through unchanged.
+    internal::WriteCorrectedPredictions(
+        estimates,
+        [&](const fitting::JointPositions& es) {
+          return MergeBoneDirections(es, model.ground_truth[NearestSkeletonFeature(
+                                             model.estimates, fitting::SkeletonFeature(es))]);
+        },
+        predictions_path);
     return {core::SecondsSince(start), frames};
   }
 };

@@ -77,12 +77,16 @@ Votes ForestVotes(const CorrectionForest& forest, const CorrectionSkeleton& esti
 
 // E_m of Eq. 5-6 from the per-tree squared residual norms q_t = ||C - E - s f_t||^2, as a
 // log-sum-exp: sigma = 0.01 m makes exp(-q_t / sigma^2) underflow for residuals of centimetres.
+// Terms below exp(-40) are skipped: the sum is >= 1 (the lowest term is exp(0)), so adding one
+// of them cannot change it in double precision, and most trees are that far at sigma = 0.01 m.
 double MappingEnergyOfSquares(std::span<const double> squares, double inv_sigma2) {
   double lowest = std::numeric_limits<double>::infinity();
-  for (const double q : squares) lowest = std::min(lowest, q * inv_sigma2);
+  for (const double q : squares) lowest = std::min(lowest, q);
+  const double cutoff = lowest + 40.0 / inv_sigma2;
   double sum = 0.0;
-  for (const double q : squares) sum += std::exp(lowest - q * inv_sigma2);
-  return lowest - std::log(sum / static_cast<double>(squares.size()));
+  for (const double q : squares)
+    if (q < cutoff) sum += std::exp((lowest - q) * inv_sigma2);
+  return lowest * inv_sigma2 - std::log(sum / static_cast<double>(squares.size()));
 }
 
 }  // namespace
@@ -196,24 +200,30 @@ CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const Correctio
     evaluator->Reset(c);
   }
 
-  // Per tree t the squared residual over every coordinate but the one being searched ("rest"),
-  // recomputed exactly after each coordinate so no rounding accumulates: moving coordinate i
-  // changes only dimension i of each tree's residual (Eq. 5).
+  // Per tree t the squared residual norm q_t, computed exactly at the start of every outer
+  // iteration; moving coordinate i changes only dimension i of each tree's residual (Eq. 5), so
+  // the search on i needs q_t without dimension i ("rest") and one square per candidate.
+  std::vector<double> total(static_cast<size_t>(trees));
   std::vector<double> rest(static_cast<size_t>(trees));
   std::vector<double> squares(static_cast<size_t>(trees));
   auto residual = [&](int t, int i, double x) {
     return x - estimate(i / 3, i % 3) -
            votes.v[static_cast<size_t>(t) * kCorrectionTargetDims + static_cast<size_t>(i)];
   };
-  auto prepare = [&](int i) {
+  auto recompute_totals = [&] {
     for (int t = 0; t < trees; ++t) {
       double sum = 0.0;
-      for (int k = 0; k < kCorrectionTargetDims; ++k)
-        if (k != i) {
-          const double r = residual(t, k, c(k / 3, k % 3));
-          sum += r * r;
-        }
-      rest[static_cast<size_t>(t)] = sum;
+      for (int k = 0; k < kCorrectionTargetDims; ++k) {
+        const double r = residual(t, k, c(k / 3, k % 3));
+        sum += r * r;
+      }
+      total[static_cast<size_t>(t)] = sum;
+    }
+  };
+  auto prepare = [&](int i) {
+    for (int t = 0; t < trees; ++t) {
+      const double r = residual(t, i, c(i / 3, i % 3));
+      rest[static_cast<size_t>(t)] = total[static_cast<size_t>(t)] - r * r;
     }
   };
   // E(C) with coordinate i at x (Eq. 3).
@@ -231,11 +241,13 @@ CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const Correctio
     return e;
   };
 
+  recompute_totals();
   prepare(0);
   double energy = energy_at(0, c(0, 0));
   const double margin = options.search_margin_sigmas * options.sigma_m;
   for (int outer = 0; outer < options.max_outer_iterations; ++outer) {
     const double previous = energy;
+    recompute_totals();
     for (int i = 0; i < kCorrectionTargetDims; ++i) {
       prepare(i);
       // The search space of coordinate i: the range of the trees' votes (§4.2, "Energy Function
@@ -295,6 +307,10 @@ CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const Correctio
       if (best_x != c(i / 3, i % 3)) {
         c(i / 3, i % 3) = best_x;
         if (use_prior) evaluator->Reset(c);
+      }
+      for (int t = 0; t < trees; ++t) {
+        const double r = residual(t, i, best_x);
+        total[static_cast<size_t>(t)] = rest[static_cast<size_t>(t)] + r * r;
       }
       energy = best_e;
     }

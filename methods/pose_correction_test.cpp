@@ -77,6 +77,34 @@ TEST(PoseCorrection, DescentLowersTheEnergyFromTheForestMean) {
   }
 }
 
+// The evaluators' incremental energies equal the priors' own energies of the moved skeleton.
+TEST(PoseCorrection, IncrementalPriorEnergiesMatchThePriors) {
+  const internal::CorrectionTrainingPairs pairs = TrainingPairs();
+  fitting::VmfPriorOptions vmf;
+  vmf.clusters = 3;
+  const internal::VmfCorrectionPrior vmf_prior(
+      fitting::VmfPosePrior::Learn(pairs.ground_truth, vmf));
+  const internal::GaussianCorrectionPrior gauss_prior(
+      fitting::GaussianPairwisePrior::Learn(pairs.ground_truth));
+  core::Rng rng = core::Rng::ForItem(1, core::RngStream::kTest, 0);
+  for (const CorrectionPrior* prior : {static_cast<const CorrectionPrior*>(&vmf_prior),
+                                       static_cast<const CorrectionPrior*>(&gauss_prior)}) {
+    const CorrectionSkeleton& es = pairs.estimates[2];
+    CorrectionSkeleton c = pairs.ground_truth[2];
+    const auto evaluator = prior->MakeEvaluator(es);
+    for (int step = 0; step < 40; ++step) {
+      evaluator->Reset(c);
+      const int joint = step % 20;
+      const Eigen::Vector3d p =
+          c.row(joint).transpose() +
+          0.05 * Eigen::Vector3d(rng.Uniform() - 0.5, rng.Uniform() - 0.5, rng.Uniform() - 0.5);
+      const double incremental = evaluator->EnergyWithJoint(joint, p);
+      c.row(joint) = p.transpose();
+      EXPECT_NEAR(incremental, prior->Energy(c, es), 1e-9 * (1.0 + std::abs(incremental))) << step;
+    }
+  }
+}
+
 // With one tree, E_m is a single Gaussian around the tree's vote: the minimiser is the vote.
 TEST(PoseCorrection, OneTreeRegressionLandsOnItsVote) {
   const internal::CorrectionTrainingPairs pairs = TrainingPairs();

@@ -8,6 +8,7 @@
 #include "core/strings.h"
 #include "core/thread_pool.h"
 #include "core/timing.h"
+#include "methods/internal/correction_io.h"
 #include "metrics/prediction_files.h"
 #include "scenes/dataset.h"
 #include "scenes/skeleton_pairs.h"
@@ -25,21 +26,6 @@ scenes::SkeletonPairsDataset OpenPairs(const std::filesystem::path& dataset_dir)
         dataset_dir.string(),
         core::StrCat("skeleton_simulator reads skeleton_pairs datasets, not ", dataset.kind()));
   return scenes::SkeletonPairsDataset::Open(dataset_dir);
-}
-
-void CheckModel(const std::filesystem::path& path) {
-  const std::string where = path.string();
-  const std::string text = core::ReadFileToString(path);
-  if (text.starts_with("PBFOREST"))
-    throw core::Error::BadInput(where,
-                                "is a posebench forest model, not a skeleton_simulator model");
-  const core::Json model = core::ParseJson(text, where);
-  if (!model.is_object() || model.value("format", "") != kFormatName)
-    throw core::Error::BadInput(where, "not a skeleton_simulator model (format)");
-  if (model.value("version", 0) != kSkeletonSimulatorModelVersion)
-    throw core::Error::BadInput(
-        where, core::StrCat("skeleton_simulator model version ", model.value("version", 0),
-                            ", expected ", kSkeletonSimulatorModelVersion));
 }
 
 class SkeletonSimulatorMethod final : public Method {
@@ -78,7 +64,7 @@ class SkeletonSimulatorMethod final : public Method {
     RequireTask(*this, task);
     RequireInputs(*this, inputs, false, predictions_path.string());
     const auto start = core::SteadyClock::now();
-    CheckModel(model_path);
+    internal::ReadJsonModel(model_path, kFormatName, name(), kSkeletonSimulatorModelVersion);
     const scenes::SkeletonPairsDataset pairs = OpenPairs(dataset_dir);
     const int64_t frames = pairs.frames();
     std::vector<metrics::JointPredictionFrame> predicted(static_cast<size_t>(frames));

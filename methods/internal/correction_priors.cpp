@@ -1,8 +1,12 @@
 #include "methods/internal/correction_priors.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
+
+#include <Eigen/LU>
 
 namespace posebench::methods::internal {
 namespace {
@@ -34,6 +38,7 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
         clusters_(prior.clusters()),
         log_density_(static_cast<size_t>(clusters_) * fitting::kNumBones),
         log_weight_(static_cast<size_t>(clusters_)),
+        base_(static_cast<size_t>(clusters_)),
         terms_(static_cast<size_t>(clusters_)) {
     for (int k = 0; k < clusters_; ++k)
       log_weight_[static_cast<size_t>(k)] = std::log(prior.cluster(k).weight);
@@ -44,24 +49,31 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
     for (int k = 0; k < clusters_; ++k)
       for (int b = 0; b < fitting::kNumBones; ++b)
         Density(k, b) = prior_.BoneLogDensity(k, b, Direction(c_, b));
+    base_joint_ = -1;
   }
 
   double EnergyWithJoint(int joint, const Eigen::Vector3d& position) override {
     const std::vector<int>& bones = JointBones()[static_cast<size_t>(joint)];
-    CorrectionSkeleton& moved = c_;
-    const Eigen::Vector3d saved = moved.row(joint).transpose();
-    moved.row(joint) = position.transpose();
-    std::array<Eigen::Vector3d, 4> directions;
-    for (size_t n = 0; n < bones.size(); ++n) directions[n] = Direction(moved, bones[n]);
-    moved.row(joint) = saved.transpose();
-    for (int k = 0; k < clusters_; ++k) {
-      double term = log_weight_[static_cast<size_t>(k)];
-      for (int b = 0; b < fitting::kNumBones; ++b) {
-        const auto it = std::find(bones.begin(), bones.end(), b);
-        term += it == bones.end() ? Density(k, b)
-                                  : prior_.BoneLogDensity(
-                                        k, b, directions[static_cast<size_t>(it - bones.begin())]);
+    // Per cluster log pi_k + the log densities of the bones that do not touch `joint`, kept
+    // until the skeleton changes: the three searches on one joint share it.
+    if (base_joint_ != joint) {
+      base_joint_ = joint;
+      for (int k = 0; k < clusters_; ++k) {
+        double term = log_weight_[static_cast<size_t>(k)];
+        for (int b = 0; b < fitting::kNumBones; ++b)
+          if (std::find(bones.begin(), bones.end(), b) == bones.end()) term += Density(k, b);
+        base_[static_cast<size_t>(k)] = term;
       }
+    }
+    const Eigen::Vector3d saved = c_.row(joint).transpose();
+    c_.row(joint) = position.transpose();
+    std::array<Eigen::Vector3d, 4> directions;
+    for (size_t n = 0; n < bones.size(); ++n) directions[n] = Direction(c_, bones[n]);
+    c_.row(joint) = saved.transpose();
+    for (int k = 0; k < clusters_; ++k) {
+      double term = base_[static_cast<size_t>(k)];
+      for (size_t n = 0; n < bones.size(); ++n)
+        term += prior_.BoneLogDensity(k, bones[n], directions[n]);
       terms_[static_cast<size_t>(k)] = term;
     }
     return fitting::VmfPosePrior::EnergyOfClusterTerms(terms_);
@@ -82,26 +94,55 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
   CorrectionSkeleton c_;
   std::vector<double> log_density_;
   std::vector<double> log_weight_;
+  std::vector<double> base_;
+  int base_joint_ = -1;
   std::vector<double> terms_;
 };
 
+// The Gaussian prior is a sum over bones (one Gaussian per bone offset), so moving joint j changes
+// only the terms of the bones touching j: the others' sum is kept until the skeleton changes.
 class GaussianEvaluator final : public CorrectionPrior::Evaluator {
  public:
-  GaussianEvaluator(const fitting::GaussianPairwisePrior& prior, double scale_m)
-      : prior_(prior), scale_m_(scale_m) {}
-  void Reset(const CorrectionSkeleton& corrected) override { c_ = corrected; }
+  GaussianEvaluator(const GaussianCorrectionPrior& prior, double scale_m)
+      : prior_(prior), inv_scale_(1.0 / scale_m) {}
+  void Reset(const CorrectionSkeleton& corrected) override {
+    c_ = corrected;
+    for (int b = 0; b < fitting::kNumBones; ++b) terms_[static_cast<size_t>(b)] = Term(b);
+    base_joint_ = -1;
+  }
   double EnergyWithJoint(int joint, const Eigen::Vector3d& position) override {
+    const std::vector<int>& bones = JointBones()[static_cast<size_t>(joint)];
+    if (base_joint_ != joint) {
+      base_joint_ = joint;
+      base_ = prior_.log_normalizer();
+      for (int b = 0; b < fitting::kNumBones; ++b)
+        if (std::find(bones.begin(), bones.end(), b) == bones.end())
+          base_ += terms_[static_cast<size_t>(b)];
+    }
     const Eigen::Vector3d saved = c_.row(joint).transpose();
     c_.row(joint) = position.transpose();
-    const double energy = prior_.Energy(c_, scale_m_);
+    double energy = base_;
+    for (const int b : bones) energy += Term(b);
     c_.row(joint) = saved.transpose();
     return energy;
   }
 
  private:
-  const fitting::GaussianPairwisePrior& prior_;
-  double scale_m_;
+  // 1/2 (o_b - m_b)^T P_b (o_b - m_b), o_b the bone's offset divided by the ES's scale.
+  double Term(int bone) const {
+    const int child = fitting::BoneChild(bone);
+    const Eigen::Vector3d d =
+        (c_.row(child) - c_.row(bodymodels::JointParent(child))).transpose() * inv_scale_ -
+        prior_.prior().mean(bone);
+    return 0.5 * d.dot(prior_.precision(bone) * d);
+  }
+
+  const GaussianCorrectionPrior& prior_;
+  double inv_scale_;
   CorrectionSkeleton c_;
+  std::array<double, fitting::kNumBones> terms_{};
+  double base_ = 0.0;
+  int base_joint_ = -1;
 };
 
 double EstimateScale(const CorrectionSkeleton& estimate) {
@@ -120,6 +161,15 @@ std::unique_ptr<CorrectionPrior::Evaluator> VmfCorrectionPrior::MakeEvaluator(
   return std::make_unique<VmfEvaluator>(prior_);
 }
 
+GaussianCorrectionPrior::GaussianCorrectionPrior(fitting::GaussianPairwisePrior prior)
+    : prior_(std::move(prior)) {
+  for (int b = 0; b < fitting::kNumBones; ++b) {
+    precisions_[static_cast<size_t>(b)] = prior_.covariance(b).inverse();
+    log_normalizer_ +=
+        0.5 * std::log((2.0 * std::numbers::pi * prior_.covariance(b)).determinant());
+  }
+}
+
 double GaussianCorrectionPrior::Energy(const CorrectionSkeleton& corrected,
                                        const CorrectionSkeleton& estimate) const {
   return prior_.Energy(corrected, EstimateScale(estimate));
@@ -127,7 +177,7 @@ double GaussianCorrectionPrior::Energy(const CorrectionSkeleton& corrected,
 
 std::unique_ptr<CorrectionPrior::Evaluator> GaussianCorrectionPrior::MakeEvaluator(
     const CorrectionSkeleton& estimate) const {
-  return std::make_unique<GaussianEvaluator>(prior_, EstimateScale(estimate));
+  return std::make_unique<GaussianEvaluator>(*this, EstimateScale(estimate));
 }
 
 }  // namespace posebench::methods::internal

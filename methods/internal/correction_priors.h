@@ -4,6 +4,7 @@
 // of its GDPM baseline at the ES's scale.
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "fitting/gaussian_pairwise_prior.h"
@@ -25,19 +26,25 @@ class VmfCorrectionPrior final : public CorrectionPrior {
 };
 
 // The Gaussian offsets are divided by s(E), the ES's scale, rather than by the corrected
-// skeleton's: the individual's scale is what the bias normalisation uses too, and E_r then does
-// not change with the scale of C.
+// skeleton's: the individual's scale is what the bias normalisation uses too, and with it fixed
+// for the frame E_r is a sum over bones, so a moving joint changes only its own bones' terms.
 class GaussianCorrectionPrior final : public CorrectionPrior {
  public:
-  explicit GaussianCorrectionPrior(fitting::GaussianPairwisePrior prior)
-      : prior_(std::move(prior)) {}
+  explicit GaussianCorrectionPrior(fitting::GaussianPairwisePrior prior);
   const fitting::GaussianPairwisePrior& prior() const { return prior_; }
+  // The bone Gaussians' precisions and sum of 1/2 log det(2 pi Sigma_b), for the evaluator.
+  const Eigen::Matrix3d& precision(int bone) const {
+    return precisions_[static_cast<size_t>(bone)];
+  }
+  double log_normalizer() const { return log_normalizer_; }
   double Energy(const CorrectionSkeleton& corrected,
                 const CorrectionSkeleton& estimate) const override;
   std::unique_ptr<Evaluator> MakeEvaluator(const CorrectionSkeleton& estimate) const override;
 
  private:
   fitting::GaussianPairwisePrior prior_;
+  std::array<Eigen::Matrix3d, fitting::kNumBones> precisions_;
+  double log_normalizer_ = 0.0;
 };
 
 }  // namespace posebench::methods::internal
