@@ -1,6 +1,8 @@
 #include "benchmarks/internal/joint_ground_truth.h"
 
+#include <array>
 #include <fstream>
+#include <functional>
 
 #include "bodymodels/skeleton.h"
 #include "core/error.h"
@@ -16,53 +18,55 @@ namespace {
 
 constexpr int kJoints = bodymodels::kNumJoints;
 
-JointGroundTruth ReadHumanGroundTruth(const std::filesystem::path& dataset_dir) {
-  const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
-  const int64_t frames = data.frames();
+// Fills `frames` skeletons in parallel; read(f, joints, visible) writes frame f's 20 joints and
+// visibility flags.
+JointGroundTruth ReadFrames(int64_t frames,
+                            const std::function<void(int64_t, std::array<Eigen::Vector3d, kJoints>&,
+                                                     std::array<bool, kJoints>&)>& read) {
   JointGroundTruth gt;
   gt.joints.resize(static_cast<size_t>(frames));
   gt.visible.resize(frames, kJoints);
   core::ParallelFor(0, frames, 8, [&](int64_t b, int64_t e) {
     for (int64_t f = b; f < e; ++f) {
-      const scenes::HumanFrame frame =
-          data.Read(f, {.depth = false, .parts = false, .mask = false});
-      if (frame.joints_camera_m.size() != static_cast<size_t>(kJoints))
-        throw core::Error::BadInput(dataset_dir.string(),
-                                    core::StrCat("frame ", f, " has ", frame.joints_camera_m.size(),
-                                                 " joints, expected ", kJoints));
+      std::array<Eigen::Vector3d, kJoints> joints;
+      std::array<bool, kJoints> visible{};
+      read(f, joints, visible);
       metrics::JointSet& set = gt.joints[static_cast<size_t>(f)];
       set.resize(kJoints, 3);
       for (int j = 0; j < kJoints; ++j) {
-        set.row(j) = frame.joints_camera_m[static_cast<size_t>(j)].transpose();
-        gt.visible(f, j) = frame.joint_visible.size() == static_cast<size_t>(kJoints)
-                               ? frame.joint_visible[static_cast<size_t>(j)] != 0
-                               : true;
+        set.row(j) = joints[static_cast<size_t>(j)].transpose();
+        gt.visible(f, j) = visible[static_cast<size_t>(j)];
       }
     }
   });
   return gt;
 }
 
+JointGroundTruth ReadHumanGroundTruth(const std::filesystem::path& dataset_dir) {
+  const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
+  return ReadFrames(data.frames(), [&](int64_t f, auto& joints, auto& visible) {
+    const scenes::HumanFrame frame = data.Read(f, {.depth = false, .parts = false, .mask = false});
+    if (frame.joints_camera_m.size() != static_cast<size_t>(kJoints))
+      throw core::Error::BadInput(dataset_dir.string(),
+                                  core::StrCat("frame ", f, " has ", frame.joints_camera_m.size(),
+                                               " joints, expected ", kJoints));
+    const bool flags = frame.joint_visible.size() == static_cast<size_t>(kJoints);
+    for (size_t j = 0; j < static_cast<size_t>(kJoints); ++j) {
+      joints[j] = frame.joints_camera_m[j];
+      visible[j] = flags ? frame.joint_visible[j] != 0 : true;
+    }
+  });
+}
+
 // The GS in the camera frame: the ES (estimate_camera_m) and every joint prediction file are in
 // camera-frame metres, so a method's output is compared in the frame it was given its input in.
 JointGroundTruth ReadSkeletonPairsGroundTruth(const std::filesystem::path& dataset_dir) {
   const scenes::SkeletonPairsDataset data = scenes::SkeletonPairsDataset::Open(dataset_dir);
-  const int64_t frames = data.frames();
-  JointGroundTruth gt;
-  gt.joints.resize(static_cast<size_t>(frames));
-  gt.visible.resize(frames, kJoints);
-  core::ParallelFor(0, frames, 8, [&](int64_t b, int64_t e) {
-    for (int64_t f = b; f < e; ++f) {
-      const scenes::SkeletonPair pair = data.Read(f);
-      metrics::JointSet& set = gt.joints[static_cast<size_t>(f)];
-      set.resize(kJoints, 3);
-      for (int j = 0; j < kJoints; ++j) {
-        set.row(j) = pair.gt_camera_m[static_cast<size_t>(j)].transpose();
-        gt.visible(f, j) = !pair.occluded[static_cast<size_t>(j)];
-      }
-    }
+  return ReadFrames(data.frames(), [&](int64_t f, auto& joints, auto& visible) {
+    const scenes::SkeletonPair pair = data.Read(f);
+    joints = pair.gt_camera_m;
+    for (size_t j = 0; j < static_cast<size_t>(kJoints); ++j) visible[j] = !pair.occluded[j];
   });
-  return gt;
 }
 
 }  // namespace
