@@ -16,9 +16,13 @@ constexpr std::string_view kFormat = "posebench.vmf_pose_prior";
 constexpr int kVersion = 1;
 constexpr double kMaxMeanResultant = 1.0 - 1e-9;
 
-// Eq. 7 similarities mapped to the Normalized Cut affinity exp(-(1 - s) / bandwidth). The
-// similarity matrix is F Fᵀ / (n - 1) for F the N x 57 stacked features; its upper triangle is
-// mirrored so the affinity is exactly symmetric.
+// Eq. 7 similarities mapped to the Normalized Cut affinity exp(-(1 - s) / σ), σ = `bandwidth`, or
+// when that is 0 the mean of 1 - s over all pairs of distinct skeletons (1 when they are all
+// identical). The similarity matrix is F Fᵀ / (n - 1) for F the N x 57 stacked features; its upper
+// triangle is mirrored so that the affinity is exactly symmetric. The diagonal is 0: a self-loop
+// would count towards a skeleton's degree but never towards a cut, so an outlier with weak links
+// to every other skeleton would look like a cluster of its own (Ncut near 0) instead of costing
+// Ncut near 1 to split off.
 Eigen::MatrixXd SkeletonAffinity(const std::vector<BoneDirections>& features, double bandwidth) {
   const auto n = static_cast<Eigen::Index>(features.size());
   Eigen::MatrixXd stacked(n, 3 * kNumBones);
@@ -26,12 +30,25 @@ Eigen::MatrixXd SkeletonAffinity(const std::vector<BoneDirections>& features, do
     stacked.row(i) = Eigen::Map<const Eigen::RowVectorXd>(features[static_cast<size_t>(i)].data(),
                                                           3 * kNumBones);
   Eigen::MatrixXd affinity = stacked * stacked.transpose();
+  double distance_sum = 0.0;
   for (Eigen::Index j = 0; j < n; ++j) {
-    for (Eigen::Index i = 0; i <= j; ++i) {
-      const double s = affinity(i, j) / kNumBones;
-      affinity(i, j) = std::exp(-(1.0 - s) / bandwidth);
+    for (Eigen::Index i = 0; i < j; ++i) {
+      const double distance = 1.0 - affinity(i, j) / kNumBones;
+      affinity(i, j) = distance;
+      distance_sum += distance;
+    }
+  }
+  double sigma = bandwidth;
+  if (sigma == 0.0) {
+    const double mean = distance_sum / (0.5 * static_cast<double>(n) * static_cast<double>(n - 1));
+    sigma = mean > 0.0 ? mean : 1.0;
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = 0; i < j; ++i) {
+      affinity(i, j) = std::exp(-affinity(i, j) / sigma);
       affinity(j, i) = affinity(i, j);
     }
+    affinity(j, j) = 0.0;
   }
   return affinity;
 }
@@ -55,9 +72,9 @@ void CheckOptions(const VmfPriorOptions& options, size_t skeletons) {
         core::StrCat(where, ": clusters"),
         core::StrCat("must lie in [1, ", skeletons, "] (the number of skeletons), got ",
                      options.clusters));
-  if (!(options.affinity_bandwidth > 0.0 && std::isfinite(options.affinity_bandwidth)))
+  if (!(options.affinity_bandwidth >= 0.0 && std::isfinite(options.affinity_bandwidth)))
     throw core::Error::BadInput(core::StrCat(where, ": affinity_bandwidth"),
-                                "must be positive and finite");
+                                "must be non-negative and finite (0: the mean 1 - s)");
   if (!(options.max_concentration > 0.0 && std::isfinite(options.max_concentration)))
     throw core::Error::BadInput(core::StrCat(where, ": max_concentration"),
                                 "must be positive and finite");

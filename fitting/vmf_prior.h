@@ -21,10 +21,12 @@ using BoneConcentrations = Eigen::Matrix<double, kNumBones, 1>;
 struct VmfPriorOptions {
   // K, the number of Normalized Cut clusters (the paper's default is 16).
   int clusters = 16;
-  // The Normalized Cut affinity of two skeletons is w = exp(-(1 - s) / affinity_bandwidth), s the
-  // Eq. 7 similarity. 1 - s is the mean over bones of 1 - cos(angle), so 0.05 puts w = 1/e at a
-  // mean bone-angle difference of about 18°.
-  double affinity_bandwidth = 0.05;
+  // The Normalized Cut affinity of two distinct skeletons is w = exp(-(1 - s) / σ), s the Eq. 7
+  // similarity (1 - s is the mean over bones of 1 - cos(angle); 0.05 is a mean bone-angle
+  // difference of about 18°), and 0 from a skeleton to itself. σ = affinity_bandwidth, or when
+  // that is 0 the mean of 1 - s over all pairs of training skeletons, which adapts the kernel to
+  // how varied the training set is.
+  double affinity_bandwidth = 0.0;
   // Upper bound on every κ (Eq. 11 diverges as R̄ -> 1; R̄ is first clamped below 1 - 1e-9). A
   // cluster of one skeleton has R̄ = 1 and gets exactly this κ on every bone; 1000 is an angular
   // spread of about 1/sqrt(κ) = 1.8°.

@@ -213,7 +213,7 @@ TEST(VmfPosePrior, LearnRejectsBadInput) {
               HasSubstr("clusters"));
   VmfPriorOptions options;
   options.clusters = 2;
-  options.affinity_bandwidth = 0.0;
+  options.affinity_bandwidth = -1.0;
   EXPECT_THAT(BadInputMessage([&] { VmfPosePrior::Learn(skeletons, options); }),
               HasSubstr("affinity_bandwidth"));
   skeletons[2](5, 1) = std::nan("");
