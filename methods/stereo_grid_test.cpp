@@ -1,6 +1,7 @@
 #include "methods/stereo_grid.h"
 
 #include <cmath>
+#include <iostream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -210,6 +211,43 @@ TEST(StereoGrid, BadInputsAreRefusedInOneLineNamingTheFileOrKey) {
                 method->Predict(out / "m.model", depth, out / "p.jsonl", "human_joints", {});
               }),
               HasSubstr("disparity.exr"));
+}
+
+// The small-scale grid selection and held-out accuracies docs/methods_stereo.md reports (disabled:
+// a few minutes under AddressSanitizer):
+//   build/ci/bin/posebench_methods_tests --gtest_also_run_disabled_tests
+//     --gtest_filter='StereoGrid.DISABLED_SmallScaleGridSelection'
+TEST(StereoGrid, DISABLED_SmallScaleGridSelection) {
+  const fs::path train = Dataset("selection", kTinyStereo, 240, "frames: 8", "frames: 240");
+  const fs::path test = Dataset("selection_test", kTinyStereo, 60, "seed: 5", "seed: 6");
+  const auto method = MakeStereoGridMethod();
+  core::ScopedTempDir out;
+  const core::Json params = method->ResolveParams(core::ParseYamlConfig(
+      "num_clusters: 10\ngrid_search_max: 7\npixels_per_image: 100\nstage1_depth: 15\n"
+      "stage2_trees: 2\nstage2_depth: 10\nvalidation_fraction: 0.25\n",
+      "params"));
+  const TrainSummary summary = method->Train(train, params, out / "m.model", {});
+  std::cout << summary.details.dump(1) << "\n";
+  method->Predict(out / "m.model", test, out / "p.jsonl", "human_joints", {});
+  PredictStereoGridOrientation(out / "m.model", test, out / "o.jsonl");
+  const StereoGridModel model = LoadStereoGridModel(out / "m.model");
+  const scenes::HumanDataset data = scenes::HumanDataset::Open(test);
+  const std::vector<int> truth = DatasetClusters(model.clusters, data);
+  const auto orientation = ReadOrientationPredictions(out / "o.jsonl");
+  const auto joints = metrics::ReadJointPredictions(out / "p.jsonl");
+  int cluster_ok = 0, direction_ok = 0, joints_ok = 0;
+  for (const auto& [f, p] : orientation) {
+    const scenes::HumanFrame frame = data.Read(f, {.depth = false, .parts = false, .mask = false});
+    cluster_ok += p.cluster == truth[static_cast<size_t>(f)];
+    direction_ok += p.direction == DirectionFromYaw(frame.torso_yaw_deg);
+    for (int j = 0; j < 20; ++j)
+      joints_ok +=
+          (joints.at(f).joints.row(j).transpose() - frame.joints_camera_m[static_cast<size_t>(j)])
+              .norm() < 0.1;
+  }
+  std::cout << "held-out frames " << orientation.size() << ": orientation_acc " << cluster_ok / 60.0
+            << ", direction8_acc " << direction_ok / 60.0 << ", joint_acc@0.10 "
+            << joints_ok / 1200.0 << "\n";
 }
 
 }  // namespace
