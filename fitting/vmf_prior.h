@@ -52,7 +52,8 @@ class VmfPosePrior {
 
   // Eq. 13: E_r(C) = -log P(C), with Eq. 12 read as the mixture P(C) = Σ_k π_k Π_j vMF(h_j(C);
   // μ_j^k, κ_j^k) and the normalised density vMF(x; μ, κ) = C_3(κ) exp(κ <μ, x>), C_3(κ) = κ / (4π
-  // sinh κ). Evaluated as a log-sum-exp over clusters; a 57-value dot product per cluster.
+  // sinh κ). Evaluated as a log-sum-exp over clusters; a 57-value dot product per cluster. c must
+  // be finite (not checked: this is the hot path); the energy may be negative.
   double Energy(const JointPositions& c) const;
   double EnergyOfFeature(const BoneDirections& h) const;
 
