@@ -113,11 +113,9 @@ TrainSummary StereoGridMethod::Train(const std::filesystem::path& dataset_dir,
                      dataset_dir.string(), " (at most one cluster per frame)"));
 
   // §3.3: orientation clusters of the training poses.
-  const PoseAngles angles = ReadPoseAngles(data, frames);
   std::vector<int> frame_clusters;
-  const OrientationClusters clusters = ClusterOrientations(
-      angles.features, angles.yaw_deg,
-      {options.num_clusters, options.kmeans_restarts, 100, options.seed}, &frame_clusters);
+  const OrientationClusters clusters =
+      internal::TrainOrientationClusters(data, options, &frame_clusters);
   core::LogInfo("stereo_grid: ", clusters.num_clusters,
                 " orientation clusters, partition reached by ", clusters.modal_count, " of ",
                 clusters.restarts, " k-means runs");

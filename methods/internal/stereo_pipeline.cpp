@@ -24,6 +24,8 @@ std::vector<float> Columns(std::span<const float> rows, int dims, std::span<cons
   return columns;
 }
 
+}  // namespace
+
 forest::TrainOptions StageOptions(const StereoGridOptions& options, int trees, int depth,
                                   uint64_t seed) {
   forest::TrainOptions train;
@@ -38,7 +40,58 @@ forest::TrainOptions StageOptions(const StereoGridOptions& options, int trees, i
   return train;
 }
 
-}  // namespace
+std::vector<int64_t> ClusterSamples(const StereoTrainingSet& set,
+                                    std::span<const int> frame_clusters, int cluster) {
+  std::vector<int64_t> ids;
+  for (int64_t s = 0; s < set.size(); ++s)
+    if (frame_clusters[static_cast<size_t>(set.frame[static_cast<size_t>(s)])] == cluster)
+      ids.push_back(s);
+  return ids;
+}
+
+std::vector<float> ClusterOffsets(const StereoTrainingSet& set, std::span<const int64_t> ids) {
+  std::vector<float> offsets(ids.size() * kOffsetSize);
+  for (size_t i = 0; i < ids.size(); ++i)
+    std::copy_n(set.offsets.begin() + static_cast<std::ptrdiff_t>(ids[i]) * kOffsetSize,
+                kOffsetSize, offsets.begin() + static_cast<std::ptrdiff_t>(i) * kOffsetSize);
+  return offsets;
+}
+
+uint64_t PoseSeed(const StereoGridOptions& options, int cluster) {
+  return core::HashCombine(options.seed, static_cast<uint64_t>(cluster) + 1);
+}
+
+OrientationClusters TrainOrientationClusters(const scenes::HumanDataset& data,
+                                             const StereoGridOptions& options,
+                                             std::vector<int>* frame_clusters) {
+  const PoseAngles angles = ReadPoseAngles(data, data.frames());
+  return ClusterOrientations(angles.features, angles.yaw_deg,
+                             {options.num_clusters, options.kmeans_restarts, 100, options.seed},
+                             frame_clusters);
+}
+
+std::vector<int> TopClusters(std::span<const double> probabilities, int top) {
+  std::vector<int> order(probabilities.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return probabilities[static_cast<size_t>(a)] > probabilities[static_cast<size_t>(b)];
+  });
+  order.resize(std::min(order.size(), static_cast<size_t>(std::max(top, 1))));
+  return order;
+}
+
+Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> JointsFromVotes(const JointVotes& votes,
+                                                                      double bandwidth_m) {
+  Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> joints;
+  joints.setConstant(std::numeric_limits<double>::quiet_NaN());
+  for (int j = 0; j < kNumJoints; ++j) {
+    const std::vector<Mode> modes =
+        MeanShiftModes(votes.points_m[static_cast<size_t>(j)],
+                       votes.weights[static_cast<size_t>(j)], bandwidth_m, {.max_modes = 1});
+    if (!modes.empty()) joints.row(j) = modes.front().position_m.transpose();
+  }
+  return joints;
+}
 
 void JointModesLeaf::Fit(std::span<const uint32_t> samples, core::Rng& rng, float* out) const {
   std::fill(out, out + leaf_size(), 0.0f);
@@ -72,12 +125,14 @@ StereoForeground ExtractStereoForeground(const scenes::HumanFrame& frame, uint64
   StereoForeground fg;
   fg.points_m = core::Image<float>(w, h, 3, 0.0f);
   fg.mask = core::Image<uint8_t>(w, h, 1, 0);
+  fg.depth_m = core::Image<float>(w, h, 1, 0.0f);
   const bool has_mask = frame.mask.width() == w && frame.mask.height() == h;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float d = frame.depth_m(x, y);
       if (!has_mask || frame.mask(x, y) == 0 || !(d > 0.0f) || !std::isfinite(d)) continue;
       fg.mask(x, y) = 1;
+      fg.depth_m(x, y) = d;
       const Eigen::Vector3d p = frame.camera.intrinsics.Unproject(Eigen::Vector2d(x, y), d);
       for (int c = 0; c < 3; ++c) fg.points_m(x, y, c) = static_cast<float>(p[c]);
     }
@@ -88,17 +143,20 @@ StereoForeground ExtractStereoForeground(const scenes::HumanFrame& frame, uint64
 }
 
 StereoTrainingSet ReadStereoTrainingSet(const scenes::HumanDataset& data, int64_t num_frames,
-                                        int pixels_per_image, std::span<const GridSize> grids) {
+                                        int pixels_per_image, std::span<const GridSize> grids,
+                                        bool keep_depth) {
   struct FrameSamples {
     std::vector<std::vector<float>> features;
     std::vector<float> offsets;
+    std::vector<forest::PixelSample> pixels;
+    core::Image<float> depth_m;
   };
   const uint64_t seed = data.dataset().manifest().seed;
   std::vector<FrameSamples> frames(static_cast<size_t>(num_frames));
   core::ParallelFor(0, num_frames, 1, [&](int64_t b, int64_t e) {
     for (int64_t f = b; f < e; ++f) {
       const scenes::HumanFrame frame = data.Read(f, {.depth = true, .parts = false, .mask = true});
-      const StereoForeground fg = ExtractStereoForeground(frame, seed, pixels_per_image);
+      StereoForeground fg = ExtractStereoForeground(frame, seed, pixels_per_image);
       FrameSamples& out = frames[static_cast<size_t>(f)];
       for (const GridSize& g : grids)
         out.features.push_back(forest::ComputeGridFeatures(
@@ -108,6 +166,11 @@ StereoTrainingSet ReadStereoTrainingSet(const scenes::HumanDataset& data, int64_
           for (int c = 0; c < 3; ++c)
             out.offsets.push_back(static_cast<float>(
                 frame.joints_camera_m[static_cast<size_t>(j)][c] - fg.points_m(px.x, px.y, c)));
+      if (keep_depth) {
+        for (const forest::PixelSample& px : fg.pixels)
+          out.pixels.push_back({static_cast<uint32_t>(f), px.x, px.y});
+        out.depth_m = std::move(fg.depth_m);
+      }
     }
   });
   StereoTrainingSet set;
@@ -118,6 +181,10 @@ StereoTrainingSet ReadStereoTrainingSet(const scenes::HumanDataset& data, int64_
       set.features[g].insert(set.features[g].end(), s.features[g].begin(), s.features[g].end());
     set.offsets.insert(set.offsets.end(), s.offsets.begin(), s.offsets.end());
     set.frame.insert(set.frame.end(), s.offsets.size() / kOffsetSize, static_cast<int32_t>(f));
+    if (keep_depth) {
+      set.pixels.insert(set.pixels.end(), s.pixels.begin(), s.pixels.end());
+      set.depth_m.push_back(std::move(s.depth_m));
+    }
     s = {};
   }
   return set;
@@ -133,48 +200,29 @@ GridForest TrainOrientationForest(const StereoTrainingSet& set, int grid_index,
   std::vector<int32_t> labels(ids.size());
   for (size_t i = 0; i < ids.size(); ++i)
     labels[i] = frame_clusters[static_cast<size_t>(set.frame[static_cast<size_t>(ids[i])])];
-  const auto n = static_cast<int64_t>(ids.size());
-  const forest::AxisAlignedFeature feature(columns, n, dims);
+  const forest::AxisAlignedFeature feature(columns, static_cast<int64_t>(ids.size()), dims);
   // Eq. 3: class weights from the whole training set's cluster frequencies.
-  const forest::ReweightedShannonObjective objective(labels, num_clusters);
-  const forest::ClassHistogramLeaf leaf(labels, num_clusters);
-  return forest::Train(
-      feature, objective, leaf, n,
+  return TrainOrientationStage(
+      feature, labels, num_clusters,
       StageOptions(options, options.stage1_trees, options.stage1_depth, options.seed), summary);
 }
 
 GridForest TrainPoseForest(const StereoTrainingSet& set, int grid_index,
                            std::span<const int> frame_clusters, int cluster,
                            const StereoGridOptions& options, forest::TrainSummary* summary) {
-  std::vector<int64_t> ids;
-  for (int64_t s = 0; s < set.size(); ++s)
-    if (frame_clusters[static_cast<size_t>(set.frame[static_cast<size_t>(s)])] == cluster)
-      ids.push_back(s);
+  const std::vector<int64_t> ids = ClusterSamples(set, frame_clusters, cluster);
   if (ids.size() < 2) {
-    GridForest empty;
-    empty.tags = {forest::AxisAlignedFeature::kTag, forest::GaussianEntropyObjective::kTag,
-                  JointModesLeaf::kTag};
-    empty.leaf_size = 4 * kNumJoints;
     if (summary != nullptr) *summary = {};
-    return empty;
+    return EmptyPoseForest<forest::AxisAlignedFeature::Params>(forest::AxisAlignedFeature::kTag);
   }
   const std::vector<float>& rows = set.features[static_cast<size_t>(grid_index)];
   const int dims = static_cast<int>(rows.size() / static_cast<size_t>(set.size()));
   const std::vector<float> columns = Columns(rows, dims, ids);
-  std::vector<float> offsets(ids.size() * kOffsetSize);
-  for (size_t i = 0; i < ids.size(); ++i)
-    std::copy_n(set.offsets.begin() + static_cast<std::ptrdiff_t>(ids[i]) * kOffsetSize,
-                kOffsetSize, offsets.begin() + static_cast<std::ptrdiff_t>(i) * kOffsetSize);
-  const auto n = static_cast<int64_t>(ids.size());
-  const forest::AxisAlignedFeature feature(columns, n, dims);
-  // Eq. 4: joints independent, so the covariance of the 3N offsets is diagonal.
-  const forest::GaussianEntropyObjective objective(
-      offsets, kOffsetSize, {forest::Covariance::kDiagonal, {}, 1e-6, false});
-  const JointModesLeaf leaf(offsets, options.leaf_bandwidth_m, options.leaf_reservoir);
-  const uint64_t seed = core::HashCombine(options.seed, static_cast<uint64_t>(cluster) + 1);
-  return forest::Train(feature, objective, leaf, n,
-                       StageOptions(options, options.stage2_trees, options.stage2_depth, seed),
-                       summary);
+  const forest::AxisAlignedFeature feature(columns, static_cast<int64_t>(ids.size()), dims);
+  return TrainPoseStage(
+      feature, ClusterOffsets(set, ids), options,
+      StageOptions(options, options.stage2_trees, options.stage2_depth, PoseSeed(options, cluster)),
+      summary);
 }
 
 std::vector<double> ClusterProbabilities(const GridForest& forest, std::span<const float> features,
@@ -203,50 +251,16 @@ StereoFramePrediction PredictStereoFrame(const StereoGridModelView& model,
       forest::ComputeGridFeatures(fg.points_m.view(), fg.mask.view(), fg.pixels, model.grid.rows,
                                   model.grid.cols, kEmptyCellValue);
   out.cluster_probabilities = ClusterProbabilities(*model.orientation, rows, n, dims, k);
-  // The most probable clusters, ties to the lower index.
-  std::vector<int> order(static_cast<size_t>(k));
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return out.cluster_probabilities[static_cast<size_t>(a)] >
-           out.cluster_probabilities[static_cast<size_t>(b)];
-  });
-  out.cluster = order.front();
+  const std::vector<int> top = TopClusters(out.cluster_probabilities, model.options->top_clusters);
+  out.cluster = top.front();
   if (n == 0 || !joints) return out;
   const std::vector<float> columns = forest::ToColumnMajor(rows, n, dims);
   const forest::AxisAlignedFeature feature(columns, n, dims);
-  std::array<std::vector<Eigen::Vector3d>, kNumJoints> votes;
-  std::array<std::vector<double>, kNumJoints> weights;
-  const int top = std::min(model.options->top_clusters, k);
-  for (int rank = 0; rank < top; ++rank) {
-    const int c = order[static_cast<size_t>(rank)];
-    const GridForest& forest = model.pose[static_cast<size_t>(c)];
-    const double p = out.cluster_probabilities[static_cast<size_t>(c)];
-    if (forest.trees.empty() || !(p > 0.0)) continue;
-    const auto trees = static_cast<int64_t>(forest.trees.size());
-    std::vector<float> leaves(static_cast<size_t>(n * trees) * (4 * kNumJoints));
-    forest::PredictPooled(forest, feature, n, leaves);
-    for (int64_t s = 0; s < n; ++s) {
-      const forest::PixelSample& px = fg.pixels[static_cast<size_t>(s)];
-      const Eigen::Vector3d point(fg.points_m(px.x, px.y, 0), fg.points_m(px.x, px.y, 1),
-                                  fg.points_m(px.x, px.y, 2));
-      for (int64_t t = 0; t < trees; ++t) {
-        const float* leaf = leaves.data() + static_cast<size_t>(s * trees + t) * (4 * kNumJoints);
-        for (int j = 0; j < kNumJoints; ++j) {
-          const float* m = leaf + 4 * j;
-          if (!(m[0] > 0.0f)) continue;
-          votes[static_cast<size_t>(j)].push_back(point + Eigen::Vector3d(m[1], m[2], m[3]));
-          // A vote counts its leaf mode's weight times its cluster's probability.
-          weights[static_cast<size_t>(j)].push_back(p * m[0]);
-        }
-      }
-    }
-  }
-  for (int j = 0; j < kNumJoints; ++j) {
-    const std::vector<Mode> modes =
-        MeanShiftModes(votes[static_cast<size_t>(j)], weights[static_cast<size_t>(j)],
-                       model.options->vote_bandwidth_m, {.max_modes = 1});
-    if (!modes.empty()) out.joints_m.row(j) = modes.front().position_m.transpose();
-  }
+  JointVotes votes;
+  for (const int c : top)
+    AddPoseVotes(model.pose[static_cast<size_t>(c)], feature, fg,
+                 out.cluster_probabilities[static_cast<size_t>(c)], &votes);
+  out.joints_m = JointsFromVotes(votes, model.options->vote_bandwidth_m);
   return out;
 }
 

@@ -14,6 +14,9 @@
 #include "core/image.h"
 #include "forest/features.h"
 #include "forest/forest.h"
+#include "forest/leaves.h"
+#include "forest/objectives.h"
+#include "forest/train.h"
 #include "forest/train_options.h"
 #include "methods/joint_proposals.h"
 #include "methods/stereo_grid_options.h"
@@ -53,6 +56,29 @@ class JointModesLeaf {
   int reservoir_;
 };
 
+// Stage 2 with any feature over samples with `offsets` (samples x kOffsetSize): Eq. 4's Gaussian
+// entropy with the joints independent (a diagonal covariance), JointModesLeaf leaves.
+template <typename Feature>
+forest::Forest<typename Feature::Params> TrainPoseStage(const Feature& feature,
+                                                        std::span<const float> offsets,
+                                                        const StereoGridOptions& options,
+                                                        const forest::TrainOptions& train,
+                                                        forest::TrainSummary* summary) {
+  const forest::GaussianEntropyObjective objective(
+      offsets, kOffsetSize, {forest::Covariance::kDiagonal, {}, 1e-6, false});
+  const JointModesLeaf leaf(offsets, options.leaf_bandwidth_m, options.leaf_reservoir);
+  return forest::Train(feature, objective, leaf, static_cast<int64_t>(offsets.size() / kOffsetSize),
+                       train, summary);
+}
+// A forest without trees, the tags and leaf size of a pose forest: a cluster without pixels.
+template <typename Params>
+forest::Forest<Params> EmptyPoseForest(uint32_t feature_tag) {
+  forest::Forest<Params> empty;
+  empty.tags = {feature_tag, forest::GaussianEntropyObjective::kTag, JointModesLeaf::kTag};
+  empty.leaf_size = 4 * kNumJoints;
+  return empty;
+}
+
 // A frame's foreground as the grid feature reads it: mask && valid SGBM depth, each pixel's
 // camera-frame point (metres; the paper's x, y, z, back-projected so that the feature does not
 // depend on the distance), and the deterministic subset of up to `count` pixels (the dataset's
@@ -60,21 +86,59 @@ class JointModesLeaf {
 struct StereoForeground {
   core::Image<float> points_m;  // 3 channels.
   core::Image<uint8_t> mask;
+  core::Image<float> depth_m;  // SGBM depth on the foreground, 0 elsewhere (depth comparisons).
   std::vector<forest::PixelSample> pixels;  // image = 0
 };
 StereoForeground ExtractStereoForeground(const scenes::HumanFrame& frame, uint64_t dataset_seed,
                                          int count);
 
 // Training pixels of frames [0, num_frames): grid features for each of `grids` (row-major,
-// samples x dims), offsets to the joints and each sample's frame. Identical for any thread count.
+// samples x dims), offsets to the joints and each sample's frame; with `keep_depth` also each
+// frame's foreground depth and the samples as pixels of those images (depth comparisons).
+// Identical for any thread count.
 struct StereoTrainingSet {
   std::vector<std::vector<float>> features;  // One per grid size.
   std::vector<float> offsets;                // samples x kOffsetSize.
   std::vector<int32_t> frame;
+  std::vector<core::Image<float>> depth_m;  // Per frame, with keep_depth.
+  std::vector<forest::PixelSample> pixels;  // Per sample (image = frame), with keep_depth.
   int64_t size() const { return static_cast<int64_t>(frame.size()); }
 };
 StereoTrainingSet ReadStereoTrainingSet(const scenes::HumanDataset& data, int64_t num_frames,
-                                        int pixels_per_image, std::span<const GridSize> grids);
+                                        int pixels_per_image, std::span<const GridSize> grids,
+                                        bool keep_depth = false);
+
+// The orientation clusters of frames [0, num_frames) of `data` (§3.3) and each frame's cluster.
+OrientationClusters TrainOrientationClusters(const scenes::HumanDataset& data,
+                                             const StereoGridOptions& options,
+                                             std::vector<int>* frame_clusters);
+
+// Forest settings of one stage: `trees` of depth `depth`, each on a bootstrap of the pixels
+// (§3.4), candidates and leaf size from `options`.
+forest::TrainOptions StageOptions(const StereoGridOptions& options, int trees, int depth,
+                                  uint64_t seed);
+// The samples of `set` whose frame is in `cluster`.
+std::vector<int64_t> ClusterSamples(const StereoTrainingSet& set,
+                                    std::span<const int> frame_clusters, int cluster);
+
+// The offsets of the samples `ids` of `set`, ids.size() x kOffsetSize.
+std::vector<float> ClusterOffsets(const StereoTrainingSet& set, std::span<const int64_t> ids);
+// The seed of `cluster`'s pose forest.
+uint64_t PoseSeed(const StereoGridOptions& options, int cluster);
+
+// Stage 1 with any feature over samples labelled `labels` (their frames' clusters): Eq. 3's
+// class-reweighted Shannon gain, weights from these labels' counts, class-histogram leaves.
+template <typename Feature>
+forest::Forest<typename Feature::Params> TrainOrientationStage(const Feature& feature,
+                                                               std::span<const int32_t> labels,
+                                                               int num_clusters,
+                                                               const forest::TrainOptions& train,
+                                                               forest::TrainSummary* summary) {
+  const forest::ReweightedShannonObjective objective(labels, num_clusters);
+  const forest::ClassHistogramLeaf leaf(labels, num_clusters);
+  return forest::Train(feature, objective, leaf, static_cast<int64_t>(labels.size()), train,
+                       summary);
+}
 
 // Stage 1 on the samples `ids` of `set` (grid `grid_index`), labelled with their frame's cluster.
 GridForest TrainOrientationForest(const StereoTrainingSet& set, int grid_index,
@@ -89,6 +153,44 @@ GridForest TrainPoseForest(const StereoTrainingSet& set, int grid_index,
 // P(cluster) averaged over the pixels and trees (§3.5) from row-major features (n x dims).
 std::vector<double> ClusterProbabilities(const GridForest& forest, std::span<const float> features,
                                          int64_t n, int dims, int num_clusters);
+
+// Per joint, the votes of the pixels (§3.5) and their weights.
+struct JointVotes {
+  std::array<std::vector<Eigen::Vector3d>, kNumJoints> points_m;
+  std::array<std::vector<double>, kNumJoints> weights;
+};
+// The `top` most probable clusters, most probable first (ties: the lower index).
+std::vector<int> TopClusters(std::span<const double> probabilities, int top);
+// Adds the votes of every pixel of `fg` through a pose forest (`feature` built over fg.pixels):
+// per tree and joint, the pixel's point plus the leaf's mode, weighted by the mode's weight times
+// `cluster_probability`.
+template <typename Params, typename Feature>
+void AddPoseVotes(const forest::Forest<Params>& forest, const Feature& feature,
+                  const StereoForeground& fg, double cluster_probability, JointVotes* votes) {
+  const auto n = static_cast<int64_t>(fg.pixels.size());
+  const auto trees = static_cast<int64_t>(forest.trees.size());
+  if (n == 0 || trees == 0 || !(cluster_probability > 0.0)) return;
+  std::vector<float> leaves(static_cast<size_t>(n * trees) * (4 * kNumJoints));
+  forest::PredictPooled(forest, feature, n, leaves);
+  for (int64_t s = 0; s < n; ++s) {
+    const forest::PixelSample& px = fg.pixels[static_cast<size_t>(s)];
+    const Eigen::Vector3d point(fg.points_m(px.x, px.y, 0), fg.points_m(px.x, px.y, 1),
+                                fg.points_m(px.x, px.y, 2));
+    for (int64_t t = 0; t < trees; ++t) {
+      const float* leaf = leaves.data() + static_cast<size_t>(s * trees + t) * (4 * kNumJoints);
+      for (int j = 0; j < kNumJoints; ++j) {
+        const float* m = leaf + 4 * j;
+        if (!(m[0] > 0.0f)) continue;
+        votes->points_m[static_cast<size_t>(j)].push_back(point +
+                                                          Eigen::Vector3d(m[1], m[2], m[3]));
+        votes->weights[static_cast<size_t>(j)].push_back(cluster_probability * m[0]);
+      }
+    }
+  }
+}
+// Per joint the main mode of weighted mean shift over its votes; NaN rows without votes.
+Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> JointsFromVotes(const JointVotes& votes,
+                                                                      double bandwidth_m);
 
 // One frame's prediction (§3.5).
 struct StereoFramePrediction {
