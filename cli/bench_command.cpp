@@ -8,11 +8,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "benchmarks/suite.h"
 #include "cli/bench.h"
 #include "cli/cli.h"
 #include "cli/validators.h"
 #include "core/data_paths.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "core/log.h"
 #include "core/mesh_io.h"
 #include "core/strings.h"
@@ -21,6 +23,12 @@
 #include "core/version.h"
 #include "render/benchmark.h"
 #include "render/renderer.h"
+#include "scenes/dataset_writer.h"
+#include "scenes/generators.h"
+
+#ifndef POSEBENCH_SOURCE_DIR
+#define POSEBENCH_SOURCE_DIR ""
+#endif
 
 namespace posebench::cli {
 
@@ -54,6 +62,25 @@ core::Json BenchMachineJson() {
           {"build_type", build.build_type},
           {"compiler", build.compiler},
           {"sanitizers", build.sanitizers}};
+}
+
+std::filesystem::path RepositoryFile(const std::filesystem::path& relative) {
+  if (std::filesystem::is_regular_file(relative)) return relative;
+  return std::filesystem::path(POSEBENCH_SOURCE_DIR) / relative;
+}
+
+std::filesystem::path GenerateBenchDataset(const std::filesystem::path& config,
+                                           const std::vector<std::string>& set,
+                                           std::string_view where, int64_t frames,
+                                           const std::filesystem::path& out) {
+  const std::filesystem::path file = RepositoryFile(config);
+  const std::string text =
+      benchmarks::ApplyConfigOverrides(core::ReadFileToString(file), set, std::string(where));
+  const scenes::LoadedGenerator loaded = scenes::LoadGeneratorFromText(text, file.string(), frames);
+  scenes::GenerateOptions options;
+  options.frames = loaded.frames;
+  scenes::GenerateDataset(*loaded.generator, out, options);
+  return out;
 }
 
 void WriteBenchJson(const std::filesystem::path& path, core::Json results) {
