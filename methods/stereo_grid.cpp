@@ -106,11 +106,7 @@ TrainSummary StereoGridMethod::Train(const std::filesystem::path& dataset_dir,
   RequireStereoDataset(dataset_dir);
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
   const int64_t frames = data.frames();
-  if (options.num_clusters > frames)
-    throw core::Error::BadInput(
-        "stereo_grid params: num_clusters",
-        core::StrCat(options.num_clusters, " clusters asked of ", frames, " training frames in ",
-                     dataset_dir.string(), " (at most one cluster per frame)"));
+  internal::RequireClustersFit(options.num_clusters, frames, "stereo_grid", dataset_dir);
 
   // §3.3: orientation clusters of the training poses.
   std::vector<int> frame_clusters;

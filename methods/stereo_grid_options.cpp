@@ -50,7 +50,41 @@ StereoGridOptions ReadOptions(const Params& node) {
   return o;
 }
 
+template <typename Params>
+StereoDepthCmpOptions ReadDepthCmpOptions(const Params& node) {
+  StereoDepthCmpOptions o;
+  o.pipeline = ReadOptions(node);
+  o.depth_candidate_features = node.template GetInRange<int>("depth_candidate_features",
+                                                             o.depth_candidate_features, 1, 100000);
+  o.depth_candidate_thresholds = node.template GetInRange<int>(
+      "depth_candidate_thresholds", o.depth_candidate_thresholds, 1, 10000);
+  o.max_offset_m = node.template GetInRange<double>("max_offset_m", o.max_offset_m, 1e-3, 10.0);
+  o.own_orientation = node.template Get<bool>("own_orientation", o.own_orientation);
+  return o;
+}
+
 }  // namespace
+
+StereoDepthCmpOptions StereoDepthCmpOptionsFromConfig(const core::ConfigNode& node) {
+  return ReadDepthCmpOptions(node);
+}
+
+StereoDepthCmpOptions StereoDepthCmpOptionsFromJson(const core::Json& params,
+                                                    std::string_view source_name) {
+  const core::JsonParams reader(params, source_name);
+  StereoDepthCmpOptions options = ReadDepthCmpOptions(reader);
+  reader.RejectUnknownKeys();
+  return options;
+}
+
+core::Json StereoDepthCmpOptionsToJson(const StereoDepthCmpOptions& o) {
+  core::Json json = StereoGridOptionsToJson(o.pipeline);
+  json["depth_candidate_features"] = o.depth_candidate_features;
+  json["depth_candidate_thresholds"] = o.depth_candidate_thresholds;
+  json["max_offset_m"] = o.max_offset_m;
+  json["own_orientation"] = o.own_orientation;
+  return json;
+}
 
 StereoGridOptions StereoGridOptionsFromConfig(const core::ConfigNode& node) {
   return ReadOptions(node);

@@ -45,11 +45,32 @@ struct StereoGridOptions {
   uint64_t seed = 1;
 };
 
+// The `stereo_depthcmp` baseline (§4.2-4.3): the same pipeline with Shotton et al.'s depth
+// comparison feature in the orientation forest and the pose forests. Its stage 2 is fed by the
+// grid feature's stage 1 (trained alongside, on pipeline's grid_rows x grid_cols), as the paper
+// does for a fair regression comparison, unless own_orientation.
+struct StereoDepthCmpOptions {
+  StereoGridOptions pipeline;
+  int depth_candidate_features = 500;  // §4.2: 500 candidates and 20 thresholds per node.
+  int depth_candidate_thresholds = 20;
+  // Probe offsets uniform in [-o, o]^2 with o = max_offset_m * fx (pixel * metres). §4.2 takes
+  // Shotton et al.'s settings, whose maximum probe offset is 129 pixel * metres at fx = 525 px
+  // (the paper prints 1.29): 129 / 525 m.
+  double max_offset_m = 129.0 / 525.0;
+  bool own_orientation = false;
+};
+
 // Reads the options from a config map (unknown keys are left for the caller's RejectUnknownKeys).
 StereoGridOptions StereoGridOptionsFromConfig(const core::ConfigNode& node);
 // Reads the options from a JSON object (StereoGridOptionsToJson's form; absent keys take their
 // defaults); a bad or unknown key is a bad-input Error "<source_name>: <key>: <what>".
 StereoGridOptions StereoGridOptionsFromJson(const core::Json& params, std::string_view source_name);
 core::Json StereoGridOptionsToJson(const StereoGridOptions& options);
+
+// The same for stereo_depthcmp: the pipeline's keys plus its own.
+StereoDepthCmpOptions StereoDepthCmpOptionsFromConfig(const core::ConfigNode& node);
+StereoDepthCmpOptions StereoDepthCmpOptionsFromJson(const core::Json& params,
+                                                    std::string_view source_name);
+core::Json StereoDepthCmpOptionsToJson(const StereoDepthCmpOptions& options);
 
 }  // namespace posebench::methods

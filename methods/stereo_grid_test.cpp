@@ -13,6 +13,7 @@
 #include "core/temp_dir.h"
 #include "core/thread_pool.h"
 #include "methods/internal/stereo_model_file.h"
+#include "methods/stereo_depthcmp.h"
 #include "metrics/prediction_files.h"
 #include "scenes/generators.h"
 #include "scenes/human_dataset.h"
@@ -211,6 +212,40 @@ TEST(StereoGrid, BadInputsAreRefusedInOneLineNamingTheFileOrKey) {
                 method->Predict(out / "m.model", depth, out / "p.jsonl", "human_joints", {});
               }),
               HasSubstr("disparity.exr"));
+}
+
+TEST(StereoDepthCmp, TrainsAndPredictsTheSameBytesForOneAndTwoThreads) {
+  const auto method = MakeStereoDepthCmpMethod();
+  EXPECT_EQ(method->name(), "stereo_depthcmp");
+  core::ScopedTempDir out;
+  const core::Json params =
+      Params(*method, "depth_candidate_features: 20\ndepth_candidate_thresholds: 5\n");
+  for (const int threads : {1, 2}) {
+    core::SetDefaultThreadCount(threads);
+    const std::string t = std::to_string(threads);
+    method->Train(TrainSet(), params, out / (t + ".model"), {});
+    method->Predict(out / (t + ".model"), TestSet(), out / (t + ".jsonl"), "human_joints", {});
+  }
+  EXPECT_EQ(core::ReadFileToString(out / "1.model"), core::ReadFileToString(out / "2.model"));
+  EXPECT_EQ(core::ReadFileToString(out / "1.jsonl"), core::ReadFileToString(out / "2.jsonl"));
+  const auto joints = metrics::ReadJointPredictions(out / "1.jsonl");
+  ASSERT_EQ(joints.size(), 3u);
+  for (const auto& [frame, p] : joints) EXPECT_TRUE(p.joints.allFinite()) << frame;
+
+  const StereoDepthCmpModel model = LoadStereoDepthCmpModel(out / "1.model");
+  EXPECT_EQ(model.pose.size(), 3u);
+  EXPECT_GT(model.max_offset_px_m, 0.0f);
+  PredictStereoDepthCmpOrientation(out / "1.model", TestSet(), out / "o.jsonl");
+  EXPECT_EQ(ReadOrientationPredictions(out / "o.jsonl").size(), 3u);
+  // Each method refuses the other's model, naming the file.
+  EXPECT_THAT(BadInputMessage([&] { LoadStereoGridModel(out / "1.model"); }),
+              HasSubstr("not a stereo_grid model"));
+  MakeStereoGridMethod()->Train(TrainSet(), Params(*MakeStereoGridMethod()), out / "grid.model",
+                                {});
+  EXPECT_THAT(BadInputMessage([&] {
+                method->Predict(out / "grid.model", TestSet(), out / "p.jsonl", "human_joints", {});
+              }),
+              HasSubstr("grid.model: not a stereo_depthcmp model"));
 }
 
 // The small-scale grid selection and held-out accuracies docs/methods_stereo.md reports (disabled:

@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include "core/error.h"
+#include "core/strings.h"
 #include "core/thread_pool.h"
 #include "forest/leaves.h"
 #include "forest/objectives.h"
@@ -59,6 +61,15 @@ std::vector<float> ClusterOffsets(const StereoTrainingSet& set, std::span<const 
 
 uint64_t PoseSeed(const StereoGridOptions& options, int cluster) {
   return core::HashCombine(options.seed, static_cast<uint64_t>(cluster) + 1);
+}
+
+void RequireClustersFit(int num_clusters, int64_t frames, std::string_view method,
+                        const std::filesystem::path& dataset_dir) {
+  if (num_clusters > frames)
+    throw core::Error::BadInput(
+        core::StrCat(method, " params: num_clusters"),
+        core::StrCat(num_clusters, " clusters asked of ", frames, " training frames in ",
+                     dataset_dir.string(), " (at most one cluster per frame)"));
 }
 
 OrientationClusters TrainOrientationClusters(const scenes::HumanDataset& data,

@@ -6,7 +6,9 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -107,6 +109,10 @@ struct StereoTrainingSet {
 StereoTrainingSet ReadStereoTrainingSet(const scenes::HumanDataset& data, int64_t num_frames,
                                         int pixels_per_image, std::span<const GridSize> grids,
                                         bool keep_depth = false);
+
+// A bad-input Error naming num_clusters when it exceeds the training frames of `dataset_dir`.
+void RequireClustersFit(int num_clusters, int64_t frames, std::string_view method,
+                        const std::filesystem::path& dataset_dir);
 
 // The orientation clusters of frames [0, num_frames) of `data` (§3.3) and each frame's cluster.
 OrientationClusters TrainOrientationClusters(const scenes::HumanDataset& data,
