@@ -77,10 +77,7 @@ class PoseCorrectionMethod final : public Method {
     return PoseCorrectionOptionsToJson(PoseCorrectionOptionsFromConfig(params, set()), set());
   }
   std::vector<MethodInput> inputs() const override {
-    return {{.name = "estimates",
-             .task = "human_joints",
-             .training = true,
-             .summary = "an estimator's joint predictions (20 joints a frame) of the dataset"}};
+    return {internal::CorrectionEstimatesInput()};
   }
 
   TrainSummary Train(const std::filesystem::path& dataset_dir, const core::Json& params,

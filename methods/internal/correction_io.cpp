@@ -11,6 +11,13 @@
 
 namespace posebench::methods::internal {
 
+MethodInput CorrectionEstimatesInput() {
+  return {.name = "estimates",
+          .task = "human_joints",
+          .training = true,
+          .summary = "an estimator's joint predictions (20 joints a frame) of the dataset"};
+}
+
 core::Json ReadJsonModel(const std::filesystem::path& path, std::string_view format,
                          std::string_view method, int version) {
   const std::string where = path.string();

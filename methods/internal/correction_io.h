@@ -10,8 +10,13 @@
 
 #include "core/json.h"
 #include "methods/internal/correction_pairs.h"
+#include "methods/method.h"
 
 namespace posebench::methods::internal {
+
+// Input `estimates` of every correction method: an estimator's joint predictions, read for
+// training too.
+MethodInput CorrectionEstimatesInput();
 
 // The JSON model at `path`, refused with a one-line bad-input Error naming the file unless it is
 // `format` (named `method` in the message) at `version`; a forest model file is named as such.
