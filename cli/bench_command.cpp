@@ -1,13 +1,17 @@
 // `posebench bench`: the benchmark command (cli/bench.h). Suites are its subcommands, each added
-// from its own file; `bench render` lives here with the command itself.
+// from its own file; `bench render` and `bench leaderboard` live here with the command itself.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <memory>
 #include <string>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 
+#include "benchmarks/leaderboard.h"
+#include "benchmarks/results.h"
 #include "benchmarks/suite.h"
 #include "cli/bench.h"
 #include "cli/cli.h"
@@ -181,6 +185,27 @@ void AddBenchRenderCommand(CLI::App& app, CommandRegistry& registry, const Globa
 }
 
 POSEBENCH_REGISTER_COMMAND(80, AddBenchRenderCommand);
+
+// `bench leaderboard DIR`: rewrites DIR/leaderboard.md and DIR/leaderboard.html from
+// DIR/results.json, after a change to the leaderboards themselves. They depend on nothing else,
+// so no suite needs to run again and any build gives the same pages.
+void AddBenchLeaderboardCommand(CLI::App& app, CommandRegistry& registry, const GlobalOptions&) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* command = BenchCommand(app)->add_subcommand(
+      "leaderboard", "Rewrite DIR/leaderboard.{md,html} from DIR/results.json");
+  command->add_option("DIR", *dir, "A suite's output folder, e.g. results/msig")->required();
+  registry.Add(command, [dir] {
+    const std::filesystem::path folder = *dir;
+    const benchmarks::SuiteResults results = benchmarks::ReadSuiteResults(folder / "results.json");
+    benchmarks::WriteLeaderboardMarkdown(folder / "leaderboard.md", results);
+    benchmarks::WriteLeaderboardHtml(folder / "leaderboard.html", results);
+    std::cout << "leaderboard: " << (folder / "leaderboard.md").string() << " and "
+              << (folder / "leaderboard.html").string() << '\n';
+    return 0;
+  });
+}
+
+POSEBENCH_REGISTER_COMMAND(81, AddBenchLeaderboardCommand);
 
 }  // namespace
 
