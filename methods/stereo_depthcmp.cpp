@@ -148,11 +148,8 @@ TrainSummary StereoDepthCmpMethod::Train(const std::filesystem::path& dataset_di
   return summary;
 }
 
-struct FramePrediction {
-  std::vector<double> probabilities;  // The depth-comparison orientation forest's.
-  int cluster = 0;
-  Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> joints_m;
-};
+// cluster_probabilities are the depth-comparison orientation forest's.
+using FramePrediction = internal::StereoFramePrediction;
 
 FramePrediction PredictFrame(const StereoDepthCmpModel& model, const internal::StereoForeground& fg,
                              bool joints) {
@@ -166,18 +163,19 @@ FramePrediction PredictFrame(const StereoDepthCmpModel& model, const internal::S
   samples.pixels = fg.pixels;
   const forest::DepthComparisonFeature feature(samples,
                                                internal::PartFeatureOptions(model.max_offset_px_m));
-  out.probabilities.assign(static_cast<size_t>(k), 0.0);
+  out.cluster_probabilities.assign(static_cast<size_t>(k), 0.0);
   if (n > 0 && !model.orientation.trees.empty()) {
     std::vector<float> histograms(static_cast<size_t>(n * k));
     forest::PredictAverage(model.orientation, feature, n, histograms);
     for (int64_t s = 0; s < n; ++s)
       for (int c = 0; c < k; ++c)
-        out.probabilities[static_cast<size_t>(c)] += histograms[static_cast<size_t>(s * k + c)];
-    for (double& p : out.probabilities) p /= static_cast<double>(n);
+        out.cluster_probabilities[static_cast<size_t>(c)] +=
+            histograms[static_cast<size_t>(s * k + c)];
+    for (double& p : out.cluster_probabilities) p /= static_cast<double>(n);
   }
-  out.cluster = internal::TopClusters(out.probabilities, 1).front();
+  out.cluster = internal::TopClusters(out.cluster_probabilities, 1).front();
   if (n == 0 || !joints) return out;
-  std::vector<double> feed = out.probabilities;
+  std::vector<double> feed = out.cluster_probabilities;
   if (!model.options.own_orientation) {
     const internal::GridSize grid{pipeline.grid_rows, pipeline.grid_cols};
     const std::vector<float> rows =
@@ -222,11 +220,7 @@ PredictSummary StereoDepthCmpMethod::Predict(const std::filesystem::path& model_
   const StereoDepthCmpModel model = LoadStereoDepthCmpModel(model_path);
   RequireStereoDataset(dataset_dir);
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
-  const std::vector<FramePrediction> predicted = PredictFrames(model, data, true);
-  std::map<int64_t, metrics::JointPredictionFrame> file;
-  for (int64_t f = 0; f < data.frames(); ++f)
-    file[f].joints = predicted[static_cast<size_t>(f)].joints_m;
-  metrics::WriteJointPredictions(predictions_path, file);
+  internal::WriteJointFile(predictions_path, PredictFrames(model, data, true));
   return {core::SecondsSince(start), data.frames()};
 }
 
@@ -289,14 +283,8 @@ PredictSummary PredictStereoDepthCmpOrientation(const std::filesystem::path& mod
   const StereoDepthCmpModel model = LoadStereoDepthCmpModel(model_path);
   RequireStereoDataset(dataset_dir);
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
-  const std::vector<FramePrediction> predicted = PredictFrames(model, data, false);
-  std::map<int64_t, OrientationPrediction> file;
-  for (int64_t f = 0; f < data.frames(); ++f) {
-    const FramePrediction& p = predicted[static_cast<size_t>(f)];
-    file[f] = {p.cluster, model.clusters.direction[static_cast<size_t>(p.cluster)],
-               p.probabilities};
-  }
-  WriteOrientationPredictions(predictions_path, file);
+  internal::WriteOrientationFile(predictions_path, model.clusters,
+                                 PredictFrames(model, data, false));
   return {core::SecondsSince(start), data.frames()};
 }
 

@@ -213,11 +213,7 @@ PredictSummary StereoGridMethod::Predict(const std::filesystem::path& model_path
   const StereoGridModel model = LoadStereoGridModel(model_path);
   RequireStereoDataset(dataset_dir);
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
-  const std::vector<internal::StereoFramePrediction> predicted = PredictFrames(model, data, true);
-  std::map<int64_t, metrics::JointPredictionFrame> file;
-  for (int64_t f = 0; f < data.frames(); ++f)
-    file[f].joints = predicted[static_cast<size_t>(f)].joints_m;
-  metrics::WriteJointPredictions(predictions_path, file);
+  internal::WriteJointFile(predictions_path, PredictFrames(model, data, true));
   return {core::SecondsSince(start), data.frames()};
 }
 
@@ -285,14 +281,8 @@ PredictSummary PredictStereoGridOrientation(const std::filesystem::path& model_p
   const StereoGridModel model = LoadStereoGridModel(model_path);
   RequireStereoDataset(dataset_dir);
   const scenes::HumanDataset data = scenes::HumanDataset::Open(dataset_dir);
-  const std::vector<internal::StereoFramePrediction> predicted = PredictFrames(model, data, false);
-  std::map<int64_t, OrientationPrediction> file;
-  for (int64_t f = 0; f < data.frames(); ++f) {
-    const internal::StereoFramePrediction& p = predicted[static_cast<size_t>(f)];
-    file[f] = {p.cluster, model.clusters.direction[static_cast<size_t>(p.cluster)],
-               p.cluster_probabilities};
-  }
-  WriteOrientationPredictions(predictions_path, file);
+  internal::WriteOrientationFile(predictions_path, model.clusters,
+                                 PredictFrames(model, data, false));
   return {core::SecondsSince(start), data.frames()};
 }
 

@@ -263,26 +263,42 @@ TEST(StereoGrid, DISABLED_SmallScaleGridSelection) {
       "params"));
   const TrainSummary summary = method->Train(train, params, out / "m.model", {});
   std::cout << summary.details.dump(1) << "\n";
-  method->Predict(out / "m.model", test, out / "p.jsonl", "human_joints", {});
-  PredictStereoGridOrientation(out / "m.model", test, out / "o.jsonl");
   const StereoGridModel model = LoadStereoGridModel(out / "m.model");
   const scenes::HumanDataset data = scenes::HumanDataset::Open(test);
   const std::vector<int> truth = DatasetClusters(model.clusters, data);
-  const auto orientation = ReadOrientationPredictions(out / "o.jsonl");
-  const auto joints = metrics::ReadJointPredictions(out / "p.jsonl");
-  int cluster_ok = 0, direction_ok = 0, joints_ok = 0;
-  for (const auto& [f, p] : orientation) {
-    const scenes::HumanFrame frame = data.Read(f, {.depth = false, .parts = false, .mask = false});
-    cluster_ok += p.cluster == truth[static_cast<size_t>(f)];
-    direction_ok += p.direction == DirectionFromYaw(frame.torso_yaw_deg);
-    for (int j = 0; j < 20; ++j)
-      joints_ok +=
-          (joints.at(f).joints.row(j).transpose() - frame.joints_camera_m[static_cast<size_t>(j)])
-              .norm() < 0.1;
-  }
-  std::cout << "held-out frames " << orientation.size() << ": orientation_acc " << cluster_ok / 60.0
-            << ", direction8_acc " << direction_ok / 60.0 << ", joint_acc@0.10 "
-            << joints_ok / 1200.0 << "\n";
+  // Scores a method's held-out joint and orientation files.
+  const auto score = [&](std::string_view name, const fs::path& joints_file,
+                         const fs::path& orientation_file) {
+    const auto orientation = ReadOrientationPredictions(orientation_file);
+    const auto joints = metrics::ReadJointPredictions(joints_file);
+    int cluster_ok = 0, direction_ok = 0, joints_ok = 0;
+    for (const auto& [f, p] : orientation) {
+      const scenes::HumanFrame frame =
+          data.Read(f, {.depth = false, .parts = false, .mask = false});
+      cluster_ok += p.cluster == truth[static_cast<size_t>(f)];
+      direction_ok += p.direction == DirectionFromYaw(frame.torso_yaw_deg);
+      for (int j = 0; j < 20; ++j)
+        joints_ok +=
+            (joints.at(f).joints.row(j).transpose() - frame.joints_camera_m[static_cast<size_t>(j)])
+                .norm() < 0.1;
+    }
+    std::cout << name << " held-out frames " << orientation.size() << ": orientation_acc "
+              << cluster_ok / 60.0 << ", direction8_acc " << direction_ok / 60.0
+              << ", joint_acc@0.10 " << joints_ok / 1200.0 << "\n";
+  };
+  method->Predict(out / "m.model", test, out / "p.jsonl", "human_joints", {});
+  PredictStereoGridOrientation(out / "m.model", test, out / "o.jsonl");
+  score("stereo_grid", out / "p.jsonl", out / "o.jsonl");
+  // The depth-comparison baseline on the same frames, clusters and settings (its default seed and
+  // k-means restarts give the same clusters).
+  const auto depthcmp = MakeStereoDepthCmpMethod();
+  core::Json depth_params = params;
+  depth_params.erase("grid_search_max");
+  depthcmp->Train(train, depthcmp->ResolveParams(core::ParseYamlConfig(depth_params.dump(), "p")),
+                  out / "d.model", {});
+  depthcmp->Predict(out / "d.model", test, out / "dp.jsonl", "human_joints", {});
+  PredictStereoDepthCmpOrientation(out / "d.model", test, out / "do.jsonl");
+  score("stereo_depthcmp", out / "dp.jsonl", out / "do.jsonl");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "forest/leaves.h"
 #include "forest/objectives.h"
 #include "forest/train.h"
+#include "metrics/prediction_files.h"
 #include "scenes/pixel_sampling.h"
 
 namespace posebench::methods::internal {
@@ -273,6 +274,25 @@ StereoFramePrediction PredictStereoFrame(const StereoGridModelView& model,
                  out.cluster_probabilities[static_cast<size_t>(c)], &votes);
   out.joints_m = JointsFromVotes(votes, model.options->vote_bandwidth_m);
   return out;
+}
+
+void WriteJointFile(const std::filesystem::path& path,
+                    std::span<const StereoFramePrediction> frames) {
+  std::map<int64_t, metrics::JointPredictionFrame> file;
+  for (size_t f = 0; f < frames.size(); ++f)
+    file[static_cast<int64_t>(f)].joints = frames[f].joints_m;
+  metrics::WriteJointPredictions(path, file);
+}
+
+void WriteOrientationFile(const std::filesystem::path& path, const OrientationClusters& clusters,
+                          std::span<const StereoFramePrediction> frames) {
+  std::map<int64_t, OrientationPrediction> file;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const StereoFramePrediction& p = frames[f];
+    file[static_cast<int64_t>(f)] = {p.cluster, clusters.direction[static_cast<size_t>(p.cluster)],
+                                     p.cluster_probabilities};
+  }
+  WriteOrientationPredictions(path, file);
 }
 
 }  // namespace posebench::methods::internal

@@ -204,6 +204,14 @@ struct StereoFramePrediction {
   int cluster = 0;
   Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> joints_m;  // NaN rows: not predicted.
 };
+// Every frame's joints as a joint prediction file (docs/formats.md), frame f at index f.
+void WriteJointFile(const std::filesystem::path& path,
+                    std::span<const StereoFramePrediction> frames);
+// Every frame's cluster, its direction under `clusters` and the probabilities as an orientation
+// file (stereo_orientation.h).
+void WriteOrientationFile(const std::filesystem::path& path, const OrientationClusters& clusters,
+                          std::span<const StereoFramePrediction> frames);
+
 struct StereoGridModelView {
   const StereoGridOptions* options;
   GridSize grid;
