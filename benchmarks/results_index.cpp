@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "benchmarks/internal/report_text.h"
+#include "benchmarks/tasks.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/strings.h"
@@ -68,7 +69,8 @@ std::string SplitText(const SuiteResults& results) {
   return core::StrJoin(parts, ", ");
 }
 
-// The best entry of a task by its first metric (in name order) whose direction DirectionOf knows;
+// The best entry of a task by its headline metric: TaskHeadlineMetric(task) for a task posebench
+// scores, else the first metric in name order whose direction DirectionOf knows;
 // ties go to the entry listed first. `best` is null when no entry has a finite value of it.
 struct Headline {
   std::string task;
@@ -88,7 +90,13 @@ Headline HeadlineOf(const SuiteResults& results, const std::string& task) {
     for (const auto& [name, estimate] : e.metrics) metric_names.insert(name);
   }
   headline.several_datasets = datasets.size() > 1;
-  for (const std::string& name : metric_names) {
+  // A known task's headline metric first (TaskHeadlineMetric); otherwise the first name in order.
+  std::vector<std::string> candidates;
+  if (std::find(Tasks().begin(), Tasks().end(), task) != Tasks().end() &&
+      metric_names.contains(TaskHeadlineMetric(task)))
+    candidates.push_back(TaskHeadlineMetric(task));
+  candidates.insert(candidates.end(), metric_names.begin(), metric_names.end());
+  for (const std::string& name : candidates) {
     if (DirectionOf(name) == MetricDirection::kUnknown) continue;
     headline.metric = name;
     headline.direction = DirectionOf(name);

@@ -140,6 +140,16 @@ TaskEvaluation EvaluateJoints(std::span<const metrics::JointSet> ground_truth,
   return evaluation;
 }
 
+const std::string& TaskHeadlineMetric(std::string_view task) {
+  static const std::map<std::string, std::string, std::less<>> headline = {
+      {"human_joints", "joint_acc@0.10"},
+      {"human_parts", "part_acc"},
+      {"human_correspondences", "corr_acc@0.05"},
+      {"skeleton_correction", "msJE"}};
+  RequireTask(task);
+  return headline.find(task)->second;
+}
+
 TaskEvaluation EvaluateTask(std::string_view task, const std::filesystem::path& dataset_dir,
                             const std::filesystem::path& predictions, const EvalOptions& options) {
   RequireTask(task);

@@ -37,6 +37,9 @@ struct TaskEvaluation {
 const std::vector<std::string>& Tasks();
 // The metric names a task reports (a bad-input Error for an unknown task).
 const std::vector<std::string>& TaskMetricNames(std::string_view task);
+// The one metric that ranks a task's methods in the results index: joint_acc@0.10, part_acc,
+// corr_acc@0.05, msJE (a bad-input Error for an unknown task).
+const std::string& TaskHeadlineMetric(std::string_view task);
 
 // Scores `predictions` against the ground truth of `dataset_dir`. Bad prediction files are refused
 // with a bad-input Error naming the file and line.

@@ -1,5 +1,6 @@
 #include "metrics/skeleton_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -60,7 +61,9 @@ SkeletonCheck CheckSkeleton(const JointSet& skeleton, const JointSet& ground_tru
     // A NaN length (a missing joint) is as far from the ground truth as possible.
     const double deviation = std::isfinite(length) ? std::abs(length - gt) / gt : 1.0;
     check.bone_length_error += deviation;
-    check.bones_outside_tolerance += !(deviation <= options.bone_length_tolerance);
+    const double allowed_m =
+        std::max(options.bone_length_tolerance * gt, options.bone_length_floor_m);
+    check.bones_outside_tolerance += !(std::abs(length - gt) <= allowed_m);  // NaN: outside.
     ++bones;
   }
   if (bones > 0) check.bone_length_error /= bones;

@@ -36,7 +36,11 @@ struct FlexionLimit {
 struct RegularityOptions {
   std::span<const int> parents;  // Each joint's parent, -1 for the root; one bone per non-root.
   std::span<const FlexionLimit> limits;
-  double bone_length_tolerance = 0.10;  // Relative to the ground-truth bone length.
+  // A bone is within tolerance when |L - L_gt| <= max(bone_length_tolerance L_gt,
+  // bone_length_floor_m): relative for long bones, absolute for short ones (a 7 cm hand bone's
+  // 10% is under a joint estimator's centimetre noise).
+  double bone_length_tolerance = 0.10;
+  double bone_length_floor_m = 0.05;
 };
 
 // The flexion angle at `joint` in degrees, in [0, 180]; NaN if either bone has zero length.

@@ -59,11 +59,16 @@ TEST(CheckSkeleton, BoneLengthsBeyondTheToleranceMakeASkeletonIrregular) {
   const SkeletonCheck within = CheckSkeleton(Arm(90.0, 0.27), gt, ArmOptions());
   EXPECT_TRUE(within.regular);
   EXPECT_NEAR(within.bone_length_error, 0.04, 1e-12);
-  // 0.25 -> 0.20 m: 20% shorter.
-  const SkeletonCheck shrunk = CheckSkeleton(Arm(90.0, 0.20), gt, ArmOptions());
+  // 0.25 -> 0.18 m: 28% and 7 cm shorter, beyond both 10% and the 5 cm floor.
+  const SkeletonCheck shrunk = CheckSkeleton(Arm(90.0, 0.18), gt, ArmOptions());
   EXPECT_FALSE(shrunk.regular);
   EXPECT_EQ(shrunk.bones_outside_tolerance, 1);
-  EXPECT_NEAR(shrunk.bone_length_error, 0.10, 1e-12);
+  EXPECT_NEAR(shrunk.bone_length_error, 0.14, 1e-12);
+  // 0.25 -> 0.21 m: 16% but only 4 cm shorter, within the absolute floor.
+  EXPECT_TRUE(CheckSkeleton(Arm(90.0, 0.21), gt, ArmOptions()).regular);
+  RegularityOptions no_floor = ArmOptions();
+  no_floor.bone_length_floor_m = 0.0;
+  EXPECT_FALSE(CheckSkeleton(Arm(90.0, 0.21), gt, no_floor).regular);
 }
 
 TEST(CheckSkeleton, ALateralAxisRefusesABendTheWrongWayRound) {
