@@ -33,22 +33,31 @@ const std::vector<std::vector<int>>& JointBones() {
 // joint j re-evaluates only the (at most four) bones touching j in each cluster.
 class VmfEvaluator final : public CorrectionPrior::Evaluator {
  public:
-  explicit VmfEvaluator(const fitting::VmfPosePrior& prior)
+  explicit VmfEvaluator(const VmfCorrectionPrior& prior)
       : prior_(prior),
-        clusters_(prior.clusters()),
+        clusters_(prior.prior().clusters()),
         log_density_(static_cast<size_t>(clusters_) * fitting::kNumBones),
         log_weight_(static_cast<size_t>(clusters_)),
         base_(static_cast<size_t>(clusters_)),
         terms_(static_cast<size_t>(clusters_)) {
     for (int k = 0; k < clusters_; ++k)
-      log_weight_[static_cast<size_t>(k)] = std::log(prior.cluster(k).weight);
+      log_weight_[static_cast<size_t>(k)] = std::log(prior.prior().cluster(k).weight);
   }
 
   void Reset(const CorrectionSkeleton& corrected) override {
+    // Only the bones touching a joint that moved since the last Reset change their densities.
+    std::array<bool, fitting::kNumBones> stale{};
+    for (int j = 0; j < kJoints; ++j)
+      if (!initialised_ || c_.row(j) != corrected.row(j))
+        for (const int b : JointBones()[static_cast<size_t>(j)])
+          stale[static_cast<size_t>(b)] = true;
+    initialised_ = true;
     c_ = corrected;
-    for (int k = 0; k < clusters_; ++k)
-      for (int b = 0; b < fitting::kNumBones; ++b)
-        Density(k, b) = prior_.BoneLogDensity(k, b, Direction(c_, b));
+    for (int b = 0; b < fitting::kNumBones; ++b) {
+      if (!stale[static_cast<size_t>(b)]) continue;
+      const Eigen::Vector3d d = Direction(c_, b);
+      for (int k = 0; k < clusters_; ++k) Density(k, b) = prior_.BoneLogDensity(k, b, d);
+    }
     base_joint_ = -1;
   }
 
@@ -89,13 +98,14 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
     return log_density_[static_cast<size_t>(k) * fitting::kNumBones + static_cast<size_t>(b)];
   }
 
-  const fitting::VmfPosePrior& prior_;
+  const VmfCorrectionPrior& prior_;
   int clusters_;
   CorrectionSkeleton c_;
   std::vector<double> log_density_;
   std::vector<double> log_weight_;
   std::vector<double> base_;
   int base_joint_ = -1;
+  bool initialised_ = false;
   std::vector<double> terms_;
 };
 
@@ -106,8 +116,15 @@ class GaussianEvaluator final : public CorrectionPrior::Evaluator {
   GaussianEvaluator(const GaussianCorrectionPrior& prior, double scale_m)
       : prior_(prior), inv_scale_(1.0 / scale_m) {}
   void Reset(const CorrectionSkeleton& corrected) override {
+    std::array<bool, fitting::kNumBones> stale{};
+    for (int j = 0; j < kJoints; ++j)
+      if (!initialised_ || c_.row(j) != corrected.row(j))
+        for (const int b : JointBones()[static_cast<size_t>(j)])
+          stale[static_cast<size_t>(b)] = true;
+    initialised_ = true;
     c_ = corrected;
-    for (int b = 0; b < fitting::kNumBones; ++b) terms_[static_cast<size_t>(b)] = Term(b);
+    for (int b = 0; b < fitting::kNumBones; ++b)
+      if (stale[static_cast<size_t>(b)]) terms_[static_cast<size_t>(b)] = Term(b);
     base_joint_ = -1;
   }
   double EnergyWithJoint(int joint, const Eigen::Vector3d& position) override {
@@ -143,6 +160,7 @@ class GaussianEvaluator final : public CorrectionPrior::Evaluator {
   std::array<double, fitting::kNumBones> terms_{};
   double base_ = 0.0;
   int base_joint_ = -1;
+  bool initialised_ = false;
 };
 
 double EstimateScale(const CorrectionSkeleton& estimate) {
@@ -151,6 +169,15 @@ double EstimateScale(const CorrectionSkeleton& estimate) {
 
 }  // namespace
 
+VmfCorrectionPrior::VmfCorrectionPrior(fitting::VmfPosePrior prior) : prior_(std::move(prior)) {
+  for (int k = 0; k < prior_.clusters(); ++k)
+    for (int b = 0; b < fitting::kNumBones; ++b) {
+      const double kappa = prior_.cluster(k).concentrations[b];
+      bones_.push_back({fitting::VmfLogNormalizer(kappa), kappa,
+                        prior_.cluster(k).mean_directions.row(b).transpose()});
+    }
+}
+
 double VmfCorrectionPrior::Energy(const CorrectionSkeleton& corrected,
                                   const CorrectionSkeleton& /*estimate*/) const {
   return prior_.Energy(corrected);
@@ -158,7 +185,7 @@ double VmfCorrectionPrior::Energy(const CorrectionSkeleton& corrected,
 
 std::unique_ptr<CorrectionPrior::Evaluator> VmfCorrectionPrior::MakeEvaluator(
     const CorrectionSkeleton& /*estimate*/) const {
-  return std::make_unique<VmfEvaluator>(prior_);
+  return std::make_unique<VmfEvaluator>(*this);
 }
 
 GaussianCorrectionPrior::GaussianCorrectionPrior(fitting::GaussianPairwisePrior prior)

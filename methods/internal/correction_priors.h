@@ -6,6 +6,7 @@
 
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "fitting/gaussian_pairwise_prior.h"
 #include "fitting/vmf_prior.h"
@@ -15,14 +16,27 @@ namespace posebench::methods::internal {
 
 class VmfCorrectionPrior final : public CorrectionPrior {
  public:
-  explicit VmfCorrectionPrior(fitting::VmfPosePrior prior) : prior_(std::move(prior)) {}
+  explicit VmfCorrectionPrior(fitting::VmfPosePrior prior);
   const fitting::VmfPosePrior& prior() const { return prior_; }
+  // fitting::VmfPosePrior::BoneLogDensity (log C_3(kappa) + kappa <mu, d>) with log C_3(kappa)
+  // computed once per cluster and bone instead of at every call.
+  double BoneLogDensity(int cluster, int bone, const Eigen::Vector3d& direction) const {
+    const VmfBone& v =
+        bones_[static_cast<size_t>(cluster) * fitting::kNumBones + static_cast<size_t>(bone)];
+    return v.log_normalizer + v.kappa * v.mean.dot(direction);
+  }
   double Energy(const CorrectionSkeleton& corrected,
                 const CorrectionSkeleton& estimate) const override;
   std::unique_ptr<Evaluator> MakeEvaluator(const CorrectionSkeleton& estimate) const override;
 
  private:
+  struct VmfBone {
+    double log_normalizer = 0.0;
+    double kappa = 0.0;
+    Eigen::Vector3d mean;
+  };
   fitting::VmfPosePrior prior_;
+  std::vector<VmfBone> bones_;  // Cluster-major.
 };
 
 // The Gaussian offsets are divided by s(E), the ES's scale, rather than by the corrected
