@@ -11,7 +11,9 @@
 #include "core/file.h"
 #include "core/strings.h"
 #include "core/thread_pool.h"
+#include "methods/internal/correction_pairs.h"
 #include "methods/internal/correction_test_data.h"
+#include "methods/pose_correction.h"
 #include "metrics/prediction_files.h"
 #include "scenes/skeleton_pairs.h"
 
@@ -161,6 +163,34 @@ TEST(CorrectionMethods, MissingAndNonFiniteEstimatesAreDocumentedPassThroughs) {
       }
     }
   }
+}
+
+// On human_depth datasets the GS is the frame's joints_camera_m.
+TEST(CorrectionMethods, TrainOnHumanDepthGroundTruth) {
+  const fs::path dir = Dir() / "human_depth";
+  const scenes::LoadedGenerator loaded = scenes::LoadGeneratorFromText(
+      "kind: human_depth\nseed: 1\nframes: 4\nbody: {model: capsule, kernel_points: 64, shapes: "
+      "[3]}\npose: {clips: [bvh_01_01], perturbations_per_pose: 0}\ncamera: {width: 64, height: "
+      "48}\n",
+      "tiny_depth.yaml");
+  scenes::GenerateOptions options;
+  options.frames = 4;
+  options.progress.mode = core::ProgressMode::kSilent;
+  scenes::GenerateDataset(*loaded.generator, dir, options);
+  const std::vector<CorrectionSkeleton> gs = internal::ReadGroundTruthSkeletons(dir);
+  ASSERT_EQ(gs.size(), 4u);
+  std::map<int64_t, metrics::JointPredictionFrame> file;
+  for (size_t f = 0; f < gs.size(); ++f)
+    file[static_cast<int64_t>(f)].joints = gs[f].rowwise() + Eigen::RowVector3d(0.0, 0.04, -0.03);
+  metrics::WriteJointPredictions(Dir() / "depth_es.jsonl", file);
+  const Method& rfr = FindMethod("rfr_correction");
+  const InputFiles inputs = {{"estimates", Dir() / "depth_es.jsonl"}};
+  rfr.Train(dir, Params(rfr), Dir() / "depth.model", inputs);
+  rfr.Predict(Dir() / "depth.model", dir, Dir() / "depth.jsonl", "human_joints", inputs);
+  const auto corrected = metrics::ReadJointPredictions(Dir() / "depth.jsonl", 20);
+  ASSERT_EQ(corrected.size(), 4u);
+  for (const auto& [f, frame] : corrected)
+    EXPECT_LT((frame.joints - gs[static_cast<size_t>(f)]).rowwise().norm().maxCoeff(), 0.01) << f;
 }
 
 TEST(CorrectionMethods, RefusesAnotherMethodsModelNamingTheFile) {
