@@ -433,6 +433,54 @@ def table_results_msig(overrides):
     return "\n".join(lines)
 
 
+def table_results_pose_correction(overrides):
+    """The correction methods per estimate source, and the λ and K sweeps (methods_correction)."""
+    s = suite_source("pose_correction", overrides)
+    entries = s.get("entries")
+    methods = ("identity", "ksys_nn", "rfr_correction", "gdpm_correction", "vmf_correction")
+    metrics = ("msJE", "joint_acc@0.10", "worst_joint_acc@0.10", "regularity")
+
+    def source_of(e):
+        inputs = e.get("inputs") or {}
+        return inputs["estimates"]["run"] if "estimates" in inputs else None
+
+    def params(i):
+        return s.get("entries", i, "params") or {}
+
+    main, lam, k = {}, [], []
+    for i, e in enumerate(entries):
+        if e.get("task") != "skeleton_correction" or source_of(e) is None:
+            continue
+        p = params(i)
+        if e.get("method") == "vmf_correction" and source_of(e) == "shotton":
+            if p.get("clusters") == 16:
+                lam.append((p.get("lambda"), i))
+            if p.get("lambda") == 1:
+                k.append((p.get("clusters"), i))
+        default = e.get("method") != "vmf_correction" or (
+            p.get("clusters") == 16 and p.get("lambda") == 1)
+        if default:
+            main[(source_of(e), e.get("method"))] = i
+    lines = ["| estimates | method | " + " | ".join(metrics) + " |",
+             "|---|---|" + "---|" * len(metrics)]
+    for source in ("shotton", "simulator"):
+        for method in methods:
+            i = main.get((source, method))
+            if i is None:
+                continue
+            cells = [metric_cell(s, i, m) for m in metrics]
+            lines.append(f"| {source} | `{method}` | " + " | ".join(cells) + " |")
+    for name, sweep in (("λ (K = 16)", lam), ("K (λ = 1)", k)):
+        lines += ["", f"| `vmf_correction` on shotton, {name} | msJE | regularity |", "|---|---|---|"]
+        for value, i in sorted(sweep, key=lambda t: t[0]):
+            lines.append(f"| {value:g} | {metric_cell(s, i, 'msJE')} | "
+                         f"{metric_cell(s, i, 'regularity')} |")
+    lines += ["", "Value [95% bootstrap interval over test skeletons]; msJE in metres (sum of the "
+              "20 joint errors, mean over skeletons; lower is better).",
+              s.machine_line("posebench bench --suite pose_correction")]
+    return "\n".join(lines)
+
+
 # ---- fitting/bench_fit_result.json ------------------------------------------------------------
 
 
@@ -470,6 +518,7 @@ TABLES = {
     "generate_bench": table_generate_bench,
     "results_msig": table_results_msig,
     "fit_bench": table_fit_bench,
+    "results_pose_correction": table_results_pose_correction,
 }
 
 
