@@ -135,8 +135,12 @@ TEST(StereoGrid, TrainsAndPredictsTwentyJointsAndAnOrientationPerFrame) {
   EXPECT_EQ(sizes, model.clusters.sizes);
 
   PredictStereoGridOrientation(out / "m.model", TestSet(), out / "o.jsonl");
-  const auto orientation = ReadOrientationPredictions(out / "o.jsonl");
+  OrientationClusters header;
+  const auto orientation = ReadOrientationPredictions(out / "o.jsonl", &header);
   ASSERT_EQ(orientation.size(), 3u);
+  // The file carries the clusters, so the test frames' true clusters follow from it alone.
+  EXPECT_EQ(header.centres, model.clusters.centres);
+  EXPECT_EQ(DatasetClusters(header, test).size(), 3u);
   for (const auto& [frame, p] : orientation) {
     ASSERT_EQ(p.cluster_probabilities.size(), 3u);
     double sum = 0.0;

@@ -273,8 +273,11 @@ std::vector<int> DatasetClusters(const OrientationClusters& clusters,
 }
 
 void WriteOrientationPredictions(const std::filesystem::path& path,
-                                 const std::map<int64_t, OrientationPrediction>& frames) {
-  std::string text;
+                                 const std::map<int64_t, OrientationPrediction>& frames,
+                                 const OrientationClusters* clusters) {
+  core::Json header = {{"format", kOrientationFormat}, {"version", kOrientationFormatVersion}};
+  if (clusters != nullptr) header["clusters"] = OrientationClustersToJson(*clusters);
+  std::string text = header.dump() + '\n';
   for (const auto& [frame, p] : frames) {
     const core::Json line = {{"frame", frame},
                              {"cluster", p.cluster},
@@ -287,20 +290,24 @@ void WriteOrientationPredictions(const std::filesystem::path& path,
 }
 
 std::map<int64_t, OrientationPrediction> ReadOrientationPredictions(
-    const std::filesystem::path& path) {
+    const std::filesystem::path& path, OrientationClusters* clusters) {
   std::istringstream in(core::ReadFileToString(path));
   std::map<int64_t, OrientationPrediction> out;
+  if (clusters != nullptr) *clusters = {};
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     const std::string where = core::StrCat(path.string(), ":", number);
     if (line.empty()) continue;
     const core::Json json = core::ParseJson(line, where);
-    if (number == 1 && json.is_object() && json.contains("format")) {
-      if (json.value("format", "") != kOrientationFormat || json.value("version", 0) != 1)
-        throw core::Error::BadInput(where, "not a posebench.orientation version 1 file");
-      continue;
-    }
     try {
+      if (number == 1 && json.is_object() && json.contains("format")) {
+        if (json.at("format").get<std::string>() != kOrientationFormat ||
+            json.at("version").get<int>() != kOrientationFormatVersion)
+          throw core::Error::BadInput(where, "not a posebench.orientation version 1 file");
+        if (clusters != nullptr && json.contains("clusters"))
+          *clusters = OrientationClustersFromJson(json.at("clusters"), where);
+        continue;
+      }
       OrientationPrediction p;
       const auto frame = json.at("frame").get<int64_t>();
       p.cluster = json.at("cluster").get<int>();

@@ -93,20 +93,26 @@ PoseAngles ReadPoseAngles(const scenes::HumanDataset& data, int64_t num_frames);
 std::vector<int> DatasetClusters(const OrientationClusters& clusters,
                                  const scenes::HumanDataset& data);
 
-// Orientation predictions, JSON lines, one frame per line (docs/methods_stereo.md):
+// Orientation predictions, JSON lines (docs/methods_stereo.md): a first line
+//   {"format": "posebench.orientation", "version": 1, "clusters": {...}}
+// carrying the clusters (OrientationClustersToJson), so that a scorer can derive each test frame's
+// true cluster from its joints, then one frame per line:
 //   {"frame": F, "cluster": k, "direction8": "front-left", "cluster_probabilities": [p_0, ...]}
 inline constexpr std::string_view kOrientationFormat = "posebench.orientation";
+inline constexpr int kOrientationFormatVersion = 1;
 struct OrientationPrediction {
   int cluster = 0;
   int direction = 0;  // Index of kDirectionNames.
   std::vector<double> cluster_probabilities;
 };
-// Writes frames in increasing order, atomically.
+// Writes the header (with `clusters` unless null) and the frames in increasing order, atomically.
 void WriteOrientationPredictions(const std::filesystem::path& path,
-                                 const std::map<int64_t, OrientationPrediction>& frames);
-// Reads what WriteOrientationPredictions writes (an optional first line {"format":
-// "posebench.orientation", "version": 1} is allowed); errors name "<file>:<line>".
+                                 const std::map<int64_t, OrientationPrediction>& frames,
+                                 const OrientationClusters* clusters = nullptr);
+// Reads what WriteOrientationPredictions writes; the header line is optional (an external
+// method's file may have only frame lines). `clusters`, unless null, receives the header's
+// clusters (num_clusters 0 when it has none). Errors name "<file>:<line>".
 std::map<int64_t, OrientationPrediction> ReadOrientationPredictions(
-    const std::filesystem::path& path);
+    const std::filesystem::path& path, OrientationClusters* clusters = nullptr);
 
 }  // namespace posebench::methods

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/file.h"
 #include "core/rng.h"
 #include "core/temp_dir.h"
 #include "core/thread_pool.h"
@@ -157,12 +158,33 @@ TEST(StereoOrientation, PredictionFilesRoundTrip) {
   std::map<int64_t, OrientationPrediction> frames;
   frames[0] = {2, DirectionIndex("front-left"), {0.1, 0.2, 0.7}};
   frames[3] = {0, DirectionIndex("back"), {0.5, 0.25, 0.25}};
-  WriteOrientationPredictions(dir / "o.jsonl", frames);
-  const auto read = ReadOrientationPredictions(dir / "o.jsonl");
+  const Blobs blobs = MakeBlobs(4);
+  const OrientationClusters clusters =
+      ClusterOrientations(blobs.features, blobs.yaw_deg, {3, 5, 100, 5});
+  WriteOrientationPredictions(dir / "o.jsonl", frames, &clusters);
+  OrientationClusters header;
+  const auto read = ReadOrientationPredictions(dir / "o.jsonl", &header);
+  EXPECT_EQ(header.centres, clusters.centres);
+  EXPECT_EQ(header.direction, clusters.direction);
   ASSERT_EQ(read.size(), 2u);
   EXPECT_EQ(read.at(0).cluster, 2);
   EXPECT_EQ(kDirectionNames[static_cast<size_t>(read.at(0).direction)], "front-left");
   EXPECT_EQ(read.at(3).cluster_probabilities, (std::vector<double>{0.5, 0.25, 0.25}));
+  // Frame lines alone (an external method's file) read too; a bad name is refused by line.
+  core::WriteFileAtomically(dir / "bare.jsonl",
+                            R"({"frame": 1, "cluster": 0, "direction8": "back"})"
+                            "\n");
+  EXPECT_EQ(ReadOrientationPredictions(dir / "bare.jsonl", &header).at(1).direction,
+            DirectionIndex("back"));
+  EXPECT_EQ(header.num_clusters, 0);
+  core::WriteFileAtomically(dir / "bad.jsonl", R"({"frame": 1, "cluster": 0, "direction8": "up"})"
+                                               "\n");
+  try {
+    ReadOrientationPredictions(dir / "bad.jsonl");
+    ADD_FAILURE() << "accepted direction8 up";
+  } catch (const core::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.jsonl:1"));
+  }
 }
 
 }  // namespace

@@ -292,7 +292,7 @@ void WriteOrientationFile(const std::filesystem::path& path, const OrientationCl
     file[static_cast<int64_t>(f)] = {p.cluster, clusters.direction[static_cast<size_t>(p.cluster)],
                                      p.cluster_probabilities};
   }
-  WriteOrientationPredictions(path, file);
+  WriteOrientationPredictions(path, file, &clusters);
 }
 
 }  // namespace posebench::methods::internal
