@@ -54,6 +54,10 @@ template <typename Params>
 StereoDepthCmpOptions ReadDepthCmpOptions(const Params& node) {
   StereoDepthCmpOptions o;
   o.pipeline = ReadOptions(node);
+  if (o.pipeline.grid_search_max != 0)
+    throw core::Error::BadInput(
+        node.Where("grid_search_max"),
+        "stereo_depthcmp uses grid_rows x grid_cols; it has no grid search");
   o.depth_candidate_features = node.template GetInRange<int>("depth_candidate_features",
                                                              o.depth_candidate_features, 1, 100000);
   o.depth_candidate_thresholds = node.template GetInRange<int>(

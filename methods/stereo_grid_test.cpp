@@ -190,6 +190,11 @@ TEST(StereoGrid, BadInputsAreRefusedInOneLineNamingTheFileOrKey) {
                 method->ResolveParams(core::ParseYamlConfig("grid_rows: 4\n", "params"));
               }),
               HasSubstr("grid_rows"));
+  EXPECT_THAT(BadInputMessage([&] {
+                MakeStereoDepthCmpMethod()->ResolveParams(
+                    core::ParseYamlConfig("grid_search_max: 5\n", "params"));
+              }),
+              HasSubstr("grid_search_max"));
   // Another method's model, a bundle of another version, a damaged bundle.
   core::WriteFileAtomically(out / "other.model", "PBFOREST not ours");
   EXPECT_THAT(BadInputMessage([&] {
