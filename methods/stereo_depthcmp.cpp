@@ -247,32 +247,19 @@ StereoDepthCmpModel LoadStereoDepthCmpModel(const std::filesystem::path& path) {
                                                     " forests, expected 2 + ", k, " clusters"));
   const auto dims = static_cast<uint32_t>(3 * model.options.pipeline.grid_rows *
                                           model.options.pipeline.grid_cols);
-  model.grid_orientation = forest::FromRawModel<GridParams>(
-      bundle.forests[0],
-      {forest::AxisAlignedFeature::kTag, forest::ReweightedShannonObjective::kTag,
-       forest::ClassHistogramLeaf::kTag},
+  model.grid_orientation = internal::OrientationForestFromRaw<GridParams>(
+      bundle.forests[0], forest::AxisAlignedFeature::kTag, k,
       [dims](const GridParams& p) { return p.index < dims; },
       core::StrCat(where, ": grid orientation forest"));
   const auto finite = [](const DepthParams& p) {
     return std::isfinite(p.u_x) && std::isfinite(p.u_y) && std::isfinite(p.v_x) &&
            std::isfinite(p.v_y);
   };
-  model.orientation = forest::FromRawModel<DepthParams>(
-      bundle.forests[1],
-      {forest::DepthComparisonFeature::kTag, forest::ReweightedShannonObjective::kTag,
-       forest::ClassHistogramLeaf::kTag},
-      finite, core::StrCat(where, ": orientation forest"));
-  if (model.grid_orientation.leaf_size != k || model.orientation.leaf_size != k)
-    throw core::Error::BadInput(where, "orientation forest leaves do not hold one value a cluster");
-  for (int c = 0; c < k; ++c) {
-    model.pose.push_back(forest::FromRawModel<DepthParams>(
-        bundle.forests[static_cast<size_t>(c) + 2],
-        {forest::DepthComparisonFeature::kTag, forest::GaussianEntropyObjective::kTag,
-         internal::JointModesLeaf::kTag},
-        finite, core::StrCat(where, ": pose forest ", c)));
-    if (model.pose.back().leaf_size != 4 * kNumJoints)
-      throw core::Error::BadInput(where, "pose forest leaves do not hold 20 joint modes");
-  }
+  model.orientation = internal::OrientationForestFromRaw<DepthParams>(
+      bundle.forests[1], forest::DepthComparisonFeature::kTag, k, finite,
+      core::StrCat(where, ": orientation forest"));
+  model.pose = internal::PoseForestsFromRaw<DepthParams>(
+      std::span(bundle.forests).subspan(2), forest::DepthComparisonFeature::kTag, finite, where);
   return model;
 }
 

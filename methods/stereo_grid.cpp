@@ -255,22 +255,11 @@ StereoGridModel LoadStereoGridModel(const std::filesystem::path& path) {
                                                     " forests, expected 1 + ", k, " clusters"));
   const auto dims = static_cast<uint32_t>(3 * model.grid_rows * model.grid_cols);
   const auto valid = [dims](const Params& p) { return p.index < dims; };
-  model.orientation = forest::FromRawModel<Params>(
-      bundle.forests[0],
-      {forest::AxisAlignedFeature::kTag, forest::ReweightedShannonObjective::kTag,
-       forest::ClassHistogramLeaf::kTag},
-      valid, core::StrCat(where, ": orientation forest"));
-  if (model.orientation.leaf_size != k)
-    throw core::Error::BadInput(where, "orientation forest leaves do not hold one value a cluster");
-  for (int c = 0; c < k; ++c) {
-    model.pose.push_back(forest::FromRawModel<Params>(
-        bundle.forests[static_cast<size_t>(c) + 1],
-        {forest::AxisAlignedFeature::kTag, forest::GaussianEntropyObjective::kTag,
-         internal::JointModesLeaf::kTag},
-        valid, core::StrCat(where, ": pose forest ", c)));
-    if (model.pose.back().leaf_size != 4 * kNumJoints)
-      throw core::Error::BadInput(where, "pose forest leaves do not hold 20 joint modes");
-  }
+  model.orientation = internal::OrientationForestFromRaw<Params>(
+      bundle.forests[0], forest::AxisAlignedFeature::kTag, k, valid,
+      core::StrCat(where, ": orientation forest"));
+  model.pose = internal::PoseForestsFromRaw<Params>(std::span(bundle.forests).subspan(1),
+                                                    forest::AxisAlignedFeature::kTag, valid, where);
   return model;
 }
 

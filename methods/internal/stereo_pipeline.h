@@ -7,16 +7,21 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/error.h"
 #include "core/image.h"
+#include "core/strings.h"
 #include "forest/features.h"
 #include "forest/forest.h"
 #include "forest/leaves.h"
+#include "forest/model_file.h"
 #include "forest/objectives.h"
 #include "forest/train.h"
 #include "forest/train_options.h"
@@ -79,6 +84,38 @@ forest::Forest<Params> EmptyPoseForest(uint32_t feature_tag) {
   empty.tags = {feature_tag, forest::GaussianEntropyObjective::kTag, JointModesLeaf::kTag};
   empty.leaf_size = 4 * kNumJoints;
   return empty;
+}
+
+// A stored orientation forest (feature `feature_tag`, Eq. 3 objective, histograms of
+// `num_clusters`) and the stored pose forests (one per cluster) of a model bundle; bad input
+// naming `where` when a tag, leaf size or split parameter (`valid`) is wrong.
+template <typename Params>
+forest::Forest<Params> OrientationForestFromRaw(const forest::RawModel& raw, uint32_t feature_tag,
+                                                int num_clusters,
+                                                const std::function<bool(const Params&)>& valid,
+                                                const std::string& where) {
+  forest::Forest<Params> f = forest::FromRawModel<Params>(
+      raw,
+      {feature_tag, forest::ReweightedShannonObjective::kTag, forest::ClassHistogramLeaf::kTag},
+      valid, where);
+  if (f.leaf_size != num_clusters)
+    throw core::Error::BadInput(where, "leaves do not hold one value a cluster");
+  return f;
+}
+template <typename Params>
+std::vector<forest::Forest<Params>> PoseForestsFromRaw(
+    std::span<const forest::RawModel> raw, uint32_t feature_tag,
+    const std::function<bool(const Params&)>& valid, const std::string& where) {
+  std::vector<forest::Forest<Params>> forests;
+  for (size_t c = 0; c < raw.size(); ++c) {
+    const std::string source = core::StrCat(where, ": pose forest ", c);
+    forests.push_back(forest::FromRawModel<Params>(
+        raw[c], {feature_tag, forest::GaussianEntropyObjective::kTag, JointModesLeaf::kTag}, valid,
+        source));
+    if (forests.back().leaf_size != 4 * kNumJoints)
+      throw core::Error::BadInput(source, "leaves do not hold 20 joint modes");
+  }
+  return forests;
 }
 
 // A frame's foreground as the grid feature reads it: mask && valid SGBM depth, each pixel's
