@@ -180,11 +180,30 @@ double VmfPosePrior::BoneLogDensity(int cluster, int bone, const Eigen::Vector3d
 double VmfPosePrior::EnergyOfClusterTerms(std::span<const double> terms) {
   // Eq. 13, -log Σ_k exp(t_k), shifted by the largest term so that no exp underflows to 0.
   double terms_max = -std::numeric_limits<double>::infinity();
-  for (const double t : terms) terms_max = std::max(terms_max, t);
+  size_t first_max = 0;
+  for (size_t k = 0; k < terms.size(); ++k)
+    if (terms_max < terms[k]) {
+      terms_max = terms[k];
+      first_max = k;
+    }
   if (!(terms_max > -std::numeric_limits<double>::infinity()))
     return std::numeric_limits<double>::infinity();
+  // The sum in the order of the terms, without the exponentials that cannot change it (with
+  // K = 16 and κ in the hundreds most clusters are hundreds below the largest, and exp of those
+  // is the slow underflow path). After the largest term the sum is >= 1, and one term below
+  // exp(kNegligible) is under half its unit in the last place, so adding it rounds back. Before
+  // it, terms that are all negligible add up to under 2^-53 and vanish when the 1 of the largest
+  // is added; one that is not makes every term before the largest count, as in the plain sum.
+  constexpr double kNegligible = -50.0;
+  constexpr size_t kMaxNegligibleRun = size_t{1} << 16;  // 2^16 exp(-50) < 2^-53.
+  bool leading_negligible = first_max < kMaxNegligibleRun;
+  for (size_t k = 0; k < first_max && leading_negligible; ++k)
+    leading_negligible = terms[k] - terms_max < kNegligible;
   double sum = 0.0;
-  for (const double t : terms) sum += std::exp(t - terms_max);
+  if (!leading_negligible)
+    for (size_t k = 0; k < first_max; ++k) sum += std::exp(terms[k] - terms_max);
+  for (size_t k = first_max; k < terms.size(); ++k)
+    if (!(terms[k] - terms_max < kNegligible)) sum += std::exp(terms[k] - terms_max);
   return -(terms_max + std::log(sum));
 }
 

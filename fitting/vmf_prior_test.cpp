@@ -1,7 +1,9 @@
 #include "fitting/vmf_prior.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -150,6 +152,26 @@ TEST(VmfPosePrior, EnergyAgreesWithItsParts) {
     mixture += std::exp(term);
   }
   EXPECT_NEAR(prior.EnergyOfFeature(h), -std::log(mixture), 1e-9);
+}
+
+// EnergyOfClusterTerms leaves out exponentials too small to change the sum; the result must be
+// the plain shifted sum's to the bit, whichever cluster is largest and however far apart the
+// terms are (a few close to the largest, many hundreds below, some between).
+TEST(VmfPosePrior, EnergyOfClusterTermsIsThePlainLogSumExpToTheBit) {
+  core::Rng rng(31);
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<double> terms(1 + static_cast<size_t>(trial % 24));
+    const double spread = std::pow(10.0, rng.Uniform(-1.0, 3.0));
+    for (double& t : terms) t = 100.0 - spread * rng.Uniform();
+    if (trial % 3 == 0)
+      terms[rng.UniformInt(static_cast<uint32_t>(terms.size()))] = 100.0 - spread * 60.0;
+    double terms_max = -std::numeric_limits<double>::infinity();
+    for (const double t : terms) terms_max = std::max(terms_max, t);
+    double sum = 0.0;
+    for (const double t : terms) sum += std::exp(t - terms_max);
+    const double plain = -(terms_max + std::log(sum));
+    ASSERT_EQ(VmfPosePrior::EnergyOfClusterTerms(terms), plain) << "trial " << trial;
+  }
 }
 
 TEST(VmfPosePrior, SingleSkeletonClustersGetTheConcentrationCap) {

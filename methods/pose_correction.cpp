@@ -79,14 +79,19 @@ Votes ForestVotes(const CorrectionForest& forest, const CorrectionSkeleton& esti
 // log-sum-exp: sigma = 0.01 m makes exp(-q_t / sigma^2) underflow for residuals of centimetres.
 // Terms below exp(-40) are skipped: the sum is >= 1 (the lowest term is exp(0)), so adding one
 // of them cannot change it in double precision, and most trees are that far at sigma = 0.01 m.
-double MappingEnergyOfSquares(std::span<const double> squares, double inv_sigma2) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const double q : squares) lowest = std::min(lowest, q);
+// `lowest` is the smallest of `squares`.
+double MappingEnergyOfSquares(std::span<const double> squares, double lowest, double inv_sigma2) {
   const double cutoff = lowest + 40.0 / inv_sigma2;
   double sum = 0.0;
   for (const double q : squares)
     if (q < cutoff) sum += std::exp((lowest - q) * inv_sigma2);
   return lowest * inv_sigma2 - std::log(sum / static_cast<double>(squares.size()));
+}
+
+double MappingEnergyOfSquares(std::span<const double> squares, double inv_sigma2) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const double q : squares) lowest = std::min(lowest, q);
+  return MappingEnergyOfSquares(squares, lowest, inv_sigma2);
 }
 
 }  // namespace
@@ -206,6 +211,12 @@ CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const Correctio
   std::vector<double> total(static_cast<size_t>(trees));
   std::vector<double> rest(static_cast<size_t>(trees));
   std::vector<double> squares(static_cast<size_t>(trees));
+  // The votes coordinate-major, so that a 1-D search reads its T votes contiguously.
+  std::vector<double> votes_of(static_cast<size_t>(trees) * kCorrectionTargetDims);
+  for (int t = 0; t < trees; ++t)
+    for (int i = 0; i < kCorrectionTargetDims; ++i)
+      votes_of[static_cast<size_t>(i) * static_cast<size_t>(trees) + static_cast<size_t>(t)] =
+          votes.v[static_cast<size_t>(t) * kCorrectionTargetDims + static_cast<size_t>(i)];
   auto residual = [&](int t, int i, double x) {
     return x - estimate(i / 3, i % 3) -
            votes.v[static_cast<size_t>(t) * kCorrectionTargetDims + static_cast<size_t>(i)];
@@ -228,11 +239,17 @@ CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const Correctio
   };
   // E(C) with coordinate i at x (Eq. 3).
   auto energy_at = [&](int i, double x) {
+    // residual(t, i, x) = (x - E_i) - v_t,i, with x - E_i once per candidate.
+    const double offset = x - estimate(i / 3, i % 3);
+    const double* v = votes_of.data() + static_cast<size_t>(i) * static_cast<size_t>(trees);
+    double lowest = std::numeric_limits<double>::infinity();
     for (int t = 0; t < trees; ++t) {
-      const double r = residual(t, i, x);
-      squares[static_cast<size_t>(t)] = rest[static_cast<size_t>(t)] + r * r;
+      const double r = offset - v[t];
+      const double q = rest[static_cast<size_t>(t)] + r * r;
+      squares[static_cast<size_t>(t)] = q;
+      lowest = std::min(lowest, q);
     }
-    double e = MappingEnergyOfSquares(squares, inv_sigma2);
+    double e = MappingEnergyOfSquares(squares, lowest, inv_sigma2);
     if (use_prior) {
       Eigen::Vector3d p = c.row(i / 3).transpose();
       p(i % 3) = x;

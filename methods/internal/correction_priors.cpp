@@ -13,19 +13,27 @@ namespace {
 
 constexpr int kJoints = bodymodels::kNumJoints;
 
-// The bones whose direction moves with `joint`: its own (bone joint - 1) and its children's.
-std::vector<std::vector<int>> BonesOfJoints() {
-  std::vector<std::vector<int>> bones(kJoints);
+// The bones whose direction moves with `joint`: its own (bone joint - 1) and its children's, in
+// bone order, and whether each bone is one of them (the evaluators' inner loops read these).
+struct BonesOfJoint {
+  std::vector<int> bones;
+  std::array<bool, fitting::kNumBones> touches{};
+};
+
+std::vector<BonesOfJoint> BonesOfJoints() {
+  std::vector<BonesOfJoint> bones(kJoints);
   for (int b = 0; b < fitting::kNumBones; ++b) {
     const int child = fitting::BoneChild(b);
-    bones[static_cast<size_t>(child)].push_back(b);
-    bones[static_cast<size_t>(bodymodels::JointParent(child))].push_back(b);
+    for (const int j : {child, bodymodels::JointParent(child)}) {
+      bones[static_cast<size_t>(j)].bones.push_back(b);
+      bones[static_cast<size_t>(j)].touches[static_cast<size_t>(b)] = true;
+    }
   }
   return bones;
 }
 
-const std::vector<std::vector<int>>& JointBones() {
-  static const std::vector<std::vector<int>> bones = BonesOfJoints();
+const std::vector<BonesOfJoint>& JointBones() {
+  static const std::vector<BonesOfJoint> bones = BonesOfJoints();
   return bones;
 }
 
@@ -49,7 +57,7 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
     std::array<bool, fitting::kNumBones> stale{};
     for (int j = 0; j < kJoints; ++j)
       if (!initialised_ || c_.row(j) != corrected.row(j))
-        for (const int b : JointBones()[static_cast<size_t>(j)])
+        for (const int b : JointBones()[static_cast<size_t>(j)].bones)
           stale[static_cast<size_t>(b)] = true;
     initialised_ = true;
     c_ = corrected;
@@ -62,7 +70,8 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
   }
 
   double EnergyWithJoint(int joint, const Eigen::Vector3d& position) override {
-    const std::vector<int>& bones = JointBones()[static_cast<size_t>(joint)];
+    const BonesOfJoint& of_joint = JointBones()[static_cast<size_t>(joint)];
+    const std::vector<int>& bones = of_joint.bones;
     // Per cluster log pi_k + the log densities of the bones that do not touch `joint`, kept
     // until the skeleton changes: the three searches on one joint share it.
     if (base_joint_ != joint) {
@@ -70,7 +79,7 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
       for (int k = 0; k < clusters_; ++k) {
         double term = log_weight_[static_cast<size_t>(k)];
         for (int b = 0; b < fitting::kNumBones; ++b)
-          if (std::find(bones.begin(), bones.end(), b) == bones.end()) term += Density(k, b);
+          if (!of_joint.touches[static_cast<size_t>(b)]) term += Density(k, b);
         base_[static_cast<size_t>(k)] = term;
       }
     }
@@ -119,7 +128,7 @@ class GaussianEvaluator final : public CorrectionPrior::Evaluator {
     std::array<bool, fitting::kNumBones> stale{};
     for (int j = 0; j < kJoints; ++j)
       if (!initialised_ || c_.row(j) != corrected.row(j))
-        for (const int b : JointBones()[static_cast<size_t>(j)])
+        for (const int b : JointBones()[static_cast<size_t>(j)].bones)
           stale[static_cast<size_t>(b)] = true;
     initialised_ = true;
     c_ = corrected;
@@ -128,13 +137,13 @@ class GaussianEvaluator final : public CorrectionPrior::Evaluator {
     base_joint_ = -1;
   }
   double EnergyWithJoint(int joint, const Eigen::Vector3d& position) override {
-    const std::vector<int>& bones = JointBones()[static_cast<size_t>(joint)];
+    const BonesOfJoint& of_joint = JointBones()[static_cast<size_t>(joint)];
+    const std::vector<int>& bones = of_joint.bones;
     if (base_joint_ != joint) {
       base_joint_ = joint;
       base_ = prior_.log_normalizer();
       for (int b = 0; b < fitting::kNumBones; ++b)
-        if (std::find(bones.begin(), bones.end(), b) == bones.end())
-          base_ += terms_[static_cast<size_t>(b)];
+        if (!of_joint.touches[static_cast<size_t>(b)]) base_ += terms_[static_cast<size_t>(b)];
     }
     const Eigen::Vector3d saved = c_.row(joint).transpose();
     c_.row(joint) = position.transpose();
