@@ -136,7 +136,6 @@ TaskEvaluation EvaluateSkeletonCorrection(const std::filesystem::path& dataset_d
   }
   evaluation.details["angle_limits"] = std::move(per_limit);
   evaluation.details["bone_length_tolerance"] = CanonicalRegularityOptions().bone_length_tolerance;
-  evaluation.details["bone_length_floor_m"] = CanonicalRegularityOptions().bone_length_floor_m;
   return evaluation;
 }
 

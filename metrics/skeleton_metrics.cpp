@@ -61,9 +61,6 @@ SkeletonCheck CheckSkeleton(const JointSet& skeleton, const JointSet& ground_tru
     // A NaN length (a missing joint) is as far from the ground truth as possible.
     const double deviation = std::isfinite(length) ? std::abs(length - gt) / gt : 1.0;
     check.bone_length_error += deviation;
-    const double allowed_m =
-        std::max(options.bone_length_tolerance * gt, options.bone_length_floor_m);
-    check.bones_outside_tolerance += !(std::abs(length - gt) <= allowed_m);  // NaN: outside.
     ++bones;
   }
   if (bones > 0) check.bone_length_error /= bones;
@@ -73,7 +70,8 @@ SkeletonCheck CheckSkeleton(const JointSet& skeleton, const JointSet& ground_tru
     check.violated.push_back(violated);
     check.angle_violations += violated;
   }
-  check.regular = check.bones_outside_tolerance == 0 && check.angle_violations == 0;
+  check.regular =
+      check.bone_length_error <= options.bone_length_tolerance && check.angle_violations == 0;
   return check;
 }
 

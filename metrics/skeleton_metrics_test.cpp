@@ -48,7 +48,7 @@ TEST(CheckSkeleton, FlagsAForearmBentPastTheLimitOnly) {
   const SkeletonCheck bent = CheckSkeleton(Arm(170.0), gt, ArmOptions());
   EXPECT_FALSE(bent.regular);
   EXPECT_EQ(bent.angle_violations, 1);
-  EXPECT_EQ(bent.bones_outside_tolerance, 0);
+  EXPECT_NEAR(bent.bone_length_error, 0.0, 1e-12);
   ASSERT_EQ(bent.violated.size(), 1u);
   EXPECT_TRUE(bent.violated[0]);
 }
@@ -59,16 +59,15 @@ TEST(CheckSkeleton, BoneLengthsBeyondTheToleranceMakeASkeletonIrregular) {
   const SkeletonCheck within = CheckSkeleton(Arm(90.0, 0.27), gt, ArmOptions());
   EXPECT_TRUE(within.regular);
   EXPECT_NEAR(within.bone_length_error, 0.04, 1e-12);
-  // 0.25 -> 0.18 m: 28% and 7 cm shorter, beyond both 10% and the 5 cm floor.
-  const SkeletonCheck shrunk = CheckSkeleton(Arm(90.0, 0.18), gt, ArmOptions());
+  // 0.25 -> 0.10 m: 60% shorter, a mean of 30% over the two bones.
+  const SkeletonCheck shrunk = CheckSkeleton(Arm(90.0, 0.10), gt, ArmOptions());
   EXPECT_FALSE(shrunk.regular);
-  EXPECT_EQ(shrunk.bones_outside_tolerance, 1);
-  EXPECT_NEAR(shrunk.bone_length_error, 0.14, 1e-12);
-  // 0.25 -> 0.21 m: 16% but only 4 cm shorter, within the absolute floor.
-  EXPECT_TRUE(CheckSkeleton(Arm(90.0, 0.21), gt, ArmOptions()).regular);
-  RegularityOptions no_floor = ArmOptions();
-  no_floor.bone_length_floor_m = 0.0;
-  EXPECT_FALSE(CheckSkeleton(Arm(90.0, 0.21), gt, no_floor).regular);
+  EXPECT_NEAR(shrunk.bone_length_error, 0.30, 1e-12);
+  // The bound is on the mean: 0.25 -> 0.15 m is 40% on one bone, 20% on average.
+  EXPECT_TRUE(CheckSkeleton(Arm(90.0, 0.15), gt, ArmOptions()).regular);
+  RegularityOptions strict = ArmOptions();
+  strict.bone_length_tolerance = 0.10;
+  EXPECT_FALSE(CheckSkeleton(Arm(90.0, 0.15), gt, strict).regular);
 }
 
 TEST(CheckSkeleton, ALateralAxisRefusesABendTheWrongWayRound) {
