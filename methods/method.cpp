@@ -12,6 +12,8 @@
 #include "methods/msig_corr.h"
 #include "methods/shotton_parts.h"
 #include "methods/skeleton_simulator.h"
+#include "methods/stereo_depthcmp.h"
+#include "methods/stereo_grid.h"
 #include "methods/vitruvian_parts.h"
 
 namespace posebench::methods {
@@ -31,6 +33,8 @@ const std::vector<std::unique_ptr<Method>>& Methods() {
     list.push_back(MakePoseCorrectionMethod(CorrectionPriorKind::kNone));
     list.push_back(MakePoseCorrectionMethod(CorrectionPriorKind::kVmf));
     list.push_back(MakePoseCorrectionMethod(CorrectionPriorKind::kGaussian));
+    list.push_back(MakeStereoGridMethod());
+    list.push_back(MakeStereoDepthCmpMethod());
     return list;
   }();
   return methods;
