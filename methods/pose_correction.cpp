@@ -88,10 +88,21 @@ double MappingEnergyOfSquares(std::span<const double> squares, double lowest, do
   return lowest * inv_sigma2 - std::log(sum / static_cast<double>(squares.size()));
 }
 
+// The smallest square (+inf for none), in four running minima so that the loop is not one chain
+// of dependent comparisons. The minimum of a set is one value whatever the order: squares are
+// never -0 (r * r is +0 or more), and a NaN is passed over by std::min as by the single chain.
+double LowestSquare(std::span<const double> squares) {
+  std::array<double, 4> lowest;
+  lowest.fill(std::numeric_limits<double>::infinity());
+  size_t t = 0;
+  for (; t + 4 <= squares.size(); t += 4)
+    for (size_t l = 0; l < 4; ++l) lowest[l] = std::min(lowest[l], squares[t + l]);
+  for (; t < squares.size(); ++t) lowest[0] = std::min(lowest[0], squares[t]);
+  return std::min(std::min(lowest[0], lowest[1]), std::min(lowest[2], lowest[3]));
+}
+
 double MappingEnergyOfSquares(std::span<const double> squares, double inv_sigma2) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const double q : squares) lowest = std::min(lowest, q);
-  return MappingEnergyOfSquares(squares, lowest, inv_sigma2);
+  return MappingEnergyOfSquares(squares, LowestSquare(squares), inv_sigma2);
 }
 
 }  // namespace
@@ -242,14 +253,11 @@ CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const Correctio
     // residual(t, i, x) = (x - E_i) - v_t,i, with x - E_i once per candidate.
     const double offset = x - estimate(i / 3, i % 3);
     const double* v = votes_of.data() + static_cast<size_t>(i) * static_cast<size_t>(trees);
-    double lowest = std::numeric_limits<double>::infinity();
     for (int t = 0; t < trees; ++t) {
       const double r = offset - v[t];
-      const double q = rest[static_cast<size_t>(t)] + r * r;
-      squares[static_cast<size_t>(t)] = q;
-      lowest = std::min(lowest, q);
+      squares[static_cast<size_t>(t)] = rest[static_cast<size_t>(t)] + r * r;
     }
-    double e = MappingEnergyOfSquares(squares, lowest, inv_sigma2);
+    double e = MappingEnergyOfSquares(squares, LowestSquare(squares), inv_sigma2);
     if (use_prior) {
       Eigen::Vector3d p = c.row(i / 3).transpose();
       p(i % 3) = x;
