@@ -438,7 +438,8 @@ def table_results_pose_correction(overrides):
     s = suite_source("pose_correction", overrides)
     entries = s.get("entries")
     methods = ("identity", "ksys_nn", "rfr_correction", "gdpm_correction", "vmf_correction")
-    metrics = ("msJE", "joint_acc@0.10", "worst_joint_acc@0.10", "regularity")
+    metrics = ("msJE", "joint_acc@0.10", "worst_joint_acc@0.10", "regularity",
+               "angle_violation_fraction")
 
     def source_of(e):
         inputs = e.get("inputs") or {}
