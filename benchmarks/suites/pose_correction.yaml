@@ -12,13 +12,13 @@
 #   correction training     shapes 7-10   frames [0.5, 0.75)
 #   correction test         shapes 11-14  frames [0.75, 1]
 # so the estimator never saw a correction pair's body or mocap frame, and correction training
-# and test share neither. The simulator's pairs: shapes 0-10 [0, 0.75) train, 11-14 [0.75, 1] test.
+# and test share neither. The pair counts are the paper's: 3,720 training and 12,095 test. The simulator's pairs: shapes 0-10 [0, 0.75) train, 11-14 [0.75, 1] test.
 name: pose_correction
 bootstrap: {resamples: 1000, seed: 1}
 datasets:
   estimator_train:
     config: ../../scenes/configs/human_depth_quick.yaml
-    frames: 1500
+    frames: 4000
     set:
       - "body.shapes=[0, 1, 2, 3, 4, 5, 6]"
       - "pose.frame_range=[0, 0.5]"
@@ -34,7 +34,7 @@ datasets:
     test_of: estimator_train
   correction_train:
     config: ../../scenes/configs/human_depth_quick.yaml
-    frames: 2000
+    frames: 3720
     set:
       - "body.shapes=[7, 8, 9, 10]"
       - "pose.frame_range=[0.5, 0.75]"
@@ -43,7 +43,7 @@ datasets:
       - seed=303
   correction_test:
     config: ../../scenes/configs/human_depth_quick.yaml
-    frames: 2000
+    frames: 12095
     set:
       - "body.shapes=[11, 12, 13, 14]"
       - "pose.frame_range=[0.75, 1]"
@@ -53,7 +53,7 @@ datasets:
     test_of: correction_train
   pairs_train:
     config: ../../scenes/configs/skeleton_pairs_quick.yaml
-    frames: 2000
+    frames: 3720
     set:
       - "body.shapes=[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10]"
       - "motion.frame_range=[0, 0.75]"
@@ -63,7 +63,7 @@ datasets:
       - seed=305
   pairs_test:
     config: ../../scenes/configs/skeleton_pairs_quick.yaml
-    frames: 2000
+    frames: 12095
     set:
       - "body.shapes=[11, 12, 13, 14]"
       - "motion.frame_range=[0.75, 1]"
@@ -80,7 +80,7 @@ runs:
     test: estimator_test
     params:
       num_trees: 3
-      max_depth: 18
+      max_depth: 20
       pixels_per_image: 500
       candidate_features: 200
       candidate_thresholds: 24
