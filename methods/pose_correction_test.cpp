@@ -1,12 +1,10 @@
 #include "methods/pose_correction.h"
 
 #include <cmath>
-#include <iostream>
 
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
-#include "core/timing.h"
 #include "methods/internal/correction_pairs.h"
 #include "methods/internal/correction_priors.h"
 #include "methods/internal/correction_test_data.h"
@@ -115,30 +113,6 @@ TEST(PoseCorrection, OneTreeRegressionLandsOnItsVote) {
   const CorrectionResult r = CorrectSkeleton(forest, nullptr, o, pairs.estimates[3]);
   EXPECT_LT((r.corrected - r.initial).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_TRUE(r.converged);
-}
-
-// Time per skeleton at the paper's T = 50 with the vMF prior (printed; no bound under the
-// sanitizers).
-TEST(PoseCorrection, TimesTheVmfDescent) {
-  const internal::CorrectionTrainingPairs pairs = TrainingPairs();
-  PoseCorrectionOptions o;
-  o.min_samples_leaf = 2;
-  const CorrectionForest forest = TrainCorrectionForest(pairs.estimates, pairs.ground_truth, o);
-  fitting::VmfPriorOptions vmf;
-  vmf.clusters = 2;
-  const internal::VmfCorrectionPrior prior(fitting::VmfPosePrior::Learn(pairs.ground_truth, vmf));
-  for (const double lambda : {0.0, 1.0}) {
-    o.lambda = lambda;
-    const auto start = core::SteadyClock::now();
-    int iterations = 0;
-    for (const CorrectionSkeleton& es : pairs.estimates)
-      iterations += CorrectSkeleton(forest, &prior, o, es).outer_iterations;
-    const double ms =
-        1000.0 * core::SecondsSince(start) / static_cast<double>(pairs.estimates.size());
-    std::cout << "lambda " << lambda << ": " << ms << " ms per skeleton, "
-              << static_cast<double>(iterations) / static_cast<double>(pairs.estimates.size())
-              << " outer iterations\n";
-  }
 }
 
 }  // namespace
