@@ -482,6 +482,24 @@ def table_results_pose_correction(overrides):
     return "\n".join(lines)
 
 
+def table_correction_bench(overrides):
+    """ms per skeleton of the correction methods on one thread (docs/methods_correction.md)."""
+    s = Source("methods/bench_correction_result.json", overrides)
+    lines = ["| method | ms per skeleton (1 thread) | msJE of its corrections (m) |",
+             "|---|---|---|"]
+    for method, key in (("vmf_correction", "vmf"), ("gdpm_correction", "gdpm"),
+                        ("rfr_correction", "rfr"), ("ksys_nn", "ksys")):
+        lines.append(f"| `{method}` | {fixed(s.get(key + '_ms_per_skeleton'), 2)} | "
+                     f"{fixed(s.get('methods', method, 'msJE'), 3)} |")
+    lines += ["", f"{s.get('test_skeletons')} test skeletons corrected after training on "
+              f"{s.get('train_skeletons')} pairs of simulator estimates (uncorrected msJE "
+              f"{fixed(s.get('es_msJE'), 3)} m); default parameters (T = 50, K = 16); the time "
+              f"includes loading the model and writing the predictions.",
+              s.machine_line(s.data.get("command", "posebench bench correction"),
+                             f" (Predict timed on {s.get('threads')} thread)")]
+    return "\n".join(lines)
+
+
 # ---- fitting/bench_fit_result.json ------------------------------------------------------------
 
 
@@ -520,6 +538,7 @@ TABLES = {
     "results_msig": table_results_msig,
     "fit_bench": table_fit_bench,
     "results_pose_correction": table_results_pose_correction,
+    "correction_bench": table_correction_bench,
 }
 
 
