@@ -464,7 +464,7 @@ def table_results_pose_correction(overrides):
             main[(source_of(e), e.get("method"))] = i
     lines = ["| estimates | method | " + " | ".join(metrics) + " |",
              "|---|---|" + "---|" * len(metrics)]
-    for source in ("shotton", "simulator"):
+    for source in ("shotton", "msig", "simulator"):
         for method in methods:
             i = main.get((source, method))
             if i is None:

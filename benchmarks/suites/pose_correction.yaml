@@ -1,18 +1,20 @@
 # pose_correction: the pose-correction paper's comparison (Regularity Guaranteed Human Pose
 # Correction, §5: K-SYS nearest neighbour, random forest regression, the Gaussian pairwise prior
-# and the vMF prior, Fig. 3; the λ and K sweeps of Fig. 5) on estimated skeletons from two
+# and the vMF prior, Fig. 3; the λ and K sweeps of Fig. 5) on estimated skeletons from three
 # sources, scored by msJE (docs/methods_correction.md).
 #
-# Source 1, a real estimator: shotton_parts trained on rendered depth, predicting the joints of
-# two further human_depth sets; its estimates (ES) and the sets' ground truth (GS) are the
-# correction's training and test pairs. Source 2, the skeleton_pairs simulator (fast, rule-based).
+# Sources 1 and 2, real estimators: shotton_parts, and the MSIG paper's msig_corr_fit, trained on
+# rendered depth, predicting the joints of two further human_depth sets; their estimates (ES) and
+# the sets' ground truth (GS) are the correction's training and test pairs. Source 3, the
+# skeleton_pairs simulator (fast, rule-based).
 #
 # Splits (docs/benchmarks.md, "Protocol"), by body shape and by frame range of every clip:
-#   estimator training      shapes 0-6    frames [0, 0.5)
+#   estimator training      shapes 0-6    frames [0, 0.5)   (both estimators)
 #   correction training     shapes 7-10   frames [0.5, 0.75)
 #   correction test         shapes 11-14  frames [0.75, 1]
 # so the estimator never saw a correction pair's body or mocap frame, and correction training
-# and test share neither. The pair counts are the paper's: 3,720 training and 12,095 test. The simulator's pairs: shapes 0-10 [0, 0.75) train, 11-14 [0.75, 1] test.
+# and test share neither. The pair counts are the paper's: 3,720 training and 12,095 test. The
+# simulator's pairs: shapes 0-10 [0, 0.75) train, 11-14 [0.75, 1] test.
 name: pose_correction
 bootstrap: {resamples: 1000, seed: 1}
 datasets:
@@ -51,6 +53,24 @@ datasets:
       - crop.probability=0
       - seed=304
     test_of: correction_train
+  # The MSIG paper's estimator trains on correspondences: a smaller set of its own, same split.
+  msig_estimator_train:
+    config: ../../scenes/configs/human_depth_quick.yaml
+    frames: 1000
+    set:
+      - "body.shapes=[0, 1, 2, 3, 4, 5, 6]"
+      - "pose.frame_range=[0, 0.5]"
+      - output.correspondences=true
+      - seed=307
+  msig_estimator_test:
+    config: ../../scenes/configs/human_depth_quick.yaml
+    frames: 50
+    set:
+      - "body.shapes=[11, 12, 13, 14]"
+      - "pose.frame_range=[0.75, 1]"
+      - crop.probability=0
+      - seed=308
+    test_of: msig_estimator_train
   pairs_train:
     config: ../../scenes/configs/skeleton_pairs_quick.yaml
     frames: 3720
@@ -126,6 +146,43 @@ runs:
      inputs: {estimates: shotton@correction_test}, params: {clusters: 32}}
   - {method: vmf_correction, train: correction_train, test: correction_test,
      inputs: {estimates: shotton@correction_test}, params: {clusters: 100}}
+  # The same comparison on the skeletons of the MSIG paper's pipeline: msig_corr correspondences
+  # and a body-model fit (docs/methods_msig.md), without ICP.
+  - id: msig
+    method: msig_corr_fit
+    train: msig_estimator_train
+    test: msig_estimator_test
+    params:
+      max_depth: 20
+      num_trees: 3
+      pixels_per_image: 1000
+      candidate_features: 300
+      candidate_thresholds: 24
+      min_samples_leaf: 10
+      structure_fraction: 0.25
+      repopulate_pixels_per_image: 1000
+      icp_iterations: 0
+  - method: identity
+    task: skeleton_correction
+    train: correction_train
+    test: correction_test
+    inputs: {estimates: msig@correction_test}
+  - method: ksys_nn
+    train: correction_train
+    test: correction_test
+    inputs: {estimates: msig@correction_test}
+  - method: rfr_correction
+    train: correction_train
+    test: correction_test
+    inputs: {estimates: msig@correction_test}
+  - method: gdpm_correction
+    train: correction_train
+    test: correction_test
+    inputs: {estimates: msig@correction_test}
+  - method: vmf_correction
+    train: correction_train
+    test: correction_test
+    inputs: {estimates: msig@correction_test}
   # The same comparison on the simulator's skeletons.
   - id: simulator
     method: skeleton_simulator
