@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/strings.h"
+#include "fitting/internal/json_fields.h"
 
 namespace posebench::fitting {
 namespace {
@@ -147,27 +148,9 @@ core::Json GaussianPosePrior::ToJson() const {
                     {"covariance", std::move(covariance)}};
 }
 
-namespace {
-
-const core::Json& Member(const core::Json& json, std::string_view source, std::string_view key) {
-  const auto it = json.find(key);
-  if (it == json.end()) throw core::Error::BadInput(core::StrCat(source, ": ", key), "missing");
-  return *it;
-}
-
-double Number(const core::Json& value, const std::string& where) {
-  if (!value.is_number()) throw core::Error::BadInput(where, "must be a number");
-  const double x = value.get<double>();
-  if (!std::isfinite(x)) throw core::Error::BadInput(where, "must be finite");
-  return x;
-}
-
-void CheckArray(const core::Json& value, const std::string& where, size_t size) {
-  if (!value.is_array() || value.size() != size)
-    throw core::Error::BadInput(where, core::StrCat("must be an array of ", size, " values"));
-}
-
-}  // namespace
+using internal::CheckArray;
+using internal::Member;
+using internal::Number;
 
 GaussianPosePrior GaussianPosePrior::FromJson(const core::Json& json,
                                               std::string_view source_name) {
