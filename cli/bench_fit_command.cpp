@@ -57,31 +57,17 @@ constexpr std::string_view kDefaultForestParams =
     "{num_trees: 1, max_depth: 12, pixels_per_image: 300, candidate_features: 100, "
     "candidate_thresholds: 16, repopulate_pixels_per_image: 300}";
 
-fs::path QuickConfig() {
-  const fs::path relative = "scenes/configs/human_depth_quick.yaml";
-  if (fs::is_regular_file(relative)) return relative;
-  return fs::path(POSEBENCH_SOURCE_DIR) / relative;
-}
-
 // The quick human_depth config (320x240, MakeHuman, correspondences) with a split of its own:
 // training frames from shapes 0-11 and the first 80% of every clip, test frames from shapes 12-14
 // and the rest.
 fs::path Generate(const fs::path& dir, bool train, int64_t frames) {
-  const fs::path config = QuickConfig();
-  const std::string text = benchmarks::ApplyConfigOverrides(
-      core::ReadFileToString(config),
+  return GenerateBenchDataset(
+      "scenes/configs/human_depth_quick.yaml",
       train ? std::vector<std::string>{"body.shapes=[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]",
                                        "pose.frame_range=[0, 0.8]", "seed=301"}
             : std::vector<std::string>{"body.shapes=[12, 13, 14]", "pose.frame_range=[0.8, 1]",
                                        "seed=302"},
-      "bench fit");
-  const scenes::LoadedGenerator loaded =
-      scenes::LoadGeneratorFromText(text, config.string(), frames);
-  const fs::path out = dir / (train ? "train" : "test");
-  scenes::GenerateOptions options;
-  options.frames = loaded.frames;
-  scenes::GenerateDataset(*loaded.generator, out, options);
-  return out;
+      "bench fit", frames, dir / (train ? "train" : "test"));
 }
 
 struct FrameInput {
