@@ -113,7 +113,7 @@ void JointModesLeaf::Fit(std::span<const uint32_t> samples, core::Rng& rng, floa
   const std::vector<double> ones(kept.size(), 1.0);
   std::vector<Eigen::Vector3d> points(kept.size());
   MeanShiftOptions mean_shift;
-  mean_shift.max_modes = 1;
+  mean_shift.max_modes = max_modes_;
   mean_shift.max_points = reservoir_;
   for (int j = 0; j < kNumJoints; ++j) {
     for (size_t i = 0; i < kept.size(); ++i) {
@@ -121,13 +121,26 @@ void JointModesLeaf::Fit(std::span<const uint32_t> samples, core::Rng& rng, floa
       points[i] = Eigen::Vector3d(o[0], o[1], o[2]);
     }
     const std::vector<Mode> modes = MeanShiftModes(points, ones, bandwidth_m_, mean_shift);
-    if (modes.empty()) continue;
-    const Eigen::Vector3d& m = modes.front().position_m;
-    int64_t votes = 0;
-    for (const Eigen::Vector3d& p : points) votes += (p - m).norm() <= bandwidth_m_;
-    float* leaf = out + 4 * j;
-    leaf[0] = static_cast<float>(static_cast<double>(votes) * scale);
-    for (int c = 0; c < 3; ++c) leaf[1 + c] = static_cast<float>(m[c]);
+    // Each point within one bandwidth of a mode votes for the nearest (ties: the stronger).
+    std::vector<int64_t> votes(modes.size(), 0);
+    for (const Eigen::Vector3d& p : points) {
+      size_t best = modes.size();
+      double best_distance = bandwidth_m_;
+      for (size_t k = 0; k < modes.size(); ++k) {
+        const double d = (p - modes[k].position_m).norm();
+        if (d <= best_distance && (best == modes.size() || d < best_distance)) {
+          best = k;
+          best_distance = d;
+        }
+      }
+      if (best < modes.size()) ++votes[best];
+    }
+    for (size_t k = 0; k < modes.size(); ++k) {
+      const Eigen::Vector3d& m = modes[k].position_m;
+      float* leaf = out + 4 * (static_cast<size_t>(j * max_modes_) + k);
+      leaf[0] = static_cast<float>(static_cast<double>(votes[k]) * scale);
+      for (int c = 0; c < 3; ++c) leaf[1 + c] = static_cast<float>(m[c]);
+    }
   }
 }
 

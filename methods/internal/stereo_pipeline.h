@@ -48,19 +48,26 @@ struct GridSize {
 // Stage-2 leaf (§3.4): per joint the main mode of mean shift (Gaussian kernel of
 // bandwidth) over a reservoir of the leaf's offsets, and its weight, the number of the leaf's
 // samples voting for it (reservoir points within one bandwidth, scaled to the leaf's count).
-// Layout per joint: weight, dx, dy, dz.
+// With max_modes > 1 (Girshick et al. 2011's leaves) up to that many modes per joint, strongest
+// first, each weighed by the reservoir points within one bandwidth that lie nearest to it; absent
+// modes weigh 0. Layout per joint and mode: weight, dx, dy, dz.
 class JointModesLeaf {
  public:
   static constexpr uint32_t kTag = 101;  // Not a forest-engine leaf: known to this pipeline only.
-  JointModesLeaf(std::span<const float> offsets, double bandwidth_m, int reservoir)
-      : offsets_(offsets), bandwidth_m_(bandwidth_m), reservoir_(reservoir) {}
-  int leaf_size() const { return 4 * kNumJoints; }
+  JointModesLeaf(std::span<const float> offsets, double bandwidth_m, int reservoir,
+                 int max_modes = 1)
+      : offsets_(offsets),
+        bandwidth_m_(bandwidth_m),
+        reservoir_(reservoir),
+        max_modes_(max_modes) {}
+  int leaf_size() const { return 4 * kNumJoints * max_modes_; }
   void Fit(std::span<const uint32_t> samples, core::Rng& rng, float* out) const;
 
  private:
   std::span<const float> offsets_;
   double bandwidth_m_;
   int reservoir_;
+  int max_modes_;
 };
 
 // Stage 2 with any feature over samples with `offsets` (samples x kOffsetSize): Eq. 4's Gaussian
@@ -205,29 +212,37 @@ struct JointVotes {
 // The `top` most probable clusters, most probable first (ties: the lower index).
 std::vector<int> TopClusters(std::span<const double> probabilities, int top);
 // Adds the votes of every pixel of `fg` through a pose forest (`feature` built over fg.pixels):
-// per tree and joint, the pixel's point plus the leaf's mode, weighted by the mode's weight times
-// `cluster_probability`.
+// per tree, joint and leaf mode (JointModesLeaf's layout, the mode count read from the leaf
+// size), the pixel's point plus the mode, weighted by the mode's weight times
+// `cluster_probability`. With `max_offset_m` (one per joint), a mode longer than its joint's
+// limit casts no vote (Girshick et al. 2011's vote length threshold lambda_j).
 template <typename Params, typename Feature>
 void AddPoseVotes(const forest::Forest<Params>& forest, const Feature& feature,
-                  const StereoForeground& fg, double cluster_probability, JointVotes* votes) {
+                  const StereoForeground& fg, double cluster_probability, JointVotes* votes,
+                  std::span<const double> max_offset_m = {}) {
   const auto n = static_cast<int64_t>(fg.pixels.size());
   const auto trees = static_cast<int64_t>(forest.trees.size());
   if (n == 0 || trees == 0 || !(cluster_probability > 0.0)) return;
-  std::vector<float> leaves(static_cast<size_t>(n * trees) * (4 * kNumJoints));
+  const int modes = forest.leaf_size / (4 * kNumJoints);
+  const auto size = static_cast<size_t>(forest.leaf_size);
+  std::vector<float> leaves(static_cast<size_t>(n * trees) * size);
   forest::PredictPooled(forest, feature, n, leaves);
   for (int64_t s = 0; s < n; ++s) {
     const forest::PixelSample& px = fg.pixels[static_cast<size_t>(s)];
     const Eigen::Vector3d point(fg.points_m(px.x, px.y, 0), fg.points_m(px.x, px.y, 1),
                                 fg.points_m(px.x, px.y, 2));
     for (int64_t t = 0; t < trees; ++t) {
-      const float* leaf = leaves.data() + static_cast<size_t>(s * trees + t) * (4 * kNumJoints);
-      for (int j = 0; j < kNumJoints; ++j) {
-        const float* m = leaf + 4 * j;
-        if (!(m[0] > 0.0f)) continue;
-        votes->points_m[static_cast<size_t>(j)].push_back(point +
-                                                          Eigen::Vector3d(m[1], m[2], m[3]));
-        votes->weights[static_cast<size_t>(j)].push_back(cluster_probability * m[0]);
-      }
+      const float* leaf = leaves.data() + static_cast<size_t>(s * trees + t) * size;
+      for (int j = 0; j < kNumJoints; ++j)
+        for (int k = 0; k < modes; ++k) {
+          const float* m = leaf + 4 * (j * modes + k);
+          if (!(m[0] > 0.0f)) continue;
+          const Eigen::Vector3d offset(m[1], m[2], m[3]);
+          if (!max_offset_m.empty() && offset.norm() > max_offset_m[static_cast<size_t>(j)])
+            continue;
+          votes->points_m[static_cast<size_t>(j)].push_back(point + offset);
+          votes->weights[static_cast<size_t>(j)].push_back(cluster_probability * m[0]);
+        }
     }
   }
 }
