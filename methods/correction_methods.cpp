@@ -46,6 +46,7 @@ forest::ForestTags CorrectionForestTags() {
 
 struct LoadedCorrectionModel {
   CorrectionForest forest;
+  CorrectionScale scale;
   PoseCorrectionOptions options;
   std::unique_ptr<CorrectionPrior> prior;
 };
@@ -90,8 +91,12 @@ class PoseCorrectionMethod final : public Method {
     const internal::CorrectionTrainingPairs pairs =
         internal::ReadNonEmptyTrainingPairs(dataset_dir, inputs.at("estimates"));
     forest::TrainSummary forest_summary;
+    const CorrectionScale scale = CorrectionScale::Learn(pairs.ground_truth);
+    int64_t clamped_scales = 0;
+    for (const CorrectionSkeleton& es : pairs.estimates)
+      if (scale.Of(es) != fitting::SkeletonScale(es)) ++clamped_scales;
     CorrectionForest forest =
-        TrainCorrectionForest(pairs.estimates, pairs.ground_truth, options, &forest_summary);
+        TrainCorrectionForest(pairs.estimates, pairs.ground_truth, scale, options, &forest_summary);
     core::Json prior_json = nullptr;
     if (prior_ == CorrectionPriorKind::kVmf) {
       fitting::VmfPriorOptions vmf;
@@ -106,6 +111,7 @@ class PoseCorrectionMethod final : public Method {
         {"version", kPoseCorrectionModelVersion},
         {"params", PoseCorrectionOptionsToJson(options, set())},
         {"prior", prior_json},
+        {"scale_range_m", {scale.min_m, scale.max_m}},
         {"train_pairs",
          train_pairs}}.dump();
     forest::SaveForest(model_path, forest);
@@ -115,6 +121,8 @@ class PoseCorrectionMethod final : public Method {
     summary.details = {{"train_pairs", train_pairs},
                        {"skipped_missing_estimate", pairs.skipped_missing},
                        {"skipped_nonfinite_estimate", pairs.skipped_nonfinite},
+                       {"scale_range_m", {scale.min_m, scale.max_m}},
+                       {"estimates_scale_clamped", clamped_scales},
                        {"forest_nodes", forest_summary.num_nodes},
                        {"forest_leaves", forest_summary.num_leaves},
                        {"forest_depth", forest_summary.max_depth_reached},
@@ -137,7 +145,8 @@ class PoseCorrectionMethod final : public Method {
     const double descent_s = internal::WriteCorrectedPredictions(
         estimates,
         [&](const CorrectionSkeleton& es) {
-          return CorrectSkeleton(model.forest, model.prior.get(), model.options, es).corrected;
+          return CorrectSkeleton(model.forest, model.scale, model.prior.get(), model.options, es)
+              .corrected;
         },
         predictions_path);
     if (!estimates.empty())
@@ -168,8 +177,15 @@ class PoseCorrectionMethod final : public Method {
       throw core::Error::BadInput(
           where, core::StrCat(name(), " model version ", meta.value("version", 0), ", expected ",
                               kPoseCorrectionModelVersion));
-    if (!meta.contains("params") || !meta.contains("prior"))
-      throw core::Error::BadInput(where, "metadata: needs params and prior");
+    if (!meta.contains("params") || !meta.contains("prior") || !meta.contains("scale_range_m"))
+      throw core::Error::BadInput(where, "metadata: needs params, prior and scale_range_m");
+    const core::Json& range = meta.at("scale_range_m");
+    if (!range.is_array() || range.size() != 2 || !range[0].is_number() || !range[1].is_number() ||
+        !(range[0].get<double>() > 0.0) || !(range[1].get<double>() >= range[0].get<double>()) ||
+        !std::isfinite(range[1].get<double>()))
+      throw core::Error::BadInput(where,
+                                  "metadata: scale_range_m must be [min, max], 0 < min <= max");
+    model.scale = {.min_m = range[0].get<double>(), .max_m = range[1].get<double>()};
     model.options =
         PoseCorrectionOptionsFromJson(meta.at("params"), set(), core::StrCat(where, ": params"));
     const std::string prior_where = core::StrCat(where, ": prior");

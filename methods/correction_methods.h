@@ -5,7 +5,8 @@
 //   vmf_correction   E_m + lambda E_r with the von Mises-Fisher prior (fitting/vmf_prior.h);
 //   gdpm_correction  E_m + lambda E_r with the Gaussian pairwise prior (GDPM).
 // Model file: the bias forest (forest/model_file.h) whose metadata holds
-// {"format": "posebench.<method>", "version": 1, "params": ..., "prior": ... or null}.
+// {"format": "posebench.<method>", "version": 2, "params": ..., "prior": ... or null,
+//  "scale_range_m": [min, max] of the training individuals' s(G) (CorrectionScale), "train_pairs"}.
 #pragma once
 
 #include <memory>
@@ -14,7 +15,7 @@
 
 namespace posebench::methods {
 
-inline constexpr int kPoseCorrectionModelVersion = 1;
+inline constexpr int kPoseCorrectionModelVersion = 2;
 
 enum class CorrectionPriorKind { kNone, kVmf, kGaussian };
 

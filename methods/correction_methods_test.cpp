@@ -11,6 +11,7 @@
 #include "core/file.h"
 #include "core/strings.h"
 #include "core/thread_pool.h"
+#include "forest/model_file.h"
 #include "methods/internal/correction_pairs.h"
 #include "methods/internal/correction_test_data.h"
 #include "methods/pose_correction.h"
@@ -223,6 +224,43 @@ TEST(CorrectionMethods, RefusesAnotherMethodsModelNamingTheFile) {
   EXPECT_THROW(rfr.Train(data.train(), Params(rfr), Dir() / "no_input.model", {}), core::Error);
   EXPECT_THROW(Params(rfr, ", lambda: 1"), core::Error);  // rfr_correction has no lambda.
   EXPECT_THROW(Params(vmf, ", sigma_m: 0"), core::Error);
+}
+
+// A model written by another version of the method (here: its metadata's version rewritten) is
+// refused naming the file and both versions, for the forest models and ksys_nn's JSON.
+TEST(CorrectionMethods, RefusesAModelOfAnotherVersion) {
+  const CorrectionTestData& data = CorrectionTestData::Get();
+  const Method& rfr = FindMethod("rfr_correction");
+  const Method& ksys = FindMethod("ksys_nn");
+  rfr.Train(data.train(), Params(rfr), Dir() / "old_rfr.model",
+            {{"estimates", data.train_estimates()}});
+  ksys.Train(data.train(), Params(ksys), Dir() / "old_ksys.model",
+             {{"estimates", data.train_estimates()}});
+  forest::RawModel raw = forest::ReadRawModel(Dir() / "old_rfr.model");
+  core::Json meta = core::ParseJson(raw.metadata, "metadata");
+  meta["version"] = kPoseCorrectionModelVersion - 1;
+  raw.metadata = meta.dump();
+  forest::WriteRawModel(Dir() / "old_rfr.model", raw);
+  core::Json ksys_model = core::ParseJson(core::ReadFileToString(Dir() / "old_ksys.model"), "k");
+  ksys_model["version"] = 0;
+  core::WriteFileAtomically(Dir() / "old_ksys.model", ksys_model.dump());
+  const InputFiles inputs = {{"estimates", data.test_estimates()}};
+  auto message = [&](const Method& method, const fs::path& model) {
+    try {
+      method.Predict(model, data.test(), Dir() / "old.jsonl", "skeleton_correction", inputs);
+    } catch (const core::Error& e) {
+      EXPECT_EQ(e.kind(), core::ErrorKind::kBadInput);
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message(rfr, Dir() / "old_rfr.model"),
+              HasSubstr(core::StrCat("old_rfr.model: rfr_correction model version ",
+                                     kPoseCorrectionModelVersion - 1, ", expected ",
+                                     kPoseCorrectionModelVersion)));
+  EXPECT_THAT(message(ksys, Dir() / "old_ksys.model"),
+              HasSubstr("old_ksys.model: ksys_nn model version 0, expected "));
+  EXPECT_FALSE(fs::exists(Dir() / "old.jsonl"));
 }
 
 }  // namespace

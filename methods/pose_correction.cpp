@@ -55,11 +55,12 @@ struct Votes {
   std::array<double, kCorrectionTargetDims> mean{};
 };
 
-Votes ForestVotes(const CorrectionForest& forest, const CorrectionSkeleton& estimate) {
+Votes ForestVotes(const CorrectionForest& forest, const CorrectionScale& scales,
+                  const CorrectionSkeleton& estimate) {
   std::array<float, kCorrectionFeatureDims> h{};
   CorrectionFeature(estimate, h);
   const forest::AxisAlignedFeature feature(h, 1, kCorrectionFeatureDims);
-  const double scale = fitting::SkeletonScale(estimate);
+  const double scale = scales.Of(estimate);
   Votes votes;
   votes.trees = static_cast<int>(forest.trees.size());
   votes.v.resize(static_cast<size_t>(votes.trees) * kCorrectionTargetDims);
@@ -146,8 +147,27 @@ void CorrectionFeature(const CorrectionSkeleton& skeleton, std::span<float> out)
     for (int a = 0; a < 3; ++a) out[static_cast<size_t>(3 * b + a)] = static_cast<float>(h(b, a));
 }
 
+double CorrectionScale::Of(const CorrectionSkeleton& estimate) const {
+  return std::clamp(fitting::SkeletonScale(estimate), min_m, max_m);
+}
+
+CorrectionScale CorrectionScale::Learn(std::span<const CorrectionSkeleton> ground_truth) {
+  CorrectionScale range{.min_m = std::numeric_limits<double>::infinity(), .max_m = 0.0};
+  for (const CorrectionSkeleton& g : ground_truth) {
+    const double s = fitting::SkeletonScale(g);
+    if (!std::isfinite(s) || s <= 0.0) continue;
+    range.min_m = std::min(range.min_m, s);
+    range.max_m = std::max(range.max_m, s);
+  }
+  if (!(range.max_m > 0.0))
+    throw core::Error::BadInput("pose correction",
+                                "no training ground truth with a finite, positive scale");
+  return range;
+}
+
 CorrectionForest TrainCorrectionForest(std::span<const CorrectionSkeleton> estimates,
                                        std::span<const CorrectionSkeleton> ground_truth,
+                                       const CorrectionScale& scales,
                                        const PoseCorrectionOptions& options,
                                        forest::TrainSummary* summary) {
   const auto n = static_cast<int64_t>(estimates.size());
@@ -161,7 +181,7 @@ CorrectionForest TrainCorrectionForest(std::span<const CorrectionSkeleton> estim
         e, std::span<float>(rows).subspan(static_cast<size_t>(s) * kCorrectionFeatureDims,
                                           kCorrectionFeatureDims));
     // Eq. 4's bias, normalised by the individual's scale (the paper's footnote 1).
-    const double scale = std::max(fitting::SkeletonScale(e), 1e-9);
+    const double scale = scales.Of(e);
     const CorrectionSkeleton delta = (ground_truth[static_cast<size_t>(s)] - e) / scale;
     for (int i = 0; i < kCorrectionTargetDims; ++i)
       targets[static_cast<size_t>(s) * kCorrectionTargetDims + static_cast<size_t>(i)] =
@@ -183,9 +203,10 @@ CorrectionForest TrainCorrectionForest(std::span<const CorrectionSkeleton> estim
   return forest::Train(feature, objective, leaf, n, train, summary);
 }
 
-double MappingEnergy(const CorrectionForest& forest, const PoseCorrectionOptions& options,
-                     const CorrectionSkeleton& estimate, const CorrectionSkeleton& corrected) {
-  const Votes votes = ForestVotes(forest, estimate);
+double MappingEnergy(const CorrectionForest& forest, const CorrectionScale& scale,
+                     const PoseCorrectionOptions& options, const CorrectionSkeleton& estimate,
+                     const CorrectionSkeleton& corrected) {
+  const Votes votes = ForestVotes(forest, scale, estimate);
   std::vector<double> squares(static_cast<size_t>(votes.trees), 0.0);
   for (int t = 0; t < votes.trees; ++t)
     for (int i = 0; i < kCorrectionTargetDims; ++i) {
@@ -197,13 +218,14 @@ double MappingEnergy(const CorrectionForest& forest, const PoseCorrectionOptions
   return MappingEnergyOfSquares(squares, 1.0 / (options.sigma_m * options.sigma_m));
 }
 
-CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const CorrectionPrior* prior,
-                                 const PoseCorrectionOptions& options,
+CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const CorrectionScale& scale,
+                                 const CorrectionPrior* prior, const PoseCorrectionOptions& options,
                                  const CorrectionSkeleton& estimate) {
   const bool use_prior = options.lambda != 0.0;
   if (use_prior && prior == nullptr)
     throw core::Error::Internal("CorrectSkeleton: lambda > 0 without a prior");
-  const Votes votes = ForestVotes(forest, estimate);
+  const Votes votes = ForestVotes(forest, scale, estimate);
+  const double scale_m = scale.Of(estimate);
   const int trees = votes.trees;
   const double inv_sigma2 = 1.0 / (options.sigma_m * options.sigma_m);
   CorrectionResult result;
@@ -212,7 +234,7 @@ CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const Correctio
   CorrectionSkeleton c = result.initial;
   std::unique_ptr<CorrectionPrior::Evaluator> evaluator;
   if (use_prior) {
-    evaluator = prior->MakeEvaluator(estimate);
+    evaluator = prior->MakeEvaluator(scale_m);
     evaluator->Reset(c);
   }
 
@@ -346,8 +368,8 @@ CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const Correctio
     }
   }
   result.corrected = c;
-  result.energy = MappingEnergy(forest, options, estimate, c) +
-                  (use_prior ? options.lambda * prior->Energy(c, estimate) : 0.0);
+  result.energy = MappingEnergy(forest, scale, options, estimate, c) +
+                  (use_prior ? options.lambda * prior->Energy(c, scale_m) : 0.0);
   return result;
 }
 

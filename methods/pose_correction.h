@@ -72,10 +72,27 @@ void CorrectionFeature(const CorrectionSkeleton& skeleton, std::span<float> out)
 
 using CorrectionForest = forest::Forest<forest::AxisAlignedFeature::Params>;
 
+// The individual's scale s(E) of the bias normalisation (fitting::SkeletonScale, the sum of the
+// bone lengths), held to the range of the training individuals' true scales s(G). An estimator
+// that fails on a frame can return a skeleton metres across; unclamped, s(E) would stretch every
+// tree's vote (learned at human scale) by the same factor and move C^0 kilometres away. Clamped,
+// such an ES is corrected by at most the largest bias a real individual has.
+struct CorrectionScale {
+  double min_m = 1e-9;
+  double max_m = 1e9;
+  // s(E) clamped to [min_m, max_m].
+  double Of(const CorrectionSkeleton& estimate) const;
+  // min and max of s(G) over the training ground truth (finite, positive); a bad-input Error for
+  // none.
+  static CorrectionScale Learn(std::span<const CorrectionSkeleton> ground_truth);
+};
+
 // Trains the bias forest f on pairs (E_i, G_i): features h(E_i), targets (G_i - E_i) / s(E_i)
-// (Eq. 4), variance objective, mean-vector leaves. Deterministic for any thread count.
+// (Eq. 4) with s from `scale`, variance objective, mean-vector leaves. Deterministic for any
+// thread count.
 CorrectionForest TrainCorrectionForest(std::span<const CorrectionSkeleton> estimates,
                                        std::span<const CorrectionSkeleton> ground_truth,
+                                       const CorrectionScale& scale,
                                        const PoseCorrectionOptions& options,
                                        forest::TrainSummary* summary = nullptr);
 
@@ -93,15 +110,15 @@ class CorrectionPrior {
     virtual double EnergyWithJoint(int joint, const Eigen::Vector3d& position) = 0;
   };
   virtual ~CorrectionPrior() = default;
-  virtual double Energy(const CorrectionSkeleton& corrected,
-                        const CorrectionSkeleton& estimate) const = 0;
-  // `estimate` is the ES being corrected (a prior may take the individual's scale from it).
-  virtual std::unique_ptr<Evaluator> MakeEvaluator(const CorrectionSkeleton& estimate) const = 0;
+  // `scale_m` is the individual's scale, CorrectionScale::Of the ES being corrected (a prior of
+  // bone offsets needs it; one of bone directions does not).
+  virtual double Energy(const CorrectionSkeleton& corrected, double scale_m) const = 0;
+  virtual std::unique_ptr<Evaluator> MakeEvaluator(double scale_m) const = 0;
 };
 
 struct CorrectionResult {
   CorrectionSkeleton corrected;
-  CorrectionSkeleton initial;  // C^0 = E + s(E) * mean_t f_t(h(E)).
+  CorrectionSkeleton initial;  // C^0 = E + s(E) * mean_t f_t(h(E)), s from CorrectionScale.
   double energy = 0.0;         // E(C) of Eq. 3 at `corrected`.
   int outer_iterations = 0;
   bool converged = false;  // |E(C^{k-1}) - E(C^k)| <= xi within max_outer_iterations.
@@ -109,13 +126,14 @@ struct CorrectionResult {
 
 // Minimises E(C; E) = E_m + lambda E_r (Eq. 15) by coordinate descent (Eq. 16) for one finite
 // ES. `prior` may be null only when options.lambda == 0 (then E_r is never evaluated).
-CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const CorrectionPrior* prior,
-                                 const PoseCorrectionOptions& options,
+CorrectionResult CorrectSkeleton(const CorrectionForest& forest, const CorrectionScale& scale,
+                                 const CorrectionPrior* prior, const PoseCorrectionOptions& options,
                                  const CorrectionSkeleton& estimate);
 
 // The mapping energy E_m(C; E) of Eq. 5-6 alone, from scratch (tests check the descent's
 // incremental form against it).
-double MappingEnergy(const CorrectionForest& forest, const PoseCorrectionOptions& options,
-                     const CorrectionSkeleton& estimate, const CorrectionSkeleton& corrected);
+double MappingEnergy(const CorrectionForest& forest, const CorrectionScale& scale,
+                     const PoseCorrectionOptions& options, const CorrectionSkeleton& estimate,
+                     const CorrectionSkeleton& corrected);
 
 }  // namespace posebench::methods

@@ -50,8 +50,9 @@ TEST(PoseCorrection, DescentLowersTheEnergyFromTheForestMean) {
   const internal::CorrectionTrainingPairs pairs = TrainingPairs();
   ASSERT_EQ(pairs.estimates.size(), 24u);
   const PoseCorrectionOptions options = SmallOptions();
+  const CorrectionScale scale = CorrectionScale::Learn(pairs.ground_truth);
   const CorrectionForest forest =
-      TrainCorrectionForest(pairs.estimates, pairs.ground_truth, options);
+      TrainCorrectionForest(pairs.estimates, pairs.ground_truth, scale, options);
   ASSERT_EQ(forest.trees.size(), 8u);
   fitting::VmfPriorOptions vmf;
   vmf.clusters = 2;
@@ -61,13 +62,15 @@ TEST(PoseCorrection, DescentLowersTheEnergyFromTheForestMean) {
     for (const double lambda : {0.0, 1.0}) {
       PoseCorrectionOptions o = options;
       o.lambda = lambda;
-      const CorrectionResult r = CorrectSkeleton(forest, &prior, o, es);
+      const CorrectionResult r = CorrectSkeleton(forest, scale, &prior, o, es);
+      const double s = scale.Of(es);
       const double initial =
-          MappingEnergy(forest, o, es, r.initial) + lambda * prior.Energy(r.initial, es);
+          MappingEnergy(forest, scale, o, es, r.initial) + lambda * prior.Energy(r.initial, s);
       EXPECT_LE(r.energy, initial + 1e-9) << n;
       EXPECT_NEAR(
           r.energy,
-          MappingEnergy(forest, o, es, r.corrected) + lambda * prior.Energy(r.corrected, es), 1e-12)
+          MappingEnergy(forest, scale, o, es, r.corrected) + lambda * prior.Energy(r.corrected, s),
+          1e-12)
           << n;
       EXPECT_GE(r.outer_iterations, 1);
       EXPECT_TRUE(r.corrected.allFinite());
@@ -89,7 +92,8 @@ TEST(PoseCorrection, IncrementalPriorEnergiesMatchThePriors) {
                                        static_cast<const CorrectionPrior*>(&gauss_prior)}) {
     const CorrectionSkeleton& es = pairs.estimates[2];
     CorrectionSkeleton c = pairs.ground_truth[2];
-    const auto evaluator = prior->MakeEvaluator(es);
+    const double scale_m = fitting::SkeletonScale(es);
+    const auto evaluator = prior->MakeEvaluator(scale_m);
     for (int step = 0; step < 40; ++step) {
       evaluator->Reset(c);
       const int joint = step % 20;
@@ -98,7 +102,8 @@ TEST(PoseCorrection, IncrementalPriorEnergiesMatchThePriors) {
           0.05 * Eigen::Vector3d(rng.Uniform() - 0.5, rng.Uniform() - 0.5, rng.Uniform() - 0.5);
       const double incremental = evaluator->EnergyWithJoint(joint, p);
       c.row(joint) = p.transpose();
-      EXPECT_NEAR(incremental, prior->Energy(c, es), 1e-9 * (1.0 + std::abs(incremental))) << step;
+      EXPECT_NEAR(incremental, prior->Energy(c, scale_m), 1e-9 * (1.0 + std::abs(incremental)))
+          << step;
     }
   }
 }
@@ -109,10 +114,38 @@ TEST(PoseCorrection, OneTreeRegressionLandsOnItsVote) {
   PoseCorrectionOptions o = SmallOptions();
   o.num_trees = 1;
   o.lambda = 0.0;
-  const CorrectionForest forest = TrainCorrectionForest(pairs.estimates, pairs.ground_truth, o);
-  const CorrectionResult r = CorrectSkeleton(forest, nullptr, o, pairs.estimates[3]);
+  const CorrectionScale scale = CorrectionScale::Learn(pairs.ground_truth);
+  const CorrectionForest forest =
+      TrainCorrectionForest(pairs.estimates, pairs.ground_truth, scale, o);
+  const CorrectionResult r = CorrectSkeleton(forest, scale, nullptr, o, pairs.estimates[3]);
   EXPECT_LT((r.corrected - r.initial).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_TRUE(r.converged);
+}
+
+// The scale range is that of the training GS, and an ES far larger than any individual has the
+// bias of the largest: scaling a skeleton about the origin keeps h(E), so the forest gives it the
+// same normalised votes, multiplied by max_m instead of its own s(E).
+TEST(PoseCorrection, OffScaleEstimatesGetTheLargestIndividualsBias) {
+  const internal::CorrectionTrainingPairs pairs = TrainingPairs();
+  const CorrectionScale scale = CorrectionScale::Learn(pairs.ground_truth);
+  ASSERT_GT(scale.min_m, 0.0);
+  ASSERT_GE(scale.max_m, scale.min_m);
+  for (const CorrectionSkeleton& g : pairs.ground_truth) {
+    EXPECT_GE(fitting::SkeletonScale(g), scale.min_m);
+    EXPECT_LE(fitting::SkeletonScale(g), scale.max_m);
+  }
+  PoseCorrectionOptions o = SmallOptions();
+  o.lambda = 0.0;
+  const CorrectionForest forest =
+      TrainCorrectionForest(pairs.estimates, pairs.ground_truth, scale, o);
+  const CorrectionSkeleton& es = pairs.ground_truth[5];  // A scale inside the range.
+  const CorrectionSkeleton huge = 128.0 * es;            // A power of two keeps h(E) bit-exact.
+  const CorrectionResult normal = CorrectSkeleton(forest, scale, nullptr, o, es);
+  const CorrectionResult large = CorrectSkeleton(forest, scale, nullptr, o, huge);
+  EXPECT_DOUBLE_EQ(scale.Of(huge), scale.max_m);
+  const double ratio = scale.max_m / scale.Of(es);
+  EXPECT_LT(((large.initial - huge) - ratio * (normal.initial - es)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_THROW(CorrectionScale::Learn({}), core::Error);
 }
 
 }  // namespace

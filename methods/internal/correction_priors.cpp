@@ -172,10 +172,6 @@ class GaussianEvaluator final : public CorrectionPrior::Evaluator {
   bool initialised_ = false;
 };
 
-double EstimateScale(const CorrectionSkeleton& estimate) {
-  return std::max(fitting::SkeletonScale(estimate), 1e-9);
-}
-
 }  // namespace
 
 VmfCorrectionPrior::VmfCorrectionPrior(fitting::VmfPosePrior prior) : prior_(std::move(prior)) {
@@ -187,13 +183,12 @@ VmfCorrectionPrior::VmfCorrectionPrior(fitting::VmfPosePrior prior) : prior_(std
     }
 }
 
-double VmfCorrectionPrior::Energy(const CorrectionSkeleton& corrected,
-                                  const CorrectionSkeleton& /*estimate*/) const {
+double VmfCorrectionPrior::Energy(const CorrectionSkeleton& corrected, double /*scale_m*/) const {
   return prior_.Energy(corrected);
 }
 
 std::unique_ptr<CorrectionPrior::Evaluator> VmfCorrectionPrior::MakeEvaluator(
-    const CorrectionSkeleton& /*estimate*/) const {
+    double /*scale_m*/) const {
   return std::make_unique<VmfEvaluator>(*this);
 }
 
@@ -206,14 +201,13 @@ GaussianCorrectionPrior::GaussianCorrectionPrior(fitting::GaussianPairwisePrior 
   }
 }
 
-double GaussianCorrectionPrior::Energy(const CorrectionSkeleton& corrected,
-                                       const CorrectionSkeleton& estimate) const {
-  return prior_.Energy(corrected, EstimateScale(estimate));
+double GaussianCorrectionPrior::Energy(const CorrectionSkeleton& corrected, double scale_m) const {
+  return prior_.Energy(corrected, scale_m);
 }
 
 std::unique_ptr<CorrectionPrior::Evaluator> GaussianCorrectionPrior::MakeEvaluator(
-    const CorrectionSkeleton& estimate) const {
-  return std::make_unique<GaussianEvaluator>(*this, EstimateScale(estimate));
+    double scale_m) const {
+  return std::make_unique<GaussianEvaluator>(*this, scale_m);
 }
 
 }  // namespace posebench::methods::internal

@@ -25,9 +25,8 @@ class VmfCorrectionPrior final : public CorrectionPrior {
         bones_[static_cast<size_t>(cluster) * fitting::kNumBones + static_cast<size_t>(bone)];
     return v.log_normalizer + v.kappa * v.mean.dot(direction);
   }
-  double Energy(const CorrectionSkeleton& corrected,
-                const CorrectionSkeleton& estimate) const override;
-  std::unique_ptr<Evaluator> MakeEvaluator(const CorrectionSkeleton& estimate) const override;
+  double Energy(const CorrectionSkeleton& corrected, double scale_m) const override;
+  std::unique_ptr<Evaluator> MakeEvaluator(double scale_m) const override;
 
  private:
   struct VmfBone {
@@ -39,9 +38,10 @@ class VmfCorrectionPrior final : public CorrectionPrior {
   std::vector<VmfBone> bones_;  // Cluster-major.
 };
 
-// The Gaussian offsets are divided by s(E), the ES's scale, rather than by the corrected
-// skeleton's: the individual's scale is what the bias normalisation uses too, and with it fixed
-// for the frame E_r is a sum over bones, so a moving joint changes only its own bones' terms.
+// The Gaussian offsets are divided by s(E), the ES's scale (CorrectionScale::Of), rather than by
+// the corrected skeleton's: the individual's scale is what the bias normalisation uses too, and
+// with it fixed for the frame E_r is a sum over bones, so a moving joint changes only its own
+// bones' terms.
 class GaussianCorrectionPrior final : public CorrectionPrior {
  public:
   explicit GaussianCorrectionPrior(fitting::GaussianPairwisePrior prior);
@@ -51,9 +51,8 @@ class GaussianCorrectionPrior final : public CorrectionPrior {
     return precisions_[static_cast<size_t>(bone)];
   }
   double log_normalizer() const { return log_normalizer_; }
-  double Energy(const CorrectionSkeleton& corrected,
-                const CorrectionSkeleton& estimate) const override;
-  std::unique_ptr<Evaluator> MakeEvaluator(const CorrectionSkeleton& estimate) const override;
+  double Energy(const CorrectionSkeleton& corrected, double scale_m) const override;
+  std::unique_ptr<Evaluator> MakeEvaluator(double scale_m) const override;
 
  private:
   fitting::GaussianPairwisePrior prior_;
