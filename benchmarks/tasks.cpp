@@ -5,6 +5,7 @@
 
 #include "benchmarks/image_tasks.h"
 #include "benchmarks/internal/joint_ground_truth.h"
+#include "benchmarks/orientation_task.h"
 #include "benchmarks/skeleton_tasks.h"
 #include "bodymodels/skeleton.h"
 #include "core/error.h"
@@ -80,7 +81,8 @@ core::Json EstimateJson(const metrics::Estimate& e) {
 
 const std::vector<std::string>& Tasks() {
   static const std::vector<std::string> tasks = {"human_joints", "human_parts",
-                                                 "human_correspondences", "skeleton_correction"};
+                                                 "human_correspondences", "skeleton_correction",
+                                                 "human_orientation"};
   return tasks;
 }
 
@@ -94,7 +96,8 @@ const std::vector<std::string>& TaskMetricNames(std::string_view task) {
        {"corr_acc@0.05", "corr_acc@0.10", "corr_acc@0.15", "corr_acc_mean", "corr_mean_error_m"}},
       {"skeleton_correction",
        {"msJE", "joint_acc@0.10", "worst_joint_acc@0.10", "regularity", "bone_length_error",
-        "angle_violation_fraction"}}};
+        "angle_violation_fraction"}},
+      {"human_orientation", {"orientation_acc", "direction8_acc"}}};
   RequireTask(task);
   return names.find(task)->second;
 }
@@ -145,7 +148,8 @@ const std::string& TaskHeadlineMetric(std::string_view task) {
       {"human_joints", "joint_acc@0.10"},
       {"human_parts", "part_acc"},
       {"human_correspondences", "corr_acc@0.05"},
-      {"skeleton_correction", "msJE"}};
+      {"skeleton_correction", "msJE"},
+      {"human_orientation", "orientation_acc"}};
   RequireTask(task);
   return headline.find(task)->second;
 }
@@ -158,6 +162,8 @@ TaskEvaluation EvaluateTask(std::string_view task, const std::filesystem::path& 
     return EvaluateHumanCorrespondences(dataset_dir, predictions, options);
   if (task == "skeleton_correction")
     return EvaluateSkeletonCorrection(dataset_dir, predictions, options);
+  if (task == "human_orientation")
+    return EvaluateHumanOrientation(dataset_dir, predictions, options);
   return EvaluateHumanJoints(dataset_dir, predictions, options);
 }
 
@@ -166,6 +172,7 @@ void ExportGroundTruth(std::string_view task, const std::filesystem::path& datas
   RequireTask(task);
   if (task == "human_parts") return ExportHumanParts(dataset_dir, out);
   if (task == "human_correspondences") return ExportHumanCorrespondences(dataset_dir, out);
+  if (task == "human_orientation") ExportOrientationGroundTruth(dataset_dir);
   // human_joints and skeleton_correction share the format and the ground truth.
   ExportJointGroundTruth(dataset_dir, out);
 }

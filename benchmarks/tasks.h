@@ -6,7 +6,8 @@
 // prediction files (metrics/prediction_files.h, docs/formats.md), scored with worst-joint accuracy
 // over all 20 joints and over the MSIG paper's 19 (MSIG / Taylor), accuracy within 10 cm (stereo
 // paper), AP per joint and mAP at 0.1 m (Shotton 2011) and msJE (pose-correction paper), every one
-// with a bootstrap 95% interval over frames. Task skeleton_correction: benchmarks/skeleton_tasks.h.
+// with a bootstrap 95% interval over frames. Task skeleton_correction: benchmarks/skeleton_tasks.h;
+// task human_orientation: benchmarks/orientation_task.h.
 #pragma once
 
 #include <filesystem>
@@ -38,7 +39,7 @@ const std::vector<std::string>& Tasks();
 // The metric names a task reports (a bad-input Error for an unknown task).
 const std::vector<std::string>& TaskMetricNames(std::string_view task);
 // The one metric that ranks a task's methods in the results index: joint_acc@0.10, part_acc,
-// corr_acc@0.05, msJE (a bad-input Error for an unknown task).
+// corr_acc@0.05, msJE, orientation_acc (a bad-input Error for an unknown task).
 const std::string& TaskHeadlineMetric(std::string_view task);
 
 // Scores `predictions` against the ground truth of `dataset_dir`. Bad prediction files are refused
@@ -47,7 +48,8 @@ TaskEvaluation EvaluateTask(std::string_view task, const std::filesystem::path& 
                             const std::filesystem::path& predictions,
                             const EvalOptions& options = {});
 
-// Writes the ground truth of `dataset_dir` in the task's prediction format, atomically.
+// Writes the ground truth of `dataset_dir` in the task's prediction format, atomically
+// (human_orientation has none: a bad-input Error).
 void ExportGroundTruth(std::string_view task, const std::filesystem::path& dataset_dir,
                        const std::filesystem::path& out);
 

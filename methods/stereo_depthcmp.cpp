@@ -27,7 +27,7 @@ constexpr std::string_view kFormatName = "posebench.stereo_depthcmp";
 class StereoDepthCmpMethod final : public Method {
  public:
   std::string_view name() const override { return "stereo_depthcmp"; }
-  std::vector<std::string> tasks() const override { return {"human_joints"}; }
+  std::vector<std::string> tasks() const override { return {"human_joints", "human_orientation"}; }
   std::string_view summary() const override {
     return "stereo paper baseline: stereo_grid's two stages on Shotton's depth comparisons (pose "
            "stage fed by the grid feature's orientation forest)";

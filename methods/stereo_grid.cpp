@@ -28,7 +28,7 @@ constexpr std::string_view kFormatName = "posebench.stereo_grid";
 class StereoGridMethod final : public Method {
  public:
   std::string_view name() const override { return "stereo_grid"; }
-  std::vector<std::string> tasks() const override { return {"human_joints"}; }
+  std::vector<std::string> tasks() const override { return {"human_joints", "human_orientation"}; }
   std::string_view summary() const override {
     return "Lallemand et al. stereo: grid feature, orientation-cluster forest (reweighted Shannon) "
            "then per-cluster offset forests (Gaussian entropy), per-joint mean shift";
