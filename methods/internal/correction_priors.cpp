@@ -45,12 +45,8 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
       : prior_(prior),
         clusters_(prior.prior().clusters()),
         log_density_(static_cast<size_t>(clusters_) * fitting::kNumBones),
-        log_weight_(static_cast<size_t>(clusters_)),
         base_(static_cast<size_t>(clusters_)),
-        terms_(static_cast<size_t>(clusters_)) {
-    for (int k = 0; k < clusters_; ++k)
-      log_weight_[static_cast<size_t>(k)] = std::log(prior.prior().cluster(k).weight);
-  }
+        terms_(static_cast<size_t>(clusters_)) {}
 
   void Reset(const CorrectionSkeleton& corrected) override {
     // Only the bones touching a joint that moved since the last Reset change their densities.
@@ -64,7 +60,7 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
     for (int b = 0; b < fitting::kNumBones; ++b) {
       if (!stale[static_cast<size_t>(b)]) continue;
       const Eigen::Vector3d d = Direction(c_, b);
-      for (int k = 0; k < clusters_; ++k) Density(k, b) = prior_.BoneLogDensity(k, b, d);
+      for (int k = 0; k < clusters_; ++k) Density(k, b) = prior_.BoneDot(k, b, d);
     }
     base_joint_ = -1;
   }
@@ -72,12 +68,12 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
   double EnergyWithJoint(int joint, const Eigen::Vector3d& position) override {
     const BonesOfJoint& of_joint = JointBones()[static_cast<size_t>(joint)];
     const std::vector<int>& bones = of_joint.bones;
-    // Per cluster log pi_k + the log densities of the bones that do not touch `joint`, kept
-    // until the skeleton changes: the three searches on one joint share it.
+    // Per cluster its constant + the direction terms of the bones that do not touch `joint`,
+    // kept until the skeleton changes: the three searches on one joint share it.
     if (base_joint_ != joint) {
       base_joint_ = joint;
       for (int k = 0; k < clusters_; ++k) {
-        double term = log_weight_[static_cast<size_t>(k)];
+        double term = prior_.ClusterConstant(k);
         for (int b = 0; b < fitting::kNumBones; ++b)
           if (!of_joint.touches[static_cast<size_t>(b)]) term += Density(k, b);
         base_[static_cast<size_t>(k)] = term;
@@ -90,8 +86,7 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
     c_.row(joint) = saved.transpose();
     for (int k = 0; k < clusters_; ++k) {
       double term = base_[static_cast<size_t>(k)];
-      for (size_t n = 0; n < bones.size(); ++n)
-        term += prior_.BoneLogDensity(k, bones[n], directions[n]);
+      for (size_t n = 0; n < bones.size(); ++n) term += prior_.BoneDot(k, bones[n], directions[n]);
       terms_[static_cast<size_t>(k)] = term;
     }
     return fitting::VmfPosePrior::EnergyOfClusterTerms(terms_);
@@ -110,8 +105,7 @@ class VmfEvaluator final : public CorrectionPrior::Evaluator {
   const VmfCorrectionPrior& prior_;
   int clusters_;
   CorrectionSkeleton c_;
-  std::vector<double> log_density_;
-  std::vector<double> log_weight_;
+  std::vector<double> log_density_;  // <kappa mu, d> per cluster and bone.
   std::vector<double> base_;
   int base_joint_ = -1;
   bool initialised_ = false;
@@ -175,12 +169,16 @@ class GaussianEvaluator final : public CorrectionPrior::Evaluator {
 }  // namespace
 
 VmfCorrectionPrior::VmfCorrectionPrior(fitting::VmfPosePrior prior) : prior_(std::move(prior)) {
-  for (int k = 0; k < prior_.clusters(); ++k)
+  for (int k = 0; k < prior_.clusters(); ++k) {
+    const fitting::VmfPoseCluster& cluster = prior_.cluster(k);
+    double constant = std::log(cluster.weight);
     for (int b = 0; b < fitting::kNumBones; ++b) {
-      const double kappa = prior_.cluster(k).concentrations[b];
-      bones_.push_back({fitting::VmfLogNormalizer(kappa), kappa,
-                        prior_.cluster(k).mean_directions.row(b).transpose()});
+      const double kappa = cluster.concentrations[b];
+      constant += fitting::VmfLogNormalizer(kappa);
+      scaled_means_.push_back(kappa * cluster.mean_directions.row(b).transpose());
     }
+    cluster_constants_.push_back(constant);
+  }
 }
 
 double VmfCorrectionPrior::Energy(const CorrectionSkeleton& corrected, double /*scale_m*/) const {

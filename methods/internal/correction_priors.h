@@ -18,24 +18,25 @@ class VmfCorrectionPrior final : public CorrectionPrior {
  public:
   explicit VmfCorrectionPrior(fitting::VmfPosePrior prior);
   const fitting::VmfPosePrior& prior() const { return prior_; }
-  // fitting::VmfPosePrior::BoneLogDensity (log C_3(kappa) + kappa <mu, d>) with log C_3(kappa)
-  // computed once per cluster and bone instead of at every call.
-  double BoneLogDensity(int cluster, int bone, const Eigen::Vector3d& direction) const {
-    const VmfBone& v =
-        bones_[static_cast<size_t>(cluster) * fitting::kNumBones + static_cast<size_t>(bone)];
-    return v.log_normalizer + v.kappa * v.mean.dot(direction);
+  // fitting::VmfPosePrior::BoneLogDensity split into a direction-free part, summed per cluster
+  // over all bones with log pi_k (ClusterConstant: log pi_k + sum_j log C_3(kappa_j^k)), and the
+  // part that moves with the bone, <kappa_j^k mu_j^k, d> (BoneDot), so that the evaluator's inner
+  // loop is one 3-D dot product per cluster and moving bone.
+  double BoneDot(int cluster, int bone, const Eigen::Vector3d& direction) const {
+    return scaled_means_[static_cast<size_t>(cluster) * fitting::kNumBones +
+                         static_cast<size_t>(bone)]
+        .dot(direction);
+  }
+  double ClusterConstant(int cluster) const {
+    return cluster_constants_[static_cast<size_t>(cluster)];
   }
   double Energy(const CorrectionSkeleton& corrected, double scale_m) const override;
   std::unique_ptr<Evaluator> MakeEvaluator(double scale_m) const override;
 
  private:
-  struct VmfBone {
-    double log_normalizer = 0.0;
-    double kappa = 0.0;
-    Eigen::Vector3d mean;
-  };
   fitting::VmfPosePrior prior_;
-  std::vector<VmfBone> bones_;  // Cluster-major.
+  std::vector<Eigen::Vector3d> scaled_means_;  // kappa mu, cluster-major.
+  std::vector<double> cluster_constants_;
 };
 
 // The Gaussian offsets are divided by s(E), the ES's scale (CorrectionScale::Of), rather than by
