@@ -6,6 +6,7 @@
 #include "core/strings.h"
 #include "methods/correction_methods.h"
 #include "methods/correspondence_fit.h"
+#include "methods/girshick_offsets.h"
 #include "methods/identity.h"
 #include "methods/ksys_nn.h"
 #include "methods/mean_pose.h"
@@ -35,6 +36,7 @@ const std::vector<std::unique_ptr<Method>>& Methods() {
     list.push_back(MakePoseCorrectionMethod(CorrectionPriorKind::kGaussian));
     list.push_back(MakeStereoGridMethod());
     list.push_back(MakeStereoDepthCmpMethod());
+    list.push_back(MakeGirshickOffsetsMethod());
     return list;
   }();
   return methods;
