@@ -11,6 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "benchmarks/suite.h"
 #include "core/config.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -267,16 +268,18 @@ TEST_F(OrientationTask, BadInputsAreRefusedInOneLineNamingTheFile) {
   EXPECT_FALSE(fs::exists(Dir() / "gt.jsonl"));
 }
 
+constexpr const char* kTinyStereoParams =
+    "{num_clusters: 2, kmeans_restarts: 3, pixels_per_image: 40, predict_pixels: 60, "
+    "stage1_trees: 2, stage1_depth: 6, stage2_trees: 1, stage2_depth: 4, candidate_features: 10, "
+    "candidate_thresholds: 5, leaf_reservoir: 16}";
+
 // stereo_grid predicts the task through the method interface (as a suite run does), and the file
 // scores under it: the header's clusters are the model's.
 TEST_F(OrientationTask, AStereoMethodsPredictionsScoreEndToEnd) {
   Generate(kStereoConfig, Dir() / "stereo");
   const methods::Method& method = methods::FindMethod("stereo_grid");
-  const core::Json params = method.ResolveParams(core::ParseYamlConfig(
-      "{num_clusters: 2, kmeans_restarts: 3, pixels_per_image: 40, predict_pixels: 60, "
-      "stage1_trees: 2, stage1_depth: 6, stage2_trees: 1, stage2_depth: 4, candidate_features: "
-      "10, candidate_thresholds: 5, leaf_reservoir: 16}",
-      "params"));
+  const core::Json params =
+      method.ResolveParams(core::ParseYamlConfig(kTinyStereoParams, "params"));
   method.Train(Dir() / "stereo", params, Dir() / "grid.model", {});
   const fs::path predictions = Dir() / "grid_orientation.jsonl";
   const methods::PredictSummary summary =
@@ -298,6 +301,44 @@ TEST_F(OrientationTask, AStereoMethodsPredictionsScoreEndToEnd) {
     EXPECT_GE(e.metrics.at(metric).value, 0.0) << metric;
     EXPECT_LE(e.metrics.at(metric).value, 1.0) << metric;
   }
+}
+
+// A suite runs `task: human_orientation` for a stereo method, on the model its human_joints run
+// trains; a method without the task is refused when the suite loads.
+TEST_F(OrientationTask, SuitesRunTheTaskForTheStereoMethods) {
+  core::WriteFileAtomically(Dir() / "stereo.yaml", kStereoConfig);
+  const auto suite_with = [&](const std::string& runs) {
+    core::WriteFileAtomically(
+        Dir() / "s.yaml",
+        core::StrCat("name: o\nbootstrap: {resamples: 20, seed: 3}\n",
+                     "datasets:\n  d: {config: stereo.yaml, frames: 6}\n", "runs:\n", runs));
+    return Dir() / "s.yaml";
+  };
+  const std::string grid =
+      core::StrCat("{method: stereo_grid, train: d, test: d, params: ", kTinyStereoParams);
+  const Suite suite = LoadSuite(suite_with(core::StrCat(
+      "  - ", grid, "}\n", "  - ", grid, ", task: human_orientation, metrics: [orientation_acc, ",
+      "direction8_acc]}\n")));
+  ASSERT_EQ(suite.runs.size(), 2u);
+  EXPECT_EQ(suite.runs[1].task, "human_orientation");
+  RunSuiteOptions options;
+  options.cache_dir = Dir() / "cache";
+  options.out_dir = Dir() / "suite";
+  const RunSuiteSummary summary = RunSuite(suite, options);
+  EXPECT_EQ(summary.models_trained, 1);
+  ASSERT_EQ(summary.results.entries.size(), 2u);
+  const ResultEntry& entry = summary.results.entries[1];
+  EXPECT_EQ(entry.task, "human_orientation");
+  EXPECT_TRUE(entry.metrics.contains("orientation_acc"));
+  EXPECT_TRUE(entry.metrics.contains("direction8_acc"));
+  EXPECT_TRUE(entry.curves.contains("direction8_acc"));
+  EXPECT_TRUE(fs::exists(Dir() / "suite" / "leaderboard.md"));
+  EXPECT_THAT(BadInputMessage([&] {
+                LoadSuite(
+                    suite_with("  - {method: mean_pose, task: human_orientation, train: d, "
+                               "test: d}\n"));
+              }),
+              HasSubstr("mean_pose does not predict task 'human_orientation'"));
 }
 
 }  // namespace
