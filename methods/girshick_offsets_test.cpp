@@ -232,8 +232,9 @@ TEST(GirshickOffsets, RefusesAnotherMethodsModelOrVersionNamingTheFile) {
               HasSubstr((out / "junk.model").string()));
   const Method& method = FindMethod("girshick_offsets");
   EXPECT_THAT(BadInputMessage([&] {
-                method.Predict(out / "other.model", Dataset("depth_test", kTinyDepth, 2, "seed: 4"),
-                               out / "p.jsonl", "human_joints", {});
+                // The model is read before the dataset, which need not exist.
+                method.Predict(out / "other.model", out / "no_dataset", out / "p.jsonl",
+                               "human_joints", {});
               }),
               HasSubstr("other.model"));
 }
