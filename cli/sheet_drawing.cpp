@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 
+#include "bodymodels/skeleton.h"
+
 namespace posebench::cli {
 namespace {
 
@@ -122,6 +124,30 @@ void DrawText(core::Image<uint8_t>& rgb, int x, int y, std::string_view text, co
 
 int TextWidth(std::string_view text, int scale) {
   return text.empty() ? 0 : static_cast<int>(text.size()) * 6 * scale - scale;
+}
+
+void Blit(core::Image<uint8_t>& rgb, int x, int y, core::ImageView<const uint8_t> image,
+          double gain) {
+  const bool grey = image.channels() == 1;
+  for (int v = 0; v < image.height(); ++v)
+    for (int u = 0; u < image.width(); ++u) {
+      Rgb c;
+      for (int k = 0; k < 3; ++k)
+        c[static_cast<size_t>(k)] = static_cast<uint8_t>(
+            std::clamp(std::lround(gain * image(u, v, grey ? 0 : k)), 0L, 255L));
+      Put(rgb, x + u, y + v, c);
+    }
+}
+
+void DrawSkeleton2d(core::Image<uint8_t>& rgb, std::span<const Eigen::Vector2d> joints_px,
+                    const Rgb& colour, int radius, double joint_radius) {
+  for (int j = 1; j < static_cast<int>(joints_px.size()); ++j) {
+    const Eigen::Vector2d& a = joints_px[static_cast<size_t>(bodymodels::JointParent(j))];
+    const Eigen::Vector2d& b = joints_px[static_cast<size_t>(j)];
+    if (a.allFinite() && b.allFinite()) DrawSegment(rgb, a, b, colour, radius);
+  }
+  for (const Eigen::Vector2d& p : joints_px)
+    if (p.allFinite()) FillDisc(rgb, p, joint_radius, colour);
 }
 
 }  // namespace posebench::cli

@@ -1,10 +1,11 @@
-// Drawing on the 8-bit RGB contact sheets of the picture commands (skeleton-pictures): thick
-// segments, discs and labels in a built-in 5x7 pixel font, so that a sheet needs no font files.
-// Everything clips at the image border.
+// Drawing on the 8-bit RGB contact sheets of the picture commands (skeleton-pictures,
+// stereo-pictures): thick segments, discs, skeletons, images and labels in a built-in 5x7 pixel
+// font, so that a sheet needs no font files. Everything clips at the image border.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -30,5 +31,16 @@ void DrawText(core::Image<uint8_t>& rgb, int x, int y, std::string_view text, co
               int scale = 2);
 // The width in pixels DrawText gives `text` at `scale`; its height is 7 * scale.
 int TextWidth(std::string_view text, int scale = 2);
+
+// Copies `image` (1 channel: grey, or 3: RGB) into `rgb` with its top-left corner at (x, y),
+// each value times `gain` (below 1 dims it, e.g. under drawings).
+void Blit(core::Image<uint8_t>& rgb, int x, int y, core::ImageView<const uint8_t> image,
+          double gain = 1.0);
+
+// The 20-joint skeleton (bodymodels/skeleton.h) at image positions `joints_px`: each bone from a
+// joint to its parent `radius` pixels either side, each joint a disc of `joint_radius`. Joints
+// that are not finite are left out with their bones.
+void DrawSkeleton2d(core::Image<uint8_t>& rgb, std::span<const Eigen::Vector2d> joints_px,
+                    const Rgb& colour, int radius = 1, double joint_radius = 2.0);
 
 }  // namespace posebench::cli
