@@ -93,13 +93,4 @@ Estimate OrientationAccuracy(std::span<const int> truth_clusters,
   return BootstrapMean(correct, bootstrap);
 }
 
-int YawDirection(double torso_yaw_deg, int num_directions) {
-  if (num_directions <= 0 || !std::isfinite(torso_yaw_deg))
-    throw core::Error::Internal("YawDirection: need a finite yaw and num_directions > 0");
-  const double sector = 360.0 / num_directions;
-  double yaw = std::fmod(torso_yaw_deg + 0.5 * sector, 360.0);
-  if (yaw < 0.0) yaw += 360.0;
-  return std::min(static_cast<int>(std::floor(yaw / sector)), num_directions - 1);
-}
-
 }  // namespace posebench::metrics

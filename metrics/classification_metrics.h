@@ -55,10 +55,4 @@ Estimate OrientationAccuracy(std::span<const int> truth_clusters,
                              std::span<const int> predicted_clusters,
                              const BootstrapOptions& bootstrap = {});
 
-// The stereo paper's 8 directions with respect to the camera (§4.2, the Daimler evaluation:
-// front, front-left, left, back-left, back, back-right, right, front-right) from a torso yaw in
-// degrees (0 = facing the camera, scenes' torso_yaw_deg): direction k covers yaw in
-// [k * 360/n - 180/n, k * 360/n + 180/n), k = 0 being front, counted counter-clockwise.
-int YawDirection(double torso_yaw_deg, int num_directions = 8);
-
 }  // namespace posebench::metrics

@@ -60,19 +60,5 @@ TEST(OrientationAccuracy, IsTheFractionOfFramesInTheRightCluster) {
   EXPECT_THROW(OrientationAccuracy(std::vector<int>{-1}, std::vector<int>{0}), core::Error);
 }
 
-TEST(YawDirection, BinsTheTorsoYawIntoEightSectorsCentredOnFront) {
-  EXPECT_EQ(YawDirection(0.0), 0);
-  EXPECT_EQ(YawDirection(22.4), 0);
-  EXPECT_EQ(YawDirection(-22.4), 0);
-  EXPECT_EQ(YawDirection(22.5), 1);
-  EXPECT_EQ(YawDirection(90.0), 2);
-  EXPECT_EQ(YawDirection(180.0), 4);
-  EXPECT_EQ(YawDirection(-180.0), 4);
-  EXPECT_EQ(YawDirection(-90.0), 6);
-  EXPECT_EQ(YawDirection(-30.0), 7);
-  EXPECT_EQ(YawDirection(405.0), 1);
-  EXPECT_EQ(YawDirection(100.0, 2), 1);
-}
-
 }  // namespace
 }  // namespace posebench::metrics
