@@ -4,7 +4,8 @@
 # (the paper's 17-20, scaled to this data), scored by the geodesic correspondence error curve; and
 # the body model fitted to the deepest forests' correspondences, without and with articulated ICP,
 # scored by worst-joint accuracy. Far below the paper's scale (it grows each tree on 5,000 images
-# and repopulates from 20,000): here 200 images grow the trees and 800 repopulate them.
+# and repopulates from 20,000): here 500 images grow the trees and 1,500 repopulate them, about
+# the most that runs in an hour on 2 cores.
 name: msig
 bootstrap: {resamples: 1000, seed: 1}
 # A disjoint split (docs/benchmarks.md, "Protocol"): body shapes 0-11 and the first 80% of every
@@ -12,7 +13,7 @@ bootstrap: {resamples: 1000, seed: 1}
 datasets:
   msig_train:
     config: ../../scenes/configs/human_depth_quick.yaml
-    frames: 800
+    frames: 2000
     set:
       - "body.shapes=[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]"
       - "pose.frame_range=[0, 0.8]"
@@ -20,7 +21,7 @@ datasets:
       - output.correspondences=true
   msig_test:
     config: ../../scenes/configs/human_depth_quick.yaml
-    frames: 200
+    frames: 300
     set:
       - "body.shapes=[12, 13, 14]"
       - "pose.frame_range=[0.8, 1]"
