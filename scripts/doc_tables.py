@@ -418,14 +418,19 @@ def table_results_msig(overrides):
                      f"{metric_cell(s, p, 'corr_mean_error_m')} | "
                      f"{metric_cell(s, m, 'corr_mean_error_m')} | "
                      f"{fixed(tp, 1) if tp else '—'} | {fixed(tm, 1) if tm else '—'} | {ratio} |")
-    lines += ["", "| fit | forest depth | ICP alternations | worst_joint_acc@0.10 | "
-              "worst_joint_acc@0.20 | joint_acc@0.10 | msJE (m) |", "|---|---|---|---|---|---|---|"]
+    # The 19 joints of the MSIG paper's evaluation (worst_joint_acc19) when the results have them.
+    fit_metrics = ["worst_joint_acc@0.10", "worst_joint_acc@0.20"]
+    if any("worst_joint_acc19@0.10" in entries[i].get("metrics", {}) for i in fits):
+        fit_metrics += ["worst_joint_acc19@0.10", "worst_joint_acc19@0.20"]
+    fit_metrics += ["joint_acc@0.10", "msJE"]
+    lines += ["", "| fit | forest depth | ICP alternations | " +
+              " | ".join(m if m != "msJE" else "msJE (m)" for m in fit_metrics) + " |",
+              "|---|---|---|" + "---|" * len(fit_metrics)]
     for i in fits:
         method = s.get("entries", i, "method")
         depth = s.get("entries", i, "params", "max_depth")
         icp = s.get("entries", i, "params", "icp_iterations")
-        cells = [metric_cell(s, i, m) for m in
-                 ("worst_joint_acc@0.10", "worst_joint_acc@0.20", "joint_acc@0.10", "msJE")]
+        cells = [metric_cell(s, i, m) for m in fit_metrics]
         lines.append(f"| `{method}` | {depth} | {icp} | " + " | ".join(cells) + " |")
     lines += ["", "Value [95% bootstrap interval over test frames]; train s: wall-clock training "
               "of that run's model (structure and repopulation).",
