@@ -1,12 +1,12 @@
 // `posebench stereo-pictures --method stereo_grid|stereo_depthcmp --model M --dataset D
 // [--frames 0,5,9] --out sheet.png`: a contact sheet of the stereo methods (methods/stereo_grid.h,
 // methods/stereo_depthcmp.h) on a human_stereo dataset, one row per frame: the left image; the
-// SGBM disparity (Turbo, near = red, black where invalid); the stereo foreground mask against the
-// true silhouette (both white, stereo only magenta, true only dark green); the true (red) and
-// predicted (yellow) skeletons over the dimmed left image; below the row the predicted direction
-// of the 8 (methods/stereo_orientation.h) against the true one, green when they agree, red when
-// not. The predictions are the method's own Predict output of both tasks (human_joints and
-// human_orientation) over the whole dataset, as `posebench predict` writes them.
+// SGBM disparity (Turbo, near = red, black where invalid, over its 2-98% range); the stereo
+// foreground mask against the true silhouette (both white, stereo only magenta, true only dark
+// green); the true (red) and predicted (yellow) skeletons over the dimmed left image; below the row
+// the predicted direction of the 8 (methods/stereo_orientation.h) against the true one, green when
+// they agree, red when not. The predictions are the method's own Predict output of both tasks
+// (human_joints and human_orientation) over the whole dataset, as `posebench predict` writes them.
 //
 // Layout: a 40 px margin of frame numbers, 4 panels of the dataset's width and height 4 px apart,
 // a header of labels and under every row a line of text, each 7 * s + 8 px high (s: the text
@@ -53,12 +53,25 @@ struct Layout {
   explicit Layout(int width) : scale(width >= 240 ? 2 : 1), text_h(7 * scale + 8) {}
 };
 
-// Turbo over the inverse disparity, i.e. over depth: near (large disparity) red, far blue.
+// Turbo over the inverse disparity, i.e. over depth: near (large disparity) red, far blue, over
+// the 2nd to 98th percentile of the valid pixels, so that a few stray far matches do not paint the
+// rest of the frame red.
 core::Image<uint8_t> ColourDisparity(const core::Image<float>& disparity_px) {
   core::Image<float> inverse(disparity_px.width(), disparity_px.height());
-  for (size_t i = 0; i < disparity_px.size(); ++i)
-    inverse.data()[i] = disparity_px.data()[i] > 0.0f ? 1.0f / disparity_px.data()[i] : 0.0f;
-  return render::ColourizeDepth(inverse.view());
+  std::vector<float> valid;
+  for (size_t i = 0; i < disparity_px.size(); ++i) {
+    const float d = disparity_px.data()[i];
+    inverse.data()[i] = d > 0.0f ? 1.0f / d : 0.0f;
+    if (d > 0.0f) valid.push_back(1.0f / d);
+  }
+  if (valid.empty()) return render::ColourizeDepth(inverse.view());
+  const auto at = [&](double q) {
+    const auto k = static_cast<size_t>(q * static_cast<double>(valid.size() - 1));
+    std::nth_element(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(k), valid.end());
+    return static_cast<double>(valid[k]);
+  };
+  const double near = at(0.02), far = at(0.98);
+  return render::ColourizeDepth(inverse.view(), near, far > near ? far : near * 1.01);
 }
 
 // The stereo mask against the true silhouette.
