@@ -144,12 +144,14 @@ int RunBenchStereo(const BenchStereoArgs& args) {
                                              args.frames, temp.path() / "test");
   const scenes::HumanDataset data = scenes::HumanDataset::Open(test);
 
+  std::string sets;
+  for (const std::string& s : args.set) sets = core::StrCat(sets, " --set ", core::ShellQuote(s));
   core::Json results = {
       {"benchmark", "stereo"},
-      {"command", core::StrCat("posebench bench stereo --frames ", args.frames, " --train-frames ",
-                               args.train_frames, " --threads ", args.threads, " --passes ",
-                               args.passes, " --params ", core::ShellQuote(args.params),
-                               args.set.empty() ? "" : " --set ...", " --json ", args.json)},
+      {"command",
+       core::StrCat("posebench bench stereo --frames ", args.frames, " --train-frames ",
+                    args.train_frames, " --threads ", args.threads, " --passes ", args.passes,
+                    " --params ", core::ShellQuote(args.params), sets, " --json ", args.json)},
       {"frames", args.frames},
       {"train_frames", args.train_frames},
       {"threads", args.threads},
