@@ -60,6 +60,7 @@ GirshickOffsetsOptions ReadOptions(const Node& node) {
                                   "values must be in [0.001, 100]");
   o.vote_bandwidth_m =
       node.template GetInRange<double>("vote_bandwidth_m", o.vote_bandwidth_m, 1e-4, 10.0);
+  o.vote_max_votes = node.template GetInRange<int>("vote_max_votes", o.vote_max_votes, 1, 1 << 24);
   o.fill_missing_joints = node.template Get<bool>("fill_missing_joints", o.fill_missing_joints);
   o.seed = node.template Get<uint64_t>("seed", o.seed);
   return o;
@@ -206,8 +207,8 @@ Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> PredictFrame(
                                                internal::PartFeatureOptions(model.max_offset_px_m));
   internal::JointVotes votes;
   internal::AddPoseVotes(model.forest, feature, fg, 1.0, &votes, limits);
-  Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> joints =
-      internal::JointsFromVotes(votes, model.options.vote_bandwidth_m);
+  Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> joints = internal::JointsFromVotes(
+      votes, model.options.vote_bandwidth_m, model.options.vote_max_votes);
   if (!model.options.fill_missing_joints || fg.pixels.empty()) return joints;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const forest::PixelSample& px : fg.pixels)
@@ -282,6 +283,7 @@ core::Json GirshickOffsetsOptionsToJson(const GirshickOffsetsOptions& o) {
           {"vote_max_offset_m", o.vote_max_offset_m},
           {"vote_max_offsets_m", o.vote_max_offsets_m},
           {"vote_bandwidth_m", o.vote_bandwidth_m},
+          {"vote_max_votes", o.vote_max_votes},
           {"fill_missing_joints", o.fill_missing_joints},
           {"seed", o.seed}};
 }

@@ -56,6 +56,7 @@ struct GirshickOffsetsOptions {
   double vote_max_offset_m = 0.8;
   std::vector<double> vote_max_offsets_m;
   double vote_bandwidth_m = 0.08;
+  int vote_max_votes = 1500;  // Per joint, the heaviest kept for mean shift (JointsFromVotes).
   // A joint without votes is placed by shotton_parts' fallback (FillMissingJoints).
   bool fill_missing_joints = true;
   uint64_t seed = 1;

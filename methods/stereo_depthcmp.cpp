@@ -187,7 +187,8 @@ FramePrediction PredictFrame(const StereoDepthCmpModel& model, const internal::S
   for (const int c : internal::TopClusters(feed, pipeline.top_clusters))
     internal::AddPoseVotes(model.pose[static_cast<size_t>(c)], feature, fg,
                            feed[static_cast<size_t>(c)], &votes);
-  out.joints_m = internal::JointsFromVotes(votes, pipeline.vote_bandwidth_m);
+  out.joints_m =
+      internal::JointsFromVotes(votes, pipeline.vote_bandwidth_m, pipeline.vote_max_votes);
   return out;
 }
 

@@ -46,6 +46,7 @@ StereoGridOptions ReadOptions(const Params& node) {
   o.top_clusters = node.template GetInRange<int>("top_clusters", o.top_clusters, 1, 1000);
   o.vote_bandwidth_m =
       node.template GetInRange<double>("vote_bandwidth_m", o.vote_bandwidth_m, 1e-4, 10.0);
+  o.vote_max_votes = node.template GetInRange<int>("vote_max_votes", o.vote_max_votes, 1, 1 << 24);
   o.seed = node.template Get<uint64_t>("seed", o.seed);
   return o;
 }
@@ -122,6 +123,7 @@ core::Json StereoGridOptionsToJson(const StereoGridOptions& o) {
           {"leaf_reservoir", o.leaf_reservoir},
           {"top_clusters", o.top_clusters},
           {"vote_bandwidth_m", o.vote_bandwidth_m},
+          {"vote_max_votes", o.vote_max_votes},
           {"seed", o.seed}};
 }
 

@@ -39,9 +39,11 @@ struct StereoGridOptions {
   double leaf_bandwidth_m = 0.05;
   int leaf_reservoir = 64;
   // Prediction (§3.5): the top_clusters most probable clusters' forests vote; per joint the main
-  // mode of weighted mean shift over the votes with a kernel of vote_bandwidth_m.
+  // mode of weighted mean shift over the votes with a kernel of vote_bandwidth_m, over at most
+  // vote_max_votes votes per joint (the heaviest; the cap of Shotton's joint proposals).
   int top_clusters = 3;
   double vote_bandwidth_m = 0.08;
+  int vote_max_votes = 1500;
   uint64_t seed = 1;
 };
 

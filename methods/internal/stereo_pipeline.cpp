@@ -93,13 +93,34 @@ std::vector<int> TopClusters(std::span<const double> probabilities, int top) {
 }
 
 Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> JointsFromVotes(const JointVotes& votes,
-                                                                      double bandwidth_m) {
+                                                                      double bandwidth_m,
+                                                                      int max_votes) {
   Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> joints;
   joints.setConstant(std::numeric_limits<double>::quiet_NaN());
+  const auto cap = static_cast<size_t>(std::max(max_votes, 1));
+  std::vector<size_t> order;
+  std::vector<Eigen::Vector3d> kept_points;
+  std::vector<double> kept_weights;
   for (int j = 0; j < kNumJoints; ++j) {
-    const std::vector<Mode> modes =
-        MeanShiftModes(votes.points_m[static_cast<size_t>(j)],
-                       votes.weights[static_cast<size_t>(j)], bandwidth_m, {.max_modes = 1});
+    std::span<const Eigen::Vector3d> points = votes.points_m[static_cast<size_t>(j)];
+    std::span<const double> weights = votes.weights[static_cast<size_t>(j)];
+    if (points.size() > cap) {
+      order.resize(points.size());
+      std::iota(order.begin(), order.end(), size_t{0});
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return weights[a] > weights[b]; });
+      order.resize(cap);
+      std::sort(order.begin(), order.end());
+      kept_points.clear();
+      kept_weights.clear();
+      for (const size_t i : order) {
+        kept_points.push_back(points[i]);
+        kept_weights.push_back(weights[i]);
+      }
+      points = kept_points;
+      weights = kept_weights;
+    }
+    const std::vector<Mode> modes = MeanShiftModes(points, weights, bandwidth_m, {.max_modes = 1});
     if (!modes.empty()) joints.row(j) = modes.front().position_m.transpose();
   }
   return joints;
@@ -285,7 +306,8 @@ StereoFramePrediction PredictStereoFrame(const StereoGridModelView& model,
   for (const int c : top)
     AddPoseVotes(model.pose[static_cast<size_t>(c)], feature, fg,
                  out.cluster_probabilities[static_cast<size_t>(c)], &votes);
-  out.joints_m = JointsFromVotes(votes, model.options->vote_bandwidth_m);
+  out.joints_m =
+      JointsFromVotes(votes, model.options->vote_bandwidth_m, model.options->vote_max_votes);
   return out;
 }
 

@@ -246,9 +246,13 @@ void AddPoseVotes(const forest::Forest<Params>& forest, const Feature& feature,
     }
   }
 }
-// Per joint the main mode of weighted mean shift over its votes; NaN rows without votes.
+// Per joint the main mode of weighted mean shift over its votes; NaN rows without votes. A joint
+// with more than max_votes votes keeps the max_votes of highest weight (ties: the earlier), in
+// their order: the cost of mean shift grows with the votes, and the lightest ones (weak modes of
+// unlikely clusters) hardly move the main mode.
 Eigen::Matrix<double, kNumJoints, 3, Eigen::RowMajor> JointsFromVotes(const JointVotes& votes,
-                                                                      double bandwidth_m);
+                                                                      double bandwidth_m,
+                                                                      int max_votes);
 
 // One frame's prediction (§3.5).
 struct StereoFramePrediction {

@@ -49,9 +49,24 @@ TEST(StereoPipeline, TopClustersAndWeightedVotes) {
   }
   votes.points_m[0].push_back(Eigen::Vector3d(1.0, 0.0, 2.0));
   votes.weights[0].push_back(5.0);
-  const auto joints = JointsFromVotes(votes, 0.1);
+  const auto joints = JointsFromVotes(votes, 0.1, 1500);
   EXPECT_NEAR(joints(0, 0), 1.0, 1e-6);
   EXPECT_TRUE(std::isnan(joints(1, 0)));
+}
+
+// Beyond max_votes a joint keeps its heaviest votes: 100 light votes at x = 0 outweigh 10 heavy
+// ones at x = 1 together (50 against 20), but not when only the 10 heaviest are kept. A cap of at
+// least the votes changes nothing.
+TEST(StereoPipeline, VoteCapKeepsTheHeaviestVotes) {
+  JointVotes votes;
+  for (int i = 0; i < 110; ++i) {
+    const bool heavy = i % 11 == 5;
+    votes.points_m[3].push_back(Eigen::Vector3d(heavy ? 1.0 : 0.0, 0.0, 2.0));
+    votes.weights[3].push_back(heavy ? 2.0 : 0.5);
+  }
+  EXPECT_NEAR(JointsFromVotes(votes, 0.1, 1500)(3, 0), 0.0, 1e-6);
+  EXPECT_NEAR(JointsFromVotes(votes, 0.1, 10)(3, 0), 1.0, 1e-6);
+  EXPECT_EQ(JointsFromVotes(votes, 0.1, 110).row(3), JointsFromVotes(votes, 0.1, 1500).row(3));
 }
 
 }  // namespace
