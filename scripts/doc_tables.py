@@ -487,6 +487,63 @@ def table_results_pose_correction(overrides):
     return "\n".join(lines)
 
 
+def table_results_stereo(overrides):
+    """Grid feature vs depth comparisons per test set and K, baselines, grid sweep (stereo)."""
+    s = suite_source("stereo", overrides)
+    entries = s.get("entries")
+
+    def params(i):
+        return s.get("entries", i, "params") or {}
+
+    def grid(i):
+        p = params(i)
+        return (p.get("grid_rows"), p.get("grid_cols"))
+
+    # (test set, method, K) -> {task: index}, at the suite's default grid (the most common one).
+    grids = [grid(i) for i, e in enumerate(entries) if e.get("method") == "stereo_grid"]
+    main_grid = max(set(grids), key=grids.count) if grids else None
+    rows, baselines, sweep = {}, {}, []
+    for i, e in enumerate(entries):
+        method, task, test = e.get("method"), e.get("task"), e.get("dataset")
+        if method in ("stereo_grid", "stereo_depthcmp"):
+            if method == "stereo_grid" and grid(i) != main_grid:
+                if task == "human_orientation":
+                    sweep.append((grid(i), test, params(i).get("num_clusters"), i))
+                continue
+            rows.setdefault((test, method, params(i).get("num_clusters")), {})[task] = i
+        elif task == "human_joints":
+            baselines[(test, method)] = i
+    tests = sorted({t for t, _, _ in rows}, key=lambda t: (t.endswith("far"), t))
+    lines = ["| test set | method | K | orientation_acc | direction8_acc | joint_acc@0.10 |",
+             "|---|---|---|---|---|---|"]
+    for test in tests:
+        for method in ("stereo_grid", "stereo_depthcmp"):
+            for k in sorted(k for t, m, k in rows if t == test and m == method):
+                r = rows[(test, method, k)]
+                lines.append(
+                    f"| {test} | `{method}` | {k} | "
+                    f"{metric_cell(s, r.get('human_orientation'), 'orientation_acc')} | "
+                    f"{metric_cell(s, r.get('human_orientation'), 'direction8_acc')} | "
+                    f"{metric_cell(s, r.get('human_joints'), 'joint_acc@0.10')} |")
+        for (t, method), i in sorted(baselines.items()):
+            if t == test:
+                lines.append(f"| {test} | `{method}` | — | — | — | "
+                             f"{metric_cell(s, i, 'joint_acc@0.10')} |")
+    if sweep:
+        lines += ["", "| `stereo_grid` grid (rows × cols) | test set | K | orientation_acc | "
+                  "direction8_acc |", "|---|---|---|---|---|"]
+        main_rows = [(main_grid, t, k, r["human_orientation"]) for (t, m, k), r in rows.items()
+                     if m == "stereo_grid" and "human_orientation" in r
+                     and any(t == st and k == sk for _, st, sk, _ in sweep)]
+        for g, test, k, i in sorted(sweep + main_rows, key=lambda x: (x[1], x[2], x[0])):
+            lines.append(f"| {g[0]} × {g[1]} | {test} | {k} | "
+                         f"{metric_cell(s, i, 'orientation_acc')} | "
+                         f"{metric_cell(s, i, 'direction8_acc')} |")
+    lines += ["", "Value [95% bootstrap interval over test frames]. Chance: orientation_acc 1/K, "
+              "direction8_acc 1/8.", s.machine_line("posebench bench --suite stereo")]
+    return "\n".join(lines)
+
+
 def table_correction_bench(overrides):
     """ms per skeleton of the correction methods on one thread (docs/methods_correction.md)."""
     s = Source("methods/bench_correction_result.json", overrides)
@@ -543,6 +600,7 @@ TABLES = {
     "results_msig": table_results_msig,
     "fit_bench": table_fit_bench,
     "results_pose_correction": table_results_pose_correction,
+    "results_stereo": table_results_stereo,
     "correction_bench": table_correction_bench,
 }
 
