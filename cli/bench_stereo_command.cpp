@@ -29,7 +29,6 @@
 #include "core/temp_dir.h"
 #include "core/thread_pool.h"
 #include "core/timing.h"
-#include "methods/internal/stereo_pipeline.h"
 #include "methods/method.h"
 #include "methods/stereo_depthcmp.h"
 #include "methods/stereo_grid.h"
@@ -99,20 +98,12 @@ std::vector<scenes::HumanFrame> ReadFrames(const scenes::HumanDataset& data, dou
 // as its Predict runs them.
 double TimeGridPipeline(const methods::StereoGridModel& model,
                         const std::vector<scenes::HumanFrame>& frames, uint64_t seed) {
-  const methods::internal::StereoGridModelView view{&model.options,
-                                                    {model.grid_rows, model.grid_cols},
-                                                    &model.clusters,
-                                                    &model.orientation,
-                                                    model.pose};
-  std::vector<methods::internal::StereoFramePrediction> out(frames.size());
+  std::vector<methods::StereoGridFrame> out(frames.size());
   const auto start = core::SteadyClock::now();
   core::ParallelFor(0, static_cast<int64_t>(frames.size()), 1, [&](int64_t b, int64_t e) {
     for (int64_t f = b; f < e; ++f)
-      out[static_cast<size_t>(f)] = methods::internal::PredictStereoFrame(
-          view,
-          methods::internal::ExtractStereoForeground(frames[static_cast<size_t>(f)], seed,
-                                                     model.options.predict_pixels),
-          true);
+      out[static_cast<size_t>(f)] =
+          methods::PredictStereoGridFrame(model, frames[static_cast<size_t>(f)], seed);
   });
   return core::SecondsSince(start);
 }

@@ -179,15 +179,19 @@ TrainSummary StereoGridMethod::Train(const std::filesystem::path& dataset_dir,
   return summary;
 }
 
+internal::StereoGridModelView ViewOf(const StereoGridModel& model) {
+  return {&model.options,
+          {model.grid_rows, model.grid_cols},
+          &model.clusters,
+          &model.orientation,
+          model.pose};
+}
+
 // Every frame's prediction, in parallel over frames.
 std::vector<internal::StereoFramePrediction> PredictFrames(const StereoGridModel& model,
                                                            const scenes::HumanDataset& data,
                                                            bool joints) {
-  const internal::StereoGridModelView view{&model.options,
-                                           {model.grid_rows, model.grid_cols},
-                                           &model.clusters,
-                                           &model.orientation,
-                                           model.pose};
+  const internal::StereoGridModelView view = ViewOf(model);
   const uint64_t seed = data.dataset().manifest().seed;
   std::vector<internal::StereoFramePrediction> out(static_cast<size_t>(data.frames()));
   core::ParallelFor(0, data.frames(), 1, [&](int64_t b, int64_t e) {
@@ -273,6 +277,15 @@ PredictSummary PredictStereoGridOrientation(const std::filesystem::path& model_p
   internal::WriteOrientationFile(predictions_path, model.clusters,
                                  PredictFrames(model, data, false));
   return {core::SecondsSince(start), data.frames()};
+}
+
+StereoGridFrame PredictStereoGridFrame(const StereoGridModel& model,
+                                       const scenes::HumanFrame& frame, uint64_t dataset_seed,
+                                       bool joints) {
+  internal::StereoFramePrediction p = internal::PredictStereoFrame(
+      ViewOf(model),
+      internal::ExtractStereoForeground(frame, dataset_seed, model.options.predict_pixels), joints);
+  return {std::move(p.cluster_probabilities), p.cluster, p.joints_m};
 }
 
 std::unique_ptr<Method> MakeStereoGridMethod() {

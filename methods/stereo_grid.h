@@ -8,15 +8,19 @@
 // header with the format name, version, parameters, chosen grid and the clusters).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "forest/features.h"
 #include "forest/forest.h"
 #include "methods/method.h"
 #include "methods/stereo_grid_options.h"
 #include "methods/stereo_orientation.h"
+#include "scenes/human_dataset.h"
 
 namespace posebench::methods {
 
@@ -45,6 +49,19 @@ void RequireStereoDataset(const std::filesystem::path& dataset_dir);
 PredictSummary PredictStereoGridOrientation(const std::filesystem::path& model_path,
                                             const std::filesystem::path& dataset_dir,
                                             const std::filesystem::path& predictions_path);
+
+// One frame through the whole prediction pipeline (§3.5), as Predict runs it per frame: the
+// foreground and its `predict_pixels` sampled pixels (keyed by the dataset's seed and the frame),
+// the grid feature, P(cluster) from the orientation forest and, with `joints`, the top clusters'
+// pose votes and the per-joint mean shift. `frame` needs depth and mask. For benchmarks and tools.
+struct StereoGridFrame {
+  std::vector<double> cluster_probabilities;
+  int cluster = 0;                                         // The most probable.
+  Eigen::Matrix<double, 20, 3, Eigen::RowMajor> joints_m;  // NaN rows: not predicted.
+};
+StereoGridFrame PredictStereoGridFrame(const StereoGridModel& model,
+                                       const scenes::HumanFrame& frame, uint64_t dataset_seed,
+                                       bool joints = true);
 
 std::unique_ptr<Method> MakeStereoGridMethod();
 
