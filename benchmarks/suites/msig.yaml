@@ -4,8 +4,8 @@
 # (the paper's 17-20, scaled to this data), scored by the geodesic correspondence error curve; and
 # the body model fitted to the deepest forests' correspondences, without and with articulated ICP,
 # scored by worst-joint accuracy. Far below the paper's scale (it grows each tree on 5,000 images
-# and repopulates from 20,000): here 500 images grow the trees and 1,500 repopulate them, about
-# the most that runs in an hour on 2 cores.
+# and repopulates from 20,000): here 500 images grow the trees and 1,500 repopulate them, 300 test
+# frames; about 25 minutes on 2 cores (release build).
 name: msig
 bootstrap: {resamples: 1000, seed: 1}
 # A disjoint split (docs/benchmarks.md, "Protocol"): body shapes 0-11 and the first 80% of every
